@@ -1,0 +1,114 @@
+//! BSDFs: how light scatters at a surface.
+//!
+//! **Contract.** Directions `wo` (towards the viewer) and `wi` (towards the light) point away
+//! from the surface and are given in the local shading frame (z = shading normal).
+//! - `eval(wo, wi)` is `f_r(wo, wi)`, *without* the cosine; it is 0 for delta lobes.
+//! - `sample(wo, u_lobe, u)` draws `wi` and returns `f`, the pdf (per unit solid angle) and the
+//!   sample's `weight = f |cos θ_i| / pdf`; for a delta lobe `pdf` is the discrete probability
+//!   of the lobe and `weight` the lobe's throughput.
+//! - `pdf(wo, wi)` is the solid-angle density `sample` draws `wi` with (0 for delta lobes).
+//! - `albedo(wo)` is the directional albedo `ρ(wo) = ∫ f_r |cos θ_i| dω_i` (or an upper bound
+//!   where it has no closed form), which Russian roulette "by reflectance" uses.
+//!
+//! The chi-square and consistency tests in `tests/bsdfs.rs` check every model against this.
+//!
+//! ```toml
+//! [materials.white]
+//! type = "diffuse"
+//! reflectance = [0.8, 0.8, 0.8]
+//! ```
+
+mod diffuse;
+
+pub use diffuse::Diffuse;
+
+use crate::math::{Rgb, Vec2, Vec3};
+
+/// What kind of scattering a sample or model represents.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Lobe {
+    Diffuse,
+    Glossy,
+    /// A Dirac delta (mirror reflection, smooth refraction): never enters an MIS weight.
+    Specular,
+}
+
+/// A sampled direction and what it carries.
+#[derive(Clone, Copy, Debug)]
+pub struct BsdfSample {
+    pub wi: Vec3,
+    /// `f_r(wo, wi)` (for a delta lobe: the weight times the pdf over |cos θ_i|).
+    pub f: Rgb,
+    pub pdf: f32,
+    pub lobe: Lobe,
+    /// Relative index of refraction along the sampled direction (1 for reflection).
+    pub eta: f32,
+    /// `f |cos θ_i| / pdf`.
+    pub weight: Rgb,
+}
+
+impl BsdfSample {
+    #[inline]
+    pub fn is_delta(&self) -> bool {
+        self.lobe == Lobe::Specular
+    }
+}
+
+/// The operations every scattering model provides (see the module docs for the contract).
+pub trait BsdfModel {
+    fn eval(&self, wo: Vec3, wi: Vec3) -> Rgb;
+    fn sample(&self, wo: Vec3, u_lobe: f32, u: Vec2) -> Option<BsdfSample>;
+    fn pdf(&self, wo: Vec3, wi: Vec3) -> f32;
+    fn albedo(&self, wo: Vec3) -> Rgb;
+    /// True when every lobe is a Dirac delta (light sampling is pointless there).
+    fn is_delta(&self) -> bool;
+}
+
+/// Any BSDF of a scene (static dispatch over the models).
+#[derive(Clone, Debug, PartialEq)]
+pub enum Bsdf {
+    Diffuse(Diffuse),
+}
+
+impl Bsdf {
+    pub const NAMES: &'static [&'static str] = &["diffuse"];
+
+    #[inline]
+    fn model(&self) -> &dyn BsdfModel {
+        match self {
+            Bsdf::Diffuse(b) => b,
+        }
+    }
+}
+
+impl BsdfModel for Bsdf {
+    #[inline]
+    fn eval(&self, wo: Vec3, wi: Vec3) -> Rgb {
+        match self {
+            Bsdf::Diffuse(b) => b.eval(wo, wi),
+        }
+    }
+
+    #[inline]
+    fn sample(&self, wo: Vec3, u_lobe: f32, u: Vec2) -> Option<BsdfSample> {
+        match self {
+            Bsdf::Diffuse(b) => b.sample(wo, u_lobe, u),
+        }
+    }
+
+    #[inline]
+    fn pdf(&self, wo: Vec3, wi: Vec3) -> f32 {
+        match self {
+            Bsdf::Diffuse(b) => b.pdf(wo, wi),
+        }
+    }
+
+    fn albedo(&self, wo: Vec3) -> Rgb {
+        self.model().albedo(wo)
+    }
+
+    #[inline]
+    fn is_delta(&self) -> bool {
+        self.model().is_delta()
+    }
+}

@@ -1,0 +1,5 @@
+//! Cameras: map a position on the film to a primary ray.
+
+mod pinhole;
+
+pub use pinhole::{FovAxis, Pinhole};

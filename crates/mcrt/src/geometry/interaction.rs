@@ -1,0 +1,28 @@
+//! The local description of a surface point hit by a ray.
+
+use crate::math::{Frame, Vec3};
+
+/// A point on a surface as the integrators see it.
+#[derive(Clone, Copy, Debug)]
+pub struct SurfaceInteraction {
+    /// Position.
+    pub p: Vec3,
+    /// Unit geometric normal on the primitive's front side (not flipped towards the ray).
+    pub ng: Vec3,
+    /// Shading frame; `frame.n` is the shading normal, on the same side as `ng`.
+    pub frame: Frame,
+    /// Distance along the ray (in units of the ray direction's length).
+    pub t: f32,
+    /// Scene shape index (material, emitter).
+    pub shape: u32,
+    /// Primitive index in the accelerator's order.
+    pub prim: u32,
+}
+
+impl SurfaceInteraction {
+    /// Origin for a ray leaving towards `w`, offset off the surface.
+    #[inline]
+    pub fn spawn_origin(&self, w: Vec3) -> Vec3 {
+        crate::math::offset_origin(self.p, self.ng, w)
+    }
+}

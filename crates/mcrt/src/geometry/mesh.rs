@@ -1,0 +1,79 @@
+//! Triangle meshes in world space, and the unit cube of the scene format.
+
+use super::Triangle;
+use crate::math::{Transform, Vec3};
+
+/// A triangle mesh: world-space positions, triangles as vertex indices, optional per-vertex
+/// shading normals (interpolated across each triangle).
+#[derive(Clone, Debug, Default)]
+pub struct Mesh {
+    pub positions: Vec<Vec3>,
+    pub indices: Vec<[u32; 3]>,
+    pub normals: Option<Vec<Vec3>>,
+}
+
+impl Mesh {
+    /// Applies `to_world` to positions and (by the inverse transpose) to normals.
+    pub fn transformed(mut self, t: &Transform) -> Mesh {
+        for p in &mut self.positions {
+            *p = t.point(*p);
+        }
+        if let Some(ns) = &mut self.normals {
+            for n in ns {
+                *n = t.normal(*n).normalize_or_zero();
+            }
+        }
+        self
+    }
+
+    pub fn triangle(&self, i: usize, shape: u32) -> Triangle {
+        let [a, b, c] = self.indices[i];
+        Triangle { p0: self.positions[a as usize], p1: self.positions[b as usize], p2: self.positions[c as usize], shape, index: i as u32 }
+    }
+
+    /// The cube `[-1,1]^3`: 6 faces of 4 vertices and 2 triangles each, counter-clockwise seen
+    /// from outside, so that `(v1 - v0) x (v2 - v0)` points outwards (as Mitsuba's `cube`).
+    pub fn cube() -> Mesh {
+        // each face: outward axis, and two in-plane axes (u, v) with u x v = outward
+        let faces: [(Vec3, Vec3, Vec3); 6] = [
+            (-Vec3::Y, Vec3::Z, Vec3::X),
+            (Vec3::Y, Vec3::X, Vec3::Z),
+            (-Vec3::Z, Vec3::X, Vec3::Y),
+            (Vec3::Z, Vec3::X, Vec3::Y),
+            (-Vec3::X, Vec3::Y, Vec3::Z),
+            (Vec3::X, Vec3::Z, Vec3::Y),
+        ];
+        let mut m = Mesh::default();
+        for (n, u0, v0) in faces {
+            // orient (u, v) so that u x v = n
+            let (u, v) = if u0.cross(v0).dot(n) > 0.0 { (u0, v0) } else { (v0, u0) };
+            let base = m.positions.len() as u32;
+            for (su, sv) in [(-1.0, -1.0), (1.0, -1.0), (1.0, 1.0), (-1.0, 1.0)] {
+                m.positions.push(n + u * su + v * sv);
+            }
+            m.indices.push([base, base + 1, base + 2]);
+            m.indices.push([base, base + 2, base + 3]);
+        }
+        m
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn cube_faces_point_outwards() {
+        let m = Mesh::cube();
+        assert_eq!(m.positions.len(), 24);
+        assert_eq!(m.indices.len(), 12);
+        let mut area = 0.0;
+        for i in 0..12 {
+            let t = m.triangle(i, 0);
+            let centroid = (t.p0 + t.p1 + t.p2) / 3.0;
+            assert!(t.normal_unnormalized().dot(centroid) > 0.0, "face {i} points inwards");
+            area += t.area();
+        }
+        assert!((area - 24.0).abs() < 1e-5);
+    }
+}

@@ -1,0 +1,122 @@
+//! Planar shapes: the rectangle (local `[-1,1]^2` at z = 0) and the disk (local unit disk at
+//! z = 0), mapped by an affine `to_world` to a parallelogram or ellipse `c + u a + v b`.
+//! The front normal is `normalize(a x b)`, which for the rectangle equals Mitsuba's
+//! `normalize(cross(c1 - c0, c3 - c0))`.
+
+use super::prim::{PrimHit, RayPre};
+use crate::math::{Aabb, Transform, Vec2, Vec3};
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum PlanarKind {
+    Rectangle,
+    Disk,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Planar {
+    pub kind: PlanarKind,
+    pub center: Vec3,
+    pub a: Vec3,
+    pub b: Vec3,
+    /// Unit front normal.
+    pub n: Vec3,
+    /// Dual basis: `u = (p - c) . a_dual`, `v = (p - c) . b_dual`.
+    a_dual: Vec3,
+    b_dual: Vec3,
+    pub shape: u32,
+}
+
+impl Planar {
+    /// `None` if the transform squashes the shape to zero area.
+    pub fn new(kind: PlanarKind, to_world: &Transform, shape: u32) -> Option<Self> {
+        let center = to_world.point(Vec3::ZERO);
+        let a = to_world.vector(Vec3::X);
+        let b = to_world.vector(Vec3::Y);
+        let nn = a.cross(b);
+        let n = nn.try_normalize()?;
+        let a_dual = b.cross(n) / a.dot(b.cross(n));
+        let b_dual = n.cross(a) / b.dot(n.cross(a));
+        if !(a_dual.is_finite() && b_dual.is_finite()) {
+            return None;
+        }
+        Some(Planar { kind, center, a, b, n, a_dual, b_dual, shape })
+    }
+
+    pub fn area(&self) -> f32 {
+        let par = self.a.cross(self.b).length();
+        match self.kind {
+            PlanarKind::Rectangle => 4.0 * par,
+            PlanarKind::Disk => std::f32::consts::PI * par,
+        }
+    }
+
+    /// The point with local coordinates `(u, v)`.
+    #[inline]
+    pub fn point(&self, uv: Vec2) -> Vec3 {
+        self.center + self.a * uv.x + self.b * uv.y
+    }
+
+    pub fn bounds(&self) -> Aabb {
+        let mut bb = Aabb::EMPTY;
+        match self.kind {
+            PlanarKind::Rectangle => {
+                for (u, v) in [(-1.0, -1.0), (1.0, -1.0), (1.0, 1.0), (-1.0, 1.0)] {
+                    bb.grow(self.point(Vec2::new(u, v)));
+                }
+            }
+            PlanarKind::Disk => {
+                // extent of an ellipse along axis i: sqrt(a_i^2 + b_i^2)
+                let e = (self.a * self.a + self.b * self.b).map(f32::sqrt);
+                bb = Aabb { min: self.center - e, max: self.center + e };
+            }
+        }
+        bb
+    }
+
+    #[inline]
+    pub fn intersect(&self, r: &RayPre, t_min: f32, t_max: f32) -> Option<PrimHit> {
+        let dn = r.d.dot(self.n);
+        if dn == 0.0 {
+            return None;
+        }
+        let t = (self.center - r.o).dot(self.n) / dn;
+        if !(t >= t_min && t <= t_max) {
+            return None;
+        }
+        let q = r.o + r.d * t - self.center;
+        let u = q.dot(self.a_dual);
+        let v = q.dot(self.b_dual);
+        let inside = match self.kind {
+            PlanarKind::Rectangle => u.abs() <= 1.0 && v.abs() <= 1.0,
+            PlanarKind::Disk => u * u + v * v <= 1.0,
+        };
+        inside.then_some(PrimHit { t, u, v })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::math::Ray;
+
+    #[test]
+    fn rectangle_matches_mitsuba_corners() {
+        let m = Transform::translate(Vec3::new(0.0, 0.99, 0.01))
+            .then_after(&Transform::rotate(Vec3::X, 90.0).unwrap())
+            .then_after(&Transform::scale(Vec3::new(0.23, 0.19, 0.19)).unwrap());
+        let p = Planar::new(PlanarKind::Rectangle, &m, 0).unwrap();
+        assert!((p.n - Vec3::new(0.0, -1.0, 0.0)).length() < 1e-6);
+        assert!((p.area() - 0.1748).abs() < 1e-5);
+        let h = p.intersect(&RayPre::new(&Ray::new(Vec3::new(0.2, 0.0, 0.15), Vec3::Y)), 0.0, f32::INFINITY).unwrap();
+        assert!((h.t - 0.99).abs() < 1e-6);
+        assert!(p.intersect(&RayPre::new(&Ray::new(Vec3::new(0.25, 0.0, 0.0), Vec3::Y)), 0.0, f32::INFINITY).is_none());
+    }
+
+    #[test]
+    fn disk_hits_inside_only() {
+        let p = Planar::new(PlanarKind::Disk, &Transform::scale(Vec3::splat(2.0)).unwrap(), 0).unwrap();
+        assert!((p.area() - 4.0 * std::f32::consts::PI).abs() < 1e-4);
+        assert!(p.intersect(&RayPre::new(&Ray::new(Vec3::new(1.9, 0.0, 1.0), -Vec3::Z)), 0.0, f32::INFINITY).is_some());
+        assert!(p.intersect(&RayPre::new(&Ray::new(Vec3::new(1.5, 1.5, 1.0), -Vec3::Z)), 0.0, f32::INFINITY).is_none());
+    }
+}

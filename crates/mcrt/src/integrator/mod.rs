@@ -1,0 +1,131 @@
+//! Integrators: estimators of the radiance `L(x, ω)` arriving along a camera ray.
+//!
+//! Each integrator is one file whose docs give its estimator as a formula. They are built
+//! from an [`IntegratorSpec`] — a name and options — which is both the `[integrator]` table
+//! of a scene file and the `-i name:key=value,…` flag; the flag's options override the
+//! file's when the names agree. Unknown names, options and values are errors that list what
+//! is allowed.
+//!
+//! ```toml
+//! [integrator]
+//! type = "path"
+//! max_depth = 8
+//! ```
+
+mod path;
+
+pub use path::{Lighting, PathIntegrator, PathOptions, RrMode};
+
+use crate::error::Error;
+use crate::math::{Ray, Rgb};
+use crate::sampling::Sampler;
+use crate::scene::Scene;
+use serde::de::DeserializeOwned;
+use toml::{Table, Value};
+
+/// Counters an integrator updates while it traces (per thread, summed by the renderer).
+#[derive(Clone, Copy, Debug, Default)]
+pub struct TraceStats {
+    /// Rays traced: closest-hit and shadow queries.
+    pub rays: u64,
+}
+
+/// An integrator by name with its options, before validation.
+#[derive(Clone, Debug, PartialEq)]
+pub struct IntegratorSpec {
+    pub name: String,
+    pub options: Table,
+    /// Where the spec came from, for messages: `FILE:LINE` or `-i SPEC`.
+    pub origin: String,
+}
+
+impl IntegratorSpec {
+    pub const NAMES: &'static [&'static str] = &["path"];
+
+    /// Parses the command-line form `name` or `name:key=value,key=value`. Values are read as
+    /// TOML values (numbers, booleans), else taken as strings.
+    pub fn parse_cli(s: &str) -> Result<Self, Error> {
+        let origin = format!("-i {s}");
+        let (name, rest) = match s.split_once(':') {
+            Some((n, r)) => (n.trim(), r),
+            None => (s.trim(), ""),
+        };
+        let mut options = Table::new();
+        for kv in rest.split(',').map(str::trim).filter(|kv| !kv.is_empty()) {
+            let Some((k, v)) = kv.split_once('=') else {
+                return Err(Error::Invalid(format!("{origin}: {kv}: expected key=value")));
+            };
+            let (k, v) = (k.trim(), v.trim());
+            let value = toml::from_str::<Table>(&format!("x = {v}"))
+                .ok()
+                .and_then(|mut t| t.remove("x"))
+                .unwrap_or_else(|| Value::String(v.to_string()));
+            if options.insert(k.to_string(), value).is_some() {
+                return Err(Error::Invalid(format!("{origin}: {k}: given twice")));
+            }
+        }
+        Ok(IntegratorSpec { name: name.to_string(), options, origin })
+    }
+
+    /// From a scene's `[integrator]` table (its `type` is the name).
+    pub fn from_table(mut t: Table, origin: String) -> Result<Self, Error> {
+        let name = match t.remove("type") {
+            Some(Value::String(s)) => s,
+            Some(_) => return Err(Error::Invalid(format!("{origin}: type: must be a string; allowed: {}", Self::NAMES.join(", ")))),
+            None => return Err(Error::Invalid(format!("{origin}: type: missing; allowed: {}", Self::NAMES.join(", ")))),
+        };
+        Ok(IntegratorSpec { name, options: t, origin })
+    }
+
+    /// `self` overridden by `o`: options merge when the names agree, else `o` replaces it.
+    pub fn overridden_by(&self, o: &IntegratorSpec) -> IntegratorSpec {
+        if o.name != self.name {
+            return o.clone();
+        }
+        let mut options = self.options.clone();
+        for (k, v) in &o.options {
+            options.insert(k.clone(), v.clone());
+        }
+        IntegratorSpec { name: self.name.clone(), options, origin: format!("{} + {}", self.origin, o.origin) }
+    }
+
+    /// Deserialises the options into an integrator's option struct, with a one-line error.
+    pub fn options_as<T: DeserializeOwned>(&self) -> Result<T, Error> {
+        Value::Table(self.options.clone()).try_into::<T>().map_err(|e| {
+            let msg = e.message().trim().replace('\n', " ");
+            let field = ["unknown field `", "missing field `"]
+                .iter()
+                .find_map(|p| msg.find(p).map(|i| msg[i + p.len()..].split('`').next().unwrap_or("").to_string()))
+                .unwrap_or_else(|| self.name.clone());
+            Error::Invalid(format!("{}: {field}: {msg}", self.origin))
+        })
+    }
+
+    pub fn invalid(&self, field: &str, reason: impl std::fmt::Display) -> Error {
+        Error::Invalid(format!("{}: {field}: {reason}", self.origin))
+    }
+}
+
+/// Any integrator (static dispatch).
+#[derive(Clone, Debug)]
+pub enum Integrator {
+    Path(PathIntegrator),
+}
+
+impl Integrator {
+    /// Validates a spec and builds the integrator.
+    pub fn from_spec(spec: &IntegratorSpec) -> Result<Self, Error> {
+        match spec.name.as_str() {
+            "path" => Ok(Integrator::Path(PathIntegrator::new(spec.options_as::<PathOptions>()?, spec)?)),
+            other => Err(spec.invalid("type", format!("unknown integrator `{other}`; allowed: {}", IntegratorSpec::NAMES.join(", ")))),
+        }
+    }
+
+    /// Estimates the radiance arriving along `ray` (one sample).
+    #[inline]
+    pub fn li(&self, scene: &Scene, ray: Ray, sampler: &mut Sampler, stats: &mut TraceStats) -> Rgb {
+        match self {
+            Integrator::Path(i) => i.li(scene, ray, sampler, stats),
+        }
+    }
+}

@@ -1,0 +1,264 @@
+//! Path tracing (Kajiya 1986): one path per sample, extended by sampling the BSDF.
+//!
+//! With throughput `β_0 = 1` and, at vertex `x_k`, a direction drawn from the BSDF with
+//! weight `f cos θ / p`, the estimator is `L = Σ_k β_k L_k`, where the radiance `L_k`
+//! gathered at vertex `k` depends on `lighting`:
+//! - `implicit` — the lecture's pseudocode: emission is added when a path hits an emitter,
+//!   `L_k = Le(x_k)`; nothing else. Point lights are never found this way.
+//! - `nee` — next-event estimation: at every non-delta vertex one light sample,
+//!   `L_k = f Le G V / (P(light) p_A)`, and emission hit by a BSDF-sampled ray counts only
+//!   after a delta bounce (or on the camera ray), so no light is counted twice.
+//! - `mis` — both, weighted by the heuristic (power, β = 2 by default, as Mitsuba):
+//!   `w_light = h(p_light, p_bsdf)`, `w_bsdf = h(p_bsdf, p_light)`.
+//!
+//! Russian roulette from vertex `rr_depth` on: the path survives with probability `q` and
+//! its throughput is divided by `q` (unbiased for any `q > 0`):
+//! - `throughput`: `q = min(max(β) η², 0.95)` after the BSDF update (Mitsuba's rule);
+//! - `reflectance`: `q = max(ρ(wo))` before sampling (ρ = the BSDF's albedo) — with ideal
+//!   importance sampling the update `f cos/(p q)` is then exactly 1;
+//! - `weight`: sample the direction first, `q = min(1, max(f cos θ / p))` — for when ρ cannot
+//!   be computed; equal to `reflectance` under ideal sampling;
+//! - `off`: no roulette (needs a finite `max_depth`).
+//!
+//! `max_depth` counts segments including the camera ray: 1 = emitters seen directly,
+//! 2 = direct lighting, -1 = unlimited.
+//!
+//! ```toml
+//! [integrator]
+//! type = "path"
+//! lighting = "mis"       # implicit | nee | mis
+//! rr = "throughput"      # off | reflectance | weight | throughput
+//! rr_depth = 5
+//! max_depth = 8
+//! heuristic = "power"    # average | balance | power | max
+//! beta = 2.0
+//! light_selection = "uniform"  # uniform | power
+//! ```
+
+use super::{IntegratorSpec, TraceStats};
+use crate::bsdf::{Bsdf, BsdfModel};
+use crate::error::Error;
+use crate::geometry::SurfaceInteraction;
+use crate::light::LightSelection;
+use crate::math::{Ray, Rgb, Vec3};
+use crate::sampling::mis::Heuristic;
+use crate::sampling::Sampler;
+use crate::scene::Scene;
+use serde::Deserialize;
+
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Lighting {
+    Implicit,
+    Nee,
+    #[default]
+    Mis,
+}
+
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum RrMode {
+    Off,
+    Reflectance,
+    Weight,
+    #[default]
+    Throughput,
+}
+
+fn default_max_depth() -> i64 {
+    -1
+}
+fn default_rr_depth() -> i64 {
+    5
+}
+fn default_heuristic() -> Heuristic {
+    Heuristic::Power
+}
+fn default_beta() -> f32 {
+    2.0
+}
+
+/// The options of `path` (see the module docs).
+#[derive(Clone, Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct PathOptions {
+    #[serde(default = "default_max_depth")]
+    pub max_depth: i64,
+    #[serde(default = "default_rr_depth")]
+    pub rr_depth: i64,
+    #[serde(default)]
+    pub lighting: Lighting,
+    #[serde(default)]
+    pub rr: RrMode,
+    #[serde(default = "default_heuristic")]
+    pub heuristic: Heuristic,
+    #[serde(default = "default_beta")]
+    pub beta: f32,
+    #[serde(default)]
+    pub light_selection: LightSelection,
+    /// Do not show emitters seen directly by the camera.
+    #[serde(default)]
+    pub hide_emitters: bool,
+}
+
+#[derive(Clone, Debug)]
+pub struct PathIntegrator {
+    pub opt: PathOptions,
+}
+
+/// The scattering vertex a ray left from, for the MIS weight of the emission it finds.
+#[derive(Clone, Copy)]
+struct Prev {
+    p: Vec3,
+    pdf: f32,
+    delta: bool,
+}
+
+impl PathIntegrator {
+    pub fn new(opt: PathOptions, spec: &IntegratorSpec) -> Result<Self, Error> {
+        if opt.max_depth < -1 || opt.max_depth == 0 {
+            return Err(spec.invalid("max_depth", format!("must be -1 (unlimited) or at least 1, got {}", opt.max_depth)));
+        }
+        if opt.rr_depth < 1 {
+            return Err(spec.invalid("rr_depth", format!("must be at least 1, got {}", opt.rr_depth)));
+        }
+        if opt.rr == RrMode::Off && opt.max_depth == -1 {
+            return Err(spec.invalid("rr", "rr=off needs a finite max_depth (paths would never end)"));
+        }
+        if !(opt.beta.is_finite() && opt.beta > 0.0) {
+            return Err(spec.invalid("beta", format!("must be a positive number, got {}", opt.beta)));
+        }
+        Ok(PathIntegrator { opt })
+    }
+
+    /// MIS weight of emission found by a BSDF-sampled ray from `prev`; `light_pdf` is the
+    /// solid-angle density with which light sampling would have chosen the same direction.
+    #[inline]
+    fn emission_weight(&self, prev: Option<Prev>, light_pdf: impl FnOnce(&Prev) -> f32) -> f32 {
+        match prev {
+            None => {
+                if self.opt.hide_emitters {
+                    0.0
+                } else {
+                    1.0
+                }
+            }
+            Some(p) if p.delta => 1.0,
+            Some(p) => match self.opt.lighting {
+                Lighting::Implicit => 1.0,
+                Lighting::Nee => 0.0,
+                Lighting::Mis => {
+                    let pl = light_pdf(&p);
+                    if pl > 0.0 {
+                        self.opt.heuristic.weight2(p.pdf, pl, self.opt.beta)
+                    } else {
+                        1.0
+                    }
+                }
+            },
+        }
+    }
+
+    /// One light sample at `si`: `f Le |cos| w / (P(k) p_ω)`.
+    #[inline]
+    fn sample_light(
+        &self,
+        scene: &Scene,
+        si: &SurfaceInteraction,
+        bsdf: &Bsdf,
+        wo: Vec3,
+        sampler: &mut Sampler,
+        stats: &mut TraceStats,
+    ) -> Rgb {
+        let u_sel = sampler.next_1d();
+        let u = sampler.next_2d();
+        let selector = scene.selector(self.opt.light_selection);
+        let Some((k, pmf, _)) = selector.sample(u_sel) else { return Rgb::BLACK };
+        let Some(ls) = scene.lights[k].sample_li(si.p, u) else { return Rgb::BLACK };
+        let wi = si.frame.to_local(ls.wi);
+        let f = bsdf.eval(wo, wi);
+        if f.is_black() || ls.li.is_black() {
+            return Rgb::BLACK;
+        }
+        stats.rays += 1;
+        if scene.occluded(&scene.shadow_ray(si, &ls)) {
+            return Rgb::BLACK;
+        }
+        let pdf_l = ls.pdf * pmf;
+        let w = if ls.is_delta || self.opt.lighting == Lighting::Nee {
+            1.0
+        } else {
+            self.opt.heuristic.weight2(pdf_l, bsdf.pdf(wo, wi), self.opt.beta)
+        };
+        f * ls.li * (wi.z.abs() * w / pdf_l)
+    }
+
+    pub fn li(&self, scene: &Scene, mut ray: Ray, sampler: &mut Sampler, stats: &mut TraceStats) -> Rgb {
+        let o = &self.opt;
+        let mut l = Rgb::BLACK;
+        let mut beta = Rgb::WHITE;
+        let mut prev: Option<Prev> = None;
+        let mut vertex: i64 = 0;
+        let eta_scale = 1.0f32;
+        loop {
+            stats.rays += 1;
+            let Some(si) = scene.intersect(&ray) else {
+                if let Some(bg) = scene.background {
+                    let le = scene.background_radiance(ray.d);
+                    let w = self.emission_weight(prev, |_| {
+                        scene.selector(o.light_selection).pmf(bg) * scene.lights[bg].pdf_li(Vec3::ZERO, ray.d, Vec3::ZERO, Vec3::ZERO)
+                    });
+                    l += beta * le * w;
+                }
+                break;
+            };
+            vertex += 1;
+            let wo_world = -ray.d;
+            if let Some(k) = scene.shapes[si.shape as usize].light {
+                if si.ng.dot(wo_world) > 0.0 {
+                    let le = scene.area_radiance(k);
+                    let w = self.emission_weight(prev, |p| {
+                        scene.selector(o.light_selection).pmf(k as usize) * scene.lights[k as usize].pdf_li(p.p, ray.d, si.p, si.ng)
+                    });
+                    l += beta * le * w;
+                }
+            }
+            if o.max_depth >= 0 && vertex >= o.max_depth {
+                break;
+            }
+            let bsdf = scene.bsdf(si.shape);
+            let wo = si.frame.to_local(wo_world);
+            if o.lighting != Lighting::Implicit && !bsdf.is_delta() {
+                l += beta * self.sample_light(scene, &si, bsdf, wo, sampler, stats);
+            }
+            let roulette = o.rr != RrMode::Off && vertex >= o.rr_depth;
+            let mut q = 1.0f32;
+            if roulette && o.rr == RrMode::Reflectance {
+                q = bsdf.albedo(wo).max_component().min(1.0);
+                if !(sampler.next_1d() < q) {
+                    break;
+                }
+            }
+            let u_lobe = sampler.next_1d();
+            let Some(bs) = bsdf.sample(wo, u_lobe, sampler.next_2d()) else { break };
+            if roulette {
+                match o.rr {
+                    RrMode::Weight => q = bs.weight.max_component().min(1.0),
+                    RrMode::Throughput => q = ((beta * bs.weight).max_component() * eta_scale * eta_scale).min(0.95),
+                    _ => {}
+                }
+                if o.rr != RrMode::Reflectance && !(sampler.next_1d() < q) {
+                    break;
+                }
+            }
+            beta *= bs.weight * (1.0 / q);
+            if beta.is_black() {
+                break;
+            }
+            let wi = si.frame.to_world(bs.wi);
+            prev = Some(Prev { p: si.p, pdf: bs.pdf, delta: bs.is_delta() });
+            ray = Ray::new(si.spawn_origin(wi), wi);
+        }
+        l
+    }
+}

@@ -1,0 +1,121 @@
+//! Area lights: a shape that emits constant radiance `Le` from its front side
+//! (`cos(n, w) > 0`), Lambertian.
+//!
+//! Sampling is the lecture's uniform area sampling: a point `y` uniform on the surface,
+//! `p_A(y) = 1/A`, converted to solid angle at the reference point `x`:
+//! `p_ω = p_A |x - y|² / |cos θ_y|`. Meshes pick a triangle by area first, so the point is
+//! still uniform over the whole mesh.
+
+use super::LightSample;
+use crate::geometry::{Planar, PlanarKind, Sphere, Triangle};
+use crate::math::{Rgb, Vec2, Vec3};
+use crate::sampling::{warp, Distribution1D};
+use std::f32::consts::PI;
+
+/// The geometry an area light samples points on.
+#[derive(Clone, Debug)]
+pub enum AreaShape {
+    Planar(Planar),
+    Sphere(Sphere),
+    Mesh { triangles: Vec<Triangle>, by_area: Option<Distribution1D> },
+}
+
+impl AreaShape {
+    pub fn area(&self) -> f32 {
+        match self {
+            AreaShape::Planar(p) => p.area(),
+            AreaShape::Sphere(s) => s.area(),
+            AreaShape::Mesh { by_area, .. } => by_area.as_ref().map_or(0.0, |d| d.total() as f32),
+        }
+    }
+
+    /// A point uniform in area and its unit front normal.
+    #[inline]
+    pub fn sample_area(&self, u: Vec2) -> (Vec3, Vec3) {
+        match self {
+            AreaShape::Planar(p) => {
+                let uv = match p.kind {
+                    PlanarKind::Rectangle => 2.0 * u - Vec2::ONE,
+                    PlanarKind::Disk => warp::square_to_uniform_disk_concentric(u),
+                };
+                (p.point(uv), p.n)
+            }
+            AreaShape::Sphere(s) => {
+                let d = warp::square_to_uniform_sphere(u);
+                (s.center + d * s.radius, d)
+            }
+            AreaShape::Mesh { triangles, by_area } => {
+                let Some(by_area) = by_area else { return (Vec3::ZERO, Vec3::Z) };
+                let (i, _, ux) = by_area.sample(u.x);
+                let t = &triangles[i];
+                let b = warp::square_to_uniform_triangle(Vec2::new(ux, u.y));
+                let p = t.p0 * (1.0 - b.x - b.y) + t.p1 * b.x + t.p2 * b.y;
+                (p, t.normal_unnormalized().normalize())
+            }
+        }
+    }
+}
+
+#[derive(Clone, Debug)]
+pub struct AreaLight {
+    pub shape: AreaShape,
+    pub radiance: Rgb,
+    /// Scene shape index of the emitting surface.
+    pub shape_index: u32,
+    area: f32,
+}
+
+impl AreaLight {
+    pub fn new(shape: AreaShape, radiance: Rgb, shape_index: u32) -> Self {
+        let area = shape.area();
+        AreaLight { shape, radiance, shape_index, area }
+    }
+
+    pub fn area(&self) -> f32 {
+        self.area
+    }
+
+    /// Radiance leaving the front side towards `w` (unit, pointing away from the surface).
+    #[inline]
+    pub fn le(&self, n: Vec3, w: Vec3) -> Rgb {
+        if n.dot(w) > 0.0 {
+            self.radiance
+        } else {
+            Rgb::BLACK
+        }
+    }
+
+    #[inline]
+    pub fn sample_li(&self, x: Vec3, u: Vec2) -> Option<LightSample> {
+        let (y, n) = self.shape.sample_area(u);
+        let d = y - x;
+        let dist2 = d.length_squared();
+        if dist2 <= 0.0 {
+            return None;
+        }
+        let dist = dist2.sqrt();
+        let wi = d / dist;
+        let cos_y = -n.dot(wi);
+        if cos_y <= 0.0 {
+            return None; // back side: emits nothing
+        }
+        let pdf = dist2 / (cos_y * self.area);
+        Some(LightSample { wi, dist, p: y, n, li: self.radiance, pdf, is_delta: false })
+    }
+
+    #[inline]
+    pub fn pdf_li(&self, x: Vec3, y: Vec3, n_y: Vec3) -> f32 {
+        let d = y - x;
+        let dist2 = d.length_squared();
+        let cos_y = n_y.dot(d).abs() / dist2.sqrt();
+        if cos_y <= 0.0 {
+            return 0.0;
+        }
+        dist2 / (cos_y * self.area)
+    }
+
+    /// Flux `π A · mean(Le)` (one-sided Lambertian emitter).
+    pub fn power(&self) -> f32 {
+        PI * self.area * self.radiance.mean()
+    }
+}

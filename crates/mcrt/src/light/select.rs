@@ -1,0 +1,51 @@
+//! Light selection: which light a light-sampling step samples, with probability `P(k)`.
+//! The estimator divides by `P(k)` as well as by the light's own pdf.
+//!
+//! ```toml
+//! [integrator]
+//! light_selection = "uniform"   # or "power": P(k) proportional to the light's flux
+//! ```
+
+use super::Light;
+use crate::sampling::Distribution1D;
+use serde::{Deserialize, Serialize};
+
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum LightSelection {
+    #[default]
+    Uniform,
+    Power,
+}
+
+impl LightSelection {
+    pub const NAMES: &'static [&'static str] = &["uniform", "power"];
+}
+
+/// A discrete distribution over the scene's lights.
+#[derive(Clone, Debug)]
+pub struct LightSelector {
+    dist: Option<Distribution1D>,
+}
+
+impl LightSelector {
+    pub fn new(lights: &[Light], how: LightSelection, scene_radius: f32) -> Self {
+        let weights: Vec<f32> = match how {
+            LightSelection::Uniform => vec![1.0; lights.len()],
+            LightSelection::Power => lights.iter().map(|l| l.power(scene_radius).max(0.0)).collect(),
+        };
+        let dist = Distribution1D::new(&weights).or_else(|| Distribution1D::new(&vec![1.0; lights.len()]));
+        LightSelector { dist }
+    }
+
+    /// `(light index, probability, u rescaled)`, or `None` when the scene has no lights.
+    #[inline]
+    pub fn sample(&self, u: f32) -> Option<(usize, f32, f32)> {
+        self.dist.as_ref().map(|d| d.sample(u))
+    }
+
+    #[inline]
+    pub fn pmf(&self, light: usize) -> f32 {
+        self.dist.as_ref().map_or(0.0, |d| d.pmf(light))
+    }
+}

@@ -1,0 +1,99 @@
+//! Axis-aligned bounding boxes.
+
+use glam::Vec3;
+
+/// An axis-aligned box `[min, max]`; the empty box has `min > max`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Aabb {
+    pub min: Vec3,
+    pub max: Vec3,
+}
+
+impl Default for Aabb {
+    fn default() -> Self {
+        Self::EMPTY
+    }
+}
+
+impl Aabb {
+    pub const EMPTY: Aabb = Aabb { min: Vec3::splat(f32::INFINITY), max: Vec3::splat(f32::NEG_INFINITY) };
+
+    #[inline]
+    pub fn from_point(p: Vec3) -> Self {
+        Aabb { min: p, max: p }
+    }
+
+    #[inline]
+    pub fn grow(&mut self, p: Vec3) {
+        self.min = self.min.min(p);
+        self.max = self.max.max(p);
+    }
+
+    #[inline]
+    pub fn union(&self, o: &Aabb) -> Aabb {
+        Aabb { min: self.min.min(o.min), max: self.max.max(o.max) }
+    }
+
+    #[inline]
+    pub fn is_empty(&self) -> bool {
+        self.min.x > self.max.x || self.min.y > self.max.y || self.min.z > self.max.z
+    }
+
+    #[inline]
+    pub fn extent(&self) -> Vec3 {
+        (self.max - self.min).max(Vec3::ZERO)
+    }
+
+    #[inline]
+    pub fn center(&self) -> Vec3 {
+        0.5 * (self.min + self.max)
+    }
+
+    /// Surface area; 0 for the empty box.
+    #[inline]
+    pub fn surface_area(&self) -> f32 {
+        if self.is_empty() {
+            return 0.0;
+        }
+        let e = self.extent();
+        2.0 * (e.x * e.y + e.y * e.z + e.z * e.x)
+    }
+
+    /// Index of the longest axis.
+    #[inline]
+    pub fn max_axis(&self) -> usize {
+        let e = self.extent();
+        if e.x >= e.y && e.x >= e.z {
+            0
+        } else if e.y >= e.z {
+            1
+        } else {
+            2
+        }
+    }
+
+    /// Slab test against a ray given by origin, reciprocal direction and interval.
+    /// Returns the entry distance when the ray overlaps the box in `[t_min, t_max]`.
+    /// NaNs from `0 * inf` are resolved by `min`/`max` in favour of a hit, so a box is never
+    /// missed by a ray that lies in one of its planes.
+    #[inline]
+    pub fn hit(&self, o: Vec3, inv_d: Vec3, t_min: f32, t_max: f32) -> Option<f32> {
+        let t0 = (self.min - o) * inv_d;
+        let t1 = (self.max - o) * inv_d;
+        let tn = t0.min(t1).max_element().max(t_min);
+        let tf = t0.max(t1).min_element().min(t_max);
+        // Robust slab test: scale the far distance up by 2 ulp-ish (Ize 2013).
+        if tn <= tf * (1.0 + 2.0 * gamma(3)) {
+            Some(tn)
+        } else {
+            None
+        }
+    }
+}
+
+/// Bound on the relative rounding error of `n` floating-point operations (pbrt's gamma).
+#[inline]
+pub const fn gamma(n: i32) -> f32 {
+    let e = f32::EPSILON * 0.5 * n as f32;
+    e / (1.0 - e)
+}

@@ -1,0 +1,30 @@
+//! Small geometric vocabulary: vectors (from `glam`), rays, boxes, frames, colours, transforms.
+
+mod aabb;
+mod frame;
+mod ray;
+mod rgb;
+mod transform;
+
+pub use aabb::Aabb;
+pub use frame::Frame;
+pub use glam::{Mat4, Vec2, Vec3};
+pub use ray::Ray;
+pub use rgb::Rgb;
+pub use transform::Transform;
+
+/// Relative offset used to move ray origins off surfaces (scaled by the magnitude of the point).
+pub const RAY_EPS: f32 = 1e-4;
+
+/// Offsets a surface point along the geometric normal `n`, to the side of `w`, so that a ray
+/// leaving it does not hit the surface it starts on. The offset grows with the coordinates'
+/// magnitude, since f32 rounding error does too.
+#[inline]
+pub fn offset_origin(p: Vec3, n: Vec3, w: Vec3) -> Vec3 {
+    let scale = RAY_EPS * (1.0 + p.abs().max_element());
+    if n.dot(w) >= 0.0 {
+        p + n * scale
+    } else {
+        p - n * scale
+    }
+}

@@ -1,0 +1,81 @@
+//! Samplers: the stream of numbers one pixel sample draws from.
+//!
+//! The state of a sample is a function of `(seed, pixel, sample index)` alone, so an image is
+//! bit-identical for any thread count and tile order, and sample `k` of pixel `p` can be
+//! recomputed on its own (`--debug-sample`). Integrators call `next_1d` / `next_2d`; BSDFs
+//! and lights receive the numbers, never the sampler.
+//!
+//! ```toml
+//! [sampler]
+//! type = "independent"   # or "stratified" (spp must be a square)
+//! spp = 64
+//! ```
+
+mod independent;
+mod stratified;
+
+pub use independent::IndependentSampler;
+pub use stratified::StratifiedSampler;
+
+use glam::Vec2;
+use serde::{Deserialize, Serialize};
+
+/// Which sampler to use.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum SamplerKind {
+    Independent,
+    Stratified,
+}
+
+impl SamplerKind {
+    pub const NAMES: &'static [&'static str] = &["independent", "stratified"];
+}
+
+/// A sampler of one of the kinds above (static dispatch).
+#[derive(Clone, Debug)]
+pub enum Sampler {
+    Independent(IndependentSampler),
+    Stratified(StratifiedSampler),
+}
+
+impl Sampler {
+    /// A sampler for renders with `spp` samples per pixel.
+    pub fn new(kind: SamplerKind, seed: u64, spp: u32) -> Self {
+        match kind {
+            SamplerKind::Independent => Sampler::Independent(IndependentSampler::new(seed)),
+            SamplerKind::Stratified => Sampler::Stratified(StratifiedSampler::new(seed, spp)),
+        }
+    }
+
+    /// Starts sample `index` of pixel `(x, y)`.
+    #[inline]
+    pub fn start_pixel_sample(&mut self, x: u32, y: u32, index: u32) {
+        match self {
+            Sampler::Independent(s) => s.start_pixel_sample(x, y, index),
+            Sampler::Stratified(s) => s.start_pixel_sample(x, y, index),
+        }
+    }
+
+    #[inline]
+    pub fn next_1d(&mut self) -> f32 {
+        match self {
+            Sampler::Independent(s) => s.next_1d(),
+            Sampler::Stratified(s) => s.next_1d(),
+        }
+    }
+
+    #[inline]
+    pub fn next_2d(&mut self) -> Vec2 {
+        match self {
+            Sampler::Independent(s) => s.next_2d(),
+            Sampler::Stratified(s) => s.next_2d(),
+        }
+    }
+
+    /// The position of the sample inside its pixel, in `[0,1)^2`.
+    #[inline]
+    pub fn pixel_2d(&mut self) -> Vec2 {
+        self.next_2d()
+    }
+}

@@ -1,0 +1,149 @@
+//! Warps: maps from the unit square `[0,1)^2` to other domains, each with its density.
+//!
+//! Densities are per unit solid angle for directions and per unit area for points. Directions
+//! are in a local frame with z up (the normal). Each `square_to_*` has a `*_pdf` beside it; the
+//! chi-square tests in `tests/warps.rs` check that the two agree.
+
+use glam::{Vec2, Vec3};
+use std::f32::consts::{FRAC_1_PI, FRAC_PI_2, FRAC_PI_4, PI};
+
+const INV_2PI: f32 = 0.5 * FRAC_1_PI;
+const INV_4PI: f32 = 0.25 * FRAC_1_PI;
+
+/// Uniform point on the unit disk by the concentric map (Shirley & Chiu 1997), which keeps
+/// strata compact.
+#[inline]
+pub fn square_to_uniform_disk_concentric(u: Vec2) -> Vec2 {
+    let a = 2.0 * u.x - 1.0;
+    let b = 2.0 * u.y - 1.0;
+    if a == 0.0 && b == 0.0 {
+        return Vec2::ZERO;
+    }
+    let (r, phi) = if a * a > b * b { (a, FRAC_PI_4 * (b / a)) } else { (b, FRAC_PI_2 - FRAC_PI_4 * (a / b)) };
+    let (s, c) = phi.sin_cos();
+    Vec2::new(r * c, r * s)
+}
+
+#[inline]
+pub fn uniform_disk_pdf() -> f32 {
+    FRAC_1_PI
+}
+
+/// Uniform direction on the hemisphere z > 0: `p(ω) = 1/(2π)`.
+#[inline]
+pub fn square_to_uniform_hemisphere(u: Vec2) -> Vec3 {
+    let z = u.x;
+    let r = (1.0 - z * z).max(0.0).sqrt();
+    let (s, c) = (2.0 * PI * u.y).sin_cos();
+    Vec3::new(r * c, r * s, z)
+}
+
+#[inline]
+pub fn uniform_hemisphere_pdf(w: Vec3) -> f32 {
+    if w.z > 0.0 {
+        INV_2PI
+    } else {
+        0.0
+    }
+}
+
+/// Cosine-weighted direction on the hemisphere z > 0 (Malley's method): `p(ω) = cosθ/π`.
+#[inline]
+pub fn square_to_cosine_hemisphere(u: Vec2) -> Vec3 {
+    let d = square_to_uniform_disk_concentric(u);
+    let z = (1.0 - d.length_squared()).max(0.0).sqrt();
+    Vec3::new(d.x, d.y, z)
+}
+
+#[inline]
+pub fn cosine_hemisphere_pdf(w: Vec3) -> f32 {
+    if w.z > 0.0 {
+        w.z * FRAC_1_PI
+    } else {
+        0.0
+    }
+}
+
+/// Uniform direction on the unit sphere: `p(ω) = 1/(4π)`.
+#[inline]
+pub fn square_to_uniform_sphere(u: Vec2) -> Vec3 {
+    let z = 1.0 - 2.0 * u.x;
+    let r = (1.0 - z * z).max(0.0).sqrt();
+    let (s, c) = (2.0 * PI * u.y).sin_cos();
+    Vec3::new(r * c, r * s, z)
+}
+
+#[inline]
+pub fn uniform_sphere_pdf() -> f32 {
+    INV_4PI
+}
+
+/// Uniform direction in the cone around +z with `cos θ >= cos_max`:
+/// `p(ω) = 1 / (2π (1 - cos_max))`.
+#[inline]
+pub fn square_to_uniform_cone(u: Vec2, cos_max: f32) -> Vec3 {
+    let z = 1.0 - u.x * (1.0 - cos_max);
+    let r = (1.0 - z * z).max(0.0).sqrt();
+    let (s, c) = (2.0 * PI * u.y).sin_cos();
+    Vec3::new(r * c, r * s, z)
+}
+
+#[inline]
+pub fn uniform_cone_pdf(w: Vec3, cos_max: f32) -> f32 {
+    if w.z >= cos_max {
+        1.0 / (2.0 * PI * (1.0 - cos_max))
+    } else {
+        0.0
+    }
+}
+
+/// Uniform barycentric coordinates `(b1, b2)` on a triangle (the point is
+/// `(1-b1-b2) p0 + b1 p1 + b2 p2`), by the square-root parameterisation.
+#[inline]
+pub fn square_to_uniform_triangle(u: Vec2) -> Vec2 {
+    let s = u.x.sqrt();
+    Vec2::new(1.0 - s, u.y * s)
+}
+
+/// Phong-lobe direction around +z with density `(n+1)/(2π) cos^n θ`.
+#[inline]
+pub fn square_to_cosine_power(u: Vec2, exponent: f32) -> Vec3 {
+    let z = u.x.powf(1.0 / (exponent + 1.0));
+    let r = (1.0 - z * z).max(0.0).sqrt();
+    let (s, c) = (2.0 * PI * u.y).sin_cos();
+    Vec3::new(r * c, r * s, z)
+}
+
+#[inline]
+pub fn cosine_power_pdf(w: Vec3, exponent: f32) -> f32 {
+    if w.z > 0.0 {
+        (exponent + 1.0) * INV_2PI * w.z.powf(exponent)
+    } else {
+        0.0
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn directions_are_unit_and_in_domain() {
+        let mut r = crate::sampling::Pcg32::new(3, 0);
+        for _ in 0..1000 {
+            let u = Vec2::new(r.next_f32(), r.next_f32());
+            for w in [
+                square_to_uniform_hemisphere(u),
+                square_to_cosine_hemisphere(u),
+                square_to_cosine_power(u, 20.0),
+                square_to_uniform_cone(u, 0.7),
+            ] {
+                assert!((w.length() - 1.0).abs() < 1e-4 && w.z >= 0.0);
+            }
+            assert!((square_to_uniform_sphere(u).length() - 1.0).abs() < 1e-4);
+            assert!(square_to_uniform_disk_concentric(u).length() <= 1.0 + 1e-6);
+            let b = square_to_uniform_triangle(u);
+            assert!(b.x >= 0.0 && b.y >= 0.0 && b.x + b.y <= 1.0 + 1e-6);
+        }
+    }
+}

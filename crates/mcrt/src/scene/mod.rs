@@ -1,0 +1,146 @@
+//! Scenes: the description format, its loading and validation, the built-in scenes, and the
+//! [`Scene`] the integrators query.
+//!
+//! - [`desc`]: serde structs of the TOML format (docs/scene-format.md);
+//! - [`load`]: TOML text and OBJ meshes;
+//! - [`build`]: description → [`Scene`], with every check that names file, line and field;
+//! - [`builtin`]: named scenes, stored as TOML text and loaded like files.
+
+pub mod build;
+pub mod builtin;
+pub mod desc;
+pub mod load;
+
+pub use build::{load_scene, SceneSource};
+
+use crate::accel::{Accel, Bvh};
+use crate::bsdf::Bsdf;
+use crate::camera::Pinhole;
+use crate::geometry::{Mesh, Prim, SurfaceInteraction};
+use crate::integrator::IntegratorSpec;
+use crate::light::{Light, LightSample, LightSelection, LightSelector};
+use crate::math::{offset_origin, Aabb, Frame, Ray, Rgb, Vec3};
+use crate::sampling::SamplerKind;
+
+/// What a shape refers to besides its primitives.
+#[derive(Clone, Debug)]
+pub struct ShapeInfo {
+    pub name: String,
+    pub material: u32,
+    /// Index into [`Scene::lights`] when the shape emits.
+    pub light: Option<u32>,
+    /// Index into [`Scene::meshes`] for meshes with shading normals.
+    pub mesh: Option<u32>,
+}
+
+/// A scene ready to render.
+pub struct Scene {
+    pub name: String,
+    pub camera: Pinhole,
+    pub width: u32,
+    pub height: u32,
+    pub accel: Bvh<Prim>,
+    pub shapes: Vec<ShapeInfo>,
+    pub meshes: Vec<Mesh>,
+    pub materials: Vec<Bsdf>,
+    pub lights: Vec<Light>,
+    /// Index of the environment light in `lights`.
+    pub background: Option<usize>,
+    selectors: [LightSelector; 2],
+    pub bounds: Aabb,
+    /// The scene file's integrator, if it names one.
+    pub integrator: Option<IntegratorSpec>,
+    pub sampler: SamplerKind,
+    /// Samples per pixel the scene file asks for (the command line may override it).
+    pub spp: u32,
+    /// A hash of the scene text, for checkpoints.
+    pub source_hash: u64,
+}
+
+/// Offset of a shadow ray's end before the light sample, relative to its length.
+const SHADOW_EPS: f32 = 1e-4;
+
+impl Scene {
+    #[inline]
+    pub fn selector(&self, how: LightSelection) -> &LightSelector {
+        &self.selectors[how as usize]
+    }
+
+    #[inline]
+    pub fn bsdf(&self, shape: u32) -> &Bsdf {
+        &self.materials[self.shapes[shape as usize].material as usize]
+    }
+
+    #[inline]
+    pub fn area_radiance(&self, light: u32) -> Rgb {
+        match &self.lights[light as usize] {
+            Light::Area(a) => a.radiance,
+            _ => Rgb::BLACK,
+        }
+    }
+
+    #[inline]
+    pub fn background_radiance(&self, dir: Vec3) -> Rgb {
+        match self.background.map(|i| &self.lights[i]) {
+            Some(Light::Background(b)) => b.le(dir),
+            _ => Rgb::BLACK,
+        }
+    }
+
+    #[inline]
+    pub fn occluded(&self, ray: &Ray) -> bool {
+        self.accel.occluded(ray)
+    }
+
+    /// The shadow ray from `si` to a light sample (stopping just short of the light).
+    #[inline]
+    pub fn shadow_ray(&self, si: &SurfaceInteraction, ls: &LightSample) -> Ray {
+        let o = si.spawn_origin(ls.wi);
+        if ls.dist.is_infinite() {
+            return Ray::new(o, ls.wi);
+        }
+        let target = if ls.n == Vec3::ZERO { ls.p } else { offset_origin(ls.p, ls.n, -ls.wi) };
+        Ray::segment(o, target - o, 1.0 - SHADOW_EPS)
+    }
+
+    /// The closest surface along `ray`.
+    #[inline]
+    pub fn intersect(&self, ray: &Ray) -> Option<SurfaceInteraction> {
+        let h = self.accel.intersect(ray)?;
+        let prim = &self.accel.prims()[h.prim as usize];
+        let (p, ng, ns) = match prim {
+            Prim::Triangle(t) => {
+                let (b1, b2) = (h.hit.u, h.hit.v);
+                let b0 = 1.0 - b1 - b2;
+                let p = t.p0 * b0 + t.p1 * b1 + t.p2 * b2;
+                let ng = t.normal_unnormalized().normalize();
+                let ns = self.shapes[t.shape as usize].mesh.and_then(|m| {
+                    let mesh = &self.meshes[m as usize];
+                    let n = mesh.normals.as_ref()?;
+                    let [i0, i1, i2] = mesh.indices[t.index as usize];
+                    (n[i0 as usize] * b0 + n[i1 as usize] * b1 + n[i2 as usize] * b2).try_normalize()
+                });
+                match ns {
+                    // keep the geometric normal on the shading normal's side
+                    Some(ns) => (p, if ng.dot(ns) < 0.0 { -ng } else { ng }, ns),
+                    None => (p, ng, ng),
+                }
+            }
+            Prim::Sphere(s) => {
+                let n = (ray.at(h.hit.t) - s.center).normalize();
+                (s.center + n * s.radius, n, n)
+            }
+            Prim::Planar(q) => (q.point(crate::math::Vec2::new(h.hit.u, h.hit.v)), q.n, q.n),
+        };
+        Some(SurfaceInteraction { p, ng, frame: Frame::from_normal(ns), t: h.hit.t, shape: prim.shape(), prim: h.prim })
+    }
+
+    /// Radius of the bounding sphere of the scene's geometry.
+    pub fn radius(&self) -> f32 {
+        if self.bounds.is_empty() {
+            1.0
+        } else {
+            0.5 * self.bounds.extent().length()
+        }
+    }
+}
