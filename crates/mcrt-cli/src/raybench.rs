@@ -172,6 +172,7 @@ pub fn run(a: RaybenchArgs) -> Result<()> {
         "hits": nhit,
         "bvh_nodes": st.nodes,
         "bvh_max_depth": st.max_depth,
+        "bvh_leaves": st.leaves,
         "bvh_bytes_per_triangle": (st.node_bytes + st.prim_bytes) as f64 / ntris.max(1) as f64,
         "bvh_node_bytes_per_triangle": st.node_bytes as f64 / ntris.max(1) as f64,
     });

@@ -4,7 +4,7 @@
 //! the reference that the BVH is compared against on random rays and scenes.
 
 mod brute;
-mod bvh;
+pub mod bvh;
 
 pub use brute::BruteForce;
 pub use bvh::{Bvh, BvhStats};

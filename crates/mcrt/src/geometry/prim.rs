@@ -3,21 +3,25 @@
 
 use super::{Planar, Sphere, Triangle};
 use crate::math::{Aabb, Ray, Vec3};
+use glam::Vec3A;
 
 /// A ray with the quantities every box and triangle test needs, computed once per ray.
 #[derive(Clone, Copy, Debug)]
 pub struct RayPre {
     pub o: Vec3,
     pub d: Vec3,
-    pub inv_d: Vec3,
-    /// Axis permutation of the watertight triangle test: `kz` is the dominant axis of `d`.
-    pub kx: usize,
-    pub ky: usize,
-    pub kz: usize,
-    /// Shear constants of the watertight test.
-    pub sx: f32,
-    pub sy: f32,
-    pub sz: f32,
+    /// Origin and reciprocal direction in SIMD form, for the box tests.
+    pub o_a: Vec3A,
+    pub inv_d: Vec3A,
+    /// Rows of the shear of the watertight triangle test (Woop et al. 2013): with `kz` the
+    /// dominant axis of `d` and `(kx, ky)` the other two (swapped when `d[kz] < 0`), the
+    /// transformed vertex is `(a[kx] - sx a[kz], a[ky] - sy a[kz], sz a[kz])`. As dot
+    /// products with rows of 0, 1 and the shear constants, each component is computed with
+    /// exactly the rounding of that expression (products with 0 and 1 are exact), without
+    /// indexing by axis.
+    pub shear_x: Vec3,
+    pub shear_y: Vec3,
+    pub shear_z: Vec3,
 }
 
 impl RayPre {
@@ -42,7 +46,12 @@ impl RayPre {
             std::mem::swap(&mut kx, &mut ky);
         }
         let sz = 1.0 / d[kz];
-        RayPre { o: ray.o, d, inv_d: d.recip(), kx, ky, kz, sx: d[kx] * sz, sy: d[ky] * sz, sz }
+        let (sx, sy) = (d[kx] * sz, d[ky] * sz);
+        let unit = |k: usize| Vec3::from_array(std::array::from_fn(|i| if i == k { 1.0 } else { 0.0 }));
+        let shear_x = unit(kx) - unit(kz) * sx;
+        let shear_y = unit(ky) - unit(kz) * sy;
+        let shear_z = unit(kz) * sz;
+        RayPre { o: ray.o, d, o_a: ray.o.into(), inv_d: Vec3A::from(d).recip(), shear_x, shear_y, shear_z }
     }
 }
 
@@ -93,7 +102,7 @@ impl Primitive for Prim {
         }
     }
 
-    #[inline]
+    #[inline(always)]
     fn intersect(&self, r: &RayPre, t_min: f32, t_max: f32) -> Option<PrimHit> {
         match self {
             Prim::Triangle(t) => t.intersect(r, t_min, t_max),

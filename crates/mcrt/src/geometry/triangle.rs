@@ -40,19 +40,17 @@ impl Triangle {
         0.5 * self.normal_unnormalized().length()
     }
 
-    #[inline]
+    #[inline(always)]
     pub fn intersect(&self, r: &RayPre, t_min: f32, t_max: f32) -> Option<PrimHit> {
         let a = self.p0 - r.o;
         let b = self.p1 - r.o;
         let c = self.p2 - r.o;
-        let (kx, ky, kz) = (r.kx, r.ky, r.kz);
-        let (az, bz, cz) = (a[kz], b[kz], c[kz]);
-        let ax = a[kx] - r.sx * az;
-        let ay = a[ky] - r.sy * az;
-        let bx = b[kx] - r.sx * bz;
-        let by = b[ky] - r.sy * bz;
-        let cx = c[kx] - r.sx * cz;
-        let cy = c[ky] - r.sy * cz;
+        let ax = r.shear_x.dot(a);
+        let ay = r.shear_y.dot(a);
+        let bx = r.shear_x.dot(b);
+        let by = r.shear_y.dot(b);
+        let cx = r.shear_x.dot(c);
+        let cy = r.shear_y.dot(c);
         let mut u = cx * by - cy * bx;
         let mut v = ax * cy - ay * cx;
         let mut w = bx * ay - by * ax;
@@ -68,7 +66,7 @@ impl Triangle {
         if det == 0.0 {
             return None;
         }
-        let t_scaled = (u * az + v * bz + w * cz) * r.sz;
+        let t_scaled = u * r.shear_z.dot(a) + v * r.shear_z.dot(b) + w * r.shear_z.dot(c);
         // compare t = t_scaled / det against [t_min, t_max] without dividing
         let (ts, dt) = if det < 0.0 { (-t_scaled, -det) } else { (t_scaled, det) };
         if ts < t_min * dt || ts > t_max * dt {

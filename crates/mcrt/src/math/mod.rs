@@ -1,6 +1,6 @@
 //! Small geometric vocabulary: vectors (from `glam`), rays, boxes, frames, colours, transforms.
 
-mod aabb;
+pub(crate) mod aabb;
 mod frame;
 mod ray;
 mod rgb;

@@ -1,0 +1,249 @@
+//! A bounding volume hierarchy: binned SAH build ([`build`]), collapsed into 8-wide nodes
+//! ([`wide`]), traversed with SIMD box tests.
+//!
+//! **Traversal.** The ray is tested against the eight child boxes of a node, four at a time
+//! (`glam::Vec4`, SSE); the children it enters are pushed on a stack farthest first with their
+//! entry distances, so the nearest is visited next, and an entry is skipped when popped if it
+//! starts beyond the closest hit found so far. Leaves are stack entries too, so their
+//! primitives are tested in distance order. `occluded` stops at the first hit.
+//!
+//! A wide node is 256 bytes; `mcrt raybench` reports bytes per triangle and node counts.
+
+pub mod build;
+pub mod wide;
+
+use super::{Accel, Hit};
+use crate::geometry::{Primitive, RayPre};
+use crate::math::{Aabb, Ray};
+use build::{build_par, BuildRef};
+use glam::Vec4;
+use wide::{WideNode, WIDTH};
+
+/// `1 + 2 γ(3)`: the far slab distance is scaled up by this so rounding cannot make a ray
+/// miss a box it touches (Ize 2013).
+const ROBUST_SCALE: f32 = 1.0 + 2.0 * crate::math::aabb::gamma(3);
+/// Traversal stack size: WIDTH - 1 entries per level of at most MAX_SAH_DEPTH + log2(n) levels.
+const STACK: usize = (WIDTH - 1) * 160;
+
+/// Size and shape of a built hierarchy.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct BvhStats {
+    /// Wide nodes.
+    pub nodes: usize,
+    pub leaves: usize,
+    pub max_depth: usize,
+    pub primitives: usize,
+    /// Bytes of the node array.
+    pub node_bytes: usize,
+    /// Bytes of the (reordered) primitive array.
+    pub prim_bytes: usize,
+}
+
+/// A BVH over primitives of type `P`, which it owns in traversal order.
+pub struct Bvh<P> {
+    nodes: Vec<WideNode>,
+    prims: Vec<P>,
+    bounds: Aabb,
+}
+
+impl<P: Primitive> Bvh<P> {
+    /// Builds the hierarchy; the primitives are reordered (see [`Bvh::prims`]).
+    pub fn build(prims: Vec<P>) -> Self {
+        use rayon::prelude::*;
+        if prims.is_empty() {
+            return Bvh { nodes: Vec::new(), prims, bounds: Aabb::EMPTY };
+        }
+        let mut refs: Vec<BuildRef> = prims
+            .par_iter()
+            .enumerate()
+            .map(|(i, p)| {
+                let b = p.bounds();
+                BuildRef { bounds: b, centroid: b.center(), index: i as u32 }
+            })
+            .collect();
+        let binary = build_par(&mut refs, 0, 0);
+        let bounds = binary[0].aabb();
+        let nodes = wide::collapse(&binary);
+        drop(binary);
+        let mut slots: Vec<Option<P>> = prims.into_iter().map(Some).collect();
+        let mut prims = Vec::with_capacity(refs.len());
+        advise_huge_pages(&prims);
+        prims.extend(refs.iter().map(|r| slots[r.index as usize].take().expect("each primitive is referenced once")));
+        Bvh { nodes, prims, bounds }
+    }
+
+    /// The primitives in traversal order; [`Hit::prim`] indexes this slice.
+    pub fn prims(&self) -> &[P] {
+        &self.prims
+    }
+
+    pub fn bounds(&self) -> Aabb {
+        self.bounds
+    }
+
+    pub fn stats(&self) -> BvhStats {
+        let mut s = BvhStats { nodes: self.nodes.len(), primitives: self.prims.len(), ..Default::default() };
+        s.node_bytes = self.nodes.len() * std::mem::size_of::<WideNode>();
+        s.prim_bytes = self.prims.len() * std::mem::size_of::<P>();
+        if self.nodes.is_empty() {
+            return s;
+        }
+        let mut stack = vec![(0usize, 1usize)];
+        while let Some((i, d)) = stack.pop() {
+            s.max_depth = s.max_depth.max(d);
+            let n = &self.nodes[i];
+            for k in 0..WIDTH {
+                if n.min_x[k].is_nan() {
+                    continue;
+                }
+                if n.count[k] > 0 {
+                    s.leaves += 1;
+                } else {
+                    stack.push((n.child[k] as usize, d + 1));
+                }
+            }
+        }
+        s
+    }
+
+    #[inline(always)]
+    fn traverse<const ANY: bool>(&self, ray: &Ray) -> Option<Hit> {
+        if self.nodes.is_empty() {
+            return None;
+        }
+        let r = RayPre::new(ray);
+        let t_min = ray.t_min;
+        let mut t_max = ray.t_max;
+        let (ox, oy, oz) = (Vec4::splat(r.o.x), Vec4::splat(r.o.y), Vec4::splat(r.o.z));
+        let (ix, iy, iz) = (Vec4::splat(r.inv_d.x), Vec4::splat(r.inv_d.y), Vec4::splat(r.inv_d.z));
+        let vt_min = Vec4::splat(t_min);
+        let mut best: Option<Hit> = None;
+        // entries: (child or first primitive, primitive count (0 = node), entry distance)
+        let mut stack = Stack::new();
+        stack.set(0, (0, 0, t_min));
+        let mut sp = 1usize;
+        while sp > 0 {
+            sp -= 1;
+            let (child, count, t_enter) = stack.get(sp);
+            if t_enter > t_max {
+                continue;
+            }
+            if count > 0 {
+                let first = child as usize;
+                for (i, p) in self.prims[first..first + count as usize].iter().enumerate() {
+                    if let Some(h) = p.intersect(&r, t_min, t_max) {
+                        t_max = h.t;
+                        best = Some(Hit { prim: (first + i) as u32, hit: h });
+                        if ANY {
+                            return best;
+                        }
+                    }
+                }
+                continue;
+            }
+            let n = &self.nodes[child as usize];
+            let mut mask = 0u32;
+            let mut t_near = [0f32; WIDTH];
+            let vt_max = Vec4::splat(t_max);
+            for h in 0..WIDTH / 4 {
+                let lane = |a: &[f32; WIDTH]| Vec4::from_slice(&a[4 * h..4 * h + 4]);
+                let (min_x, max_x) = (lane(&n.min_x), lane(&n.max_x));
+                let tx0 = (min_x - ox) * ix;
+                let tx1 = (max_x - ox) * ix;
+                let ty0 = (lane(&n.min_y) - oy) * iy;
+                let ty1 = (lane(&n.max_y) - oy) * iy;
+                let tz0 = (lane(&n.min_z) - oz) * iz;
+                let tz1 = (lane(&n.max_z) - oz) * iz;
+                let tn = tx0.min(tx1).max(ty0.min(ty1)).max(tz0.min(tz1)).max(vt_min);
+                let tf = tx0.max(tx1).min(ty0.max(ty1)).min(tz0.max(tz1)).min(vt_max);
+                // unused lanes have NaN corners: `min <= max` is false only there
+                let used = min_x.cmple(max_x);
+                mask |= (tn.cmple(tf * ROBUST_SCALE) & used).bitmask() << (4 * h);
+                t_near[4 * h..4 * h + 4].copy_from_slice(&tn.to_array());
+            }
+            if mask == 0 {
+                continue;
+            }
+            let tn = t_near;
+            // push the entered children, farthest first (insertion into the stack top)
+            let base = sp;
+            while mask != 0 {
+                let k = mask.trailing_zeros() as usize;
+                mask &= mask - 1;
+                let e = (n.child[k], n.count[k], tn[k]);
+                let mut j = sp;
+                while j > base && stack.get(j - 1).2 < e.2 {
+                    stack.set(j, stack.get(j - 1));
+                    j -= 1;
+                }
+                stack.set(j, e);
+                sp += 1;
+            }
+        }
+        best
+    }
+}
+
+/// Asks the kernel to back a large array with transparent huge pages before it is filled.
+/// Traversal touches nodes and primitives at random; with 4 KiB pages nearly every access of
+/// a large scene also misses the TLB, which costs as much as the access itself.
+pub(crate) fn advise_huge_pages<T>(v: &Vec<T>) {
+    #[cfg(target_os = "linux")]
+    {
+        const HUGE: usize = 2 << 20;
+        let bytes = v.capacity() * std::mem::size_of::<T>();
+        if bytes < 2 * HUGE {
+            return;
+        }
+        let start = v.as_ptr() as usize;
+        let aligned = start.next_multiple_of(HUGE);
+        let end = (start + bytes) & !(HUGE - 1);
+        if end > aligned {
+            // SAFETY: the range lies inside the vector's own allocation; MADV_HUGEPAGE only
+            // changes how the kernel backs it and never its contents.
+            unsafe {
+                libc::madvise(aligned as *mut libc::c_void, end - aligned, libc::MADV_HUGEPAGE);
+            }
+        }
+    }
+    #[cfg(not(target_os = "linux"))]
+    let _ = v;
+}
+
+/// The traversal stack: left uninitialised (zeroing it would cost more than a short
+/// traversal), with every read preceded by a write to the same slot.
+struct Stack {
+    items: [std::mem::MaybeUninit<(u32, u32, f32)>; STACK],
+}
+
+impl Stack {
+    #[inline(always)]
+    fn new() -> Self {
+        Stack { items: [const { std::mem::MaybeUninit::uninit() }; STACK] }
+    }
+
+    #[inline(always)]
+    fn set(&mut self, i: usize, v: (u32, u32, f32)) {
+        self.items[i] = std::mem::MaybeUninit::new(v);
+    }
+
+    /// Reads slot `i`, which must have been written by `set` during this traversal.
+    #[inline(always)]
+    fn get(&self, i: usize) -> (u32, u32, f32) {
+        // SAFETY: the traversal only reads slots below the stack pointer, all of which it
+        // wrote first (pushes write slot `sp` before incrementing it).
+        unsafe { self.items[i].assume_init() }
+    }
+}
+
+impl<P: Primitive> Accel for Bvh<P> {
+    #[inline]
+    fn intersect(&self, ray: &Ray) -> Option<Hit> {
+        self.traverse::<false>(ray)
+    }
+
+    #[inline]
+    fn occluded(&self, ray: &Ray) -> bool {
+        self.traverse::<true>(ray).is_some()
+    }
+}
