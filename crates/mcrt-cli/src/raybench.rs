@@ -130,6 +130,7 @@ pub fn run(a: RaybenchArgs) -> Result<()> {
     if let Some(h) = &a.hits {
         crate::render::check_outputs_raw(h)?;
     }
+    mcrt::render::check_threads(a.threads)?;
     let prims = read_mesh(&a.mesh)?;
     let rays = read_rays(&a.rays)?;
     let pool = rayon::ThreadPoolBuilder::new().num_threads(a.threads).build()?;

@@ -89,8 +89,20 @@ impl RenderStats {
     }
 }
 
+/// Largest number of worker threads accepted.
+pub const MAX_THREADS: usize = 1024;
+
+/// `--threads N`: 0 (one per core) up to [`MAX_THREADS`].
+pub fn check_threads(n: usize) -> Result<(), Error> {
+    if n > MAX_THREADS {
+        return Err(Error::Invalid(format!("--threads: must be in 0..={MAX_THREADS} (0 = one per core), got {n}")));
+    }
+    Ok(())
+}
+
 /// Checks settings that depend on each other before any work is done.
 pub fn validate(settings: &RenderSettings) -> Result<(), Error> {
+    check_threads(settings.threads)?;
     if let Budget::Spp(n) = settings.budget {
         if n == 0 || n > MAX_SPP {
             return Err(Error::Invalid(format!("--spp: must be in 1..={MAX_SPP}, got {n}")));

@@ -25,8 +25,9 @@ pub struct RayPre {
 }
 
 impl RayPre {
-    #[inline]
+    #[inline(always)]
     pub fn new(ray: &Ray) -> Self {
+        const AXES: [Vec3; 3] = [Vec3::X, Vec3::Y, Vec3::Z];
         let d = ray.d;
         let a = d.abs();
         let kz = if a.x > a.y {
@@ -40,17 +41,16 @@ impl RayPre {
         } else {
             2
         };
-        let mut kx = (kz + 1) % 3;
-        let mut ky = (kx + 1) % 3;
-        if d[kz] < 0.0 {
+        let dz = [d.x, d.y, d.z][kz];
+        let (mut kx, mut ky) = ([1, 2, 0][kz], [2, 0, 1][kz]);
+        if dz < 0.0 {
             std::mem::swap(&mut kx, &mut ky);
         }
-        let sz = 1.0 / d[kz];
-        let (sx, sy) = (d[kx] * sz, d[ky] * sz);
-        let unit = |k: usize| Vec3::from_array(std::array::from_fn(|i| if i == k { 1.0 } else { 0.0 }));
-        let shear_x = unit(kx) - unit(kz) * sx;
-        let shear_y = unit(ky) - unit(kz) * sy;
-        let shear_z = unit(kz) * sz;
+        let sz = 1.0 / dz;
+        let (ex, ey, ez) = (AXES[kx], AXES[ky], AXES[kz]);
+        let shear_x = ex - ez * (ex.dot(d) * sz);
+        let shear_y = ey - ez * (ey.dot(d) * sz);
+        let shear_z = ez * sz;
         RayPre { o: ray.o, d, o_a: ray.o.into(), inv_d: Vec3A::from(d).recip(), shear_x, shear_y, shear_z }
     }
 }

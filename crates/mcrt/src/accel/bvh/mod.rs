@@ -117,6 +117,7 @@ impl<P: Primitive> Bvh<P> {
         let (ox, oy, oz) = (Vec4::splat(r.o.x), Vec4::splat(r.o.y), Vec4::splat(r.o.z));
         let (ix, iy, iz) = (Vec4::splat(r.inv_d.x), Vec4::splat(r.inv_d.y), Vec4::splat(r.inv_d.z));
         let vt_min = Vec4::splat(t_min);
+        let neg = [r.inv_d.x < 0.0, r.inv_d.y < 0.0, r.inv_d.z < 0.0];
         let mut best: Option<Hit> = None;
         // entries: (child or first primitive, primitive count (0 = node), entry distance)
         let mut stack = Stack::new();
@@ -147,17 +148,14 @@ impl<P: Primitive> Bvh<P> {
             let vt_max = Vec4::splat(t_max);
             for h in 0..WIDTH / 4 {
                 let lane = |a: &[f32; WIDTH]| Vec4::from_slice(&a[4 * h..4 * h + 4]);
-                let (min_x, max_x) = (lane(&n.min_x), lane(&n.max_x));
-                let tx0 = (min_x - ox) * ix;
-                let tx1 = (max_x - ox) * ix;
-                let ty0 = (lane(&n.min_y) - oy) * iy;
-                let ty1 = (lane(&n.max_y) - oy) * iy;
-                let tz0 = (lane(&n.min_z) - oz) * iz;
-                let tz1 = (lane(&n.max_z) - oz) * iz;
-                let tn = tx0.min(tx1).max(ty0.min(ty1)).max(tz0.min(tz1)).max(vt_min);
-                let tf = tx0.max(tx1).min(ty0.max(ty1)).min(tz0.max(tz1)).min(vt_max);
+                // the slab the ray enters first is chosen by the sign of its direction
+                let (nx, fx) = if neg[0] { (&n.max_x, &n.min_x) } else { (&n.min_x, &n.max_x) };
+                let (ny, fy) = if neg[1] { (&n.max_y, &n.min_y) } else { (&n.min_y, &n.max_y) };
+                let (nz, fz) = if neg[2] { (&n.max_z, &n.min_z) } else { (&n.min_z, &n.max_z) };
+                let tn = ((lane(nx) - ox) * ix).max((lane(ny) - oy) * iy).max((lane(nz) - oz) * iz).max(vt_min);
+                let tf = ((lane(fx) - ox) * ix).min((lane(fy) - oy) * iy).min((lane(fz) - oz) * iz).min(vt_max);
                 // unused lanes have NaN corners: `min <= max` is false only there
-                let used = min_x.cmple(max_x);
+                let used = lane(&n.min_x).cmple(lane(&n.max_x));
                 mask |= (tn.cmple(tf * ROBUST_SCALE) & used).bitmask() << (4 * h);
                 t_near[4 * h..4 * h + 4].copy_from_slice(&tn.to_array());
             }
@@ -171,6 +169,13 @@ impl<P: Primitive> Bvh<P> {
                 let k = mask.trailing_zeros() as usize;
                 mask &= mask - 1;
                 let e = (n.child[k], n.count[k], tn[k]);
+                // start loading every entered child now: its latency then overlaps the work
+                // on the nearer ones
+                if e.1 == 0 {
+                    prefetch(&self.nodes[e.0 as usize]);
+                } else {
+                    prefetch(&self.prims[e.0 as usize]);
+                }
                 let mut j = sp;
                 while j > base && stack.get(j - 1).2 < e.2 {
                     stack.set(j, stack.get(j - 1));
@@ -182,6 +187,23 @@ impl<P: Primitive> Bvh<P> {
         }
         best
     }
+}
+
+/// Hints the processor to fetch the cache lines of `v` (a no-op elsewhere).
+#[inline(always)]
+fn prefetch<T>(v: &T) {
+    #[cfg(target_arch = "x86_64")]
+    {
+        let p = v as *const T as *const i8;
+        let lines = std::mem::size_of::<T>().div_ceil(64).min(4);
+        for i in 0..lines {
+            // SAFETY: prefetching is a hint that never faults; the address lies in `v` or
+            // just past it.
+            unsafe { std::arch::x86_64::_mm_prefetch::<{ std::arch::x86_64::_MM_HINT_T0 }>(p.add(64 * i)) };
+        }
+    }
+    #[cfg(not(target_arch = "x86_64"))]
+    let _ = v;
 }
 
 /// Asks the kernel to back a large array with transparent huge pages before it is filled.
