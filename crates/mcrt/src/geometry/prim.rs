@@ -13,21 +13,21 @@ pub struct RayPre {
     /// Origin and reciprocal direction in SIMD form, for the box tests.
     pub o_a: Vec3A,
     pub inv_d: Vec3A,
-    /// Rows of the shear of the watertight triangle test (Woop et al. 2013): with `kz` the
-    /// dominant axis of `d` and `(kx, ky)` the other two (swapped when `d[kz] < 0`), the
-    /// transformed vertex is `(a[kx] - sx a[kz], a[ky] - sy a[kz], sz a[kz])`. As dot
-    /// products with rows of 0, 1 and the shear constants, each component is computed with
-    /// exactly the rounding of that expression (products with 0 and 1 are exact), without
-    /// indexing by axis.
-    pub shear_x: Vec3,
-    pub shear_y: Vec3,
-    pub shear_z: Vec3,
+    /// Axis permutation of the watertight triangle test (Woop et al. 2013): `kz` is the
+    /// dominant axis of `d`, `(kx, ky)` the other two (swapped when `d[kz] < 0`, to keep the
+    /// winding).
+    pub kx: usize,
+    pub ky: usize,
+    pub kz: usize,
+    /// Shear constants: `sx = d[kx] / d[kz]`, `sy = d[ky] / d[kz]`, `sz = 1 / d[kz]`.
+    pub sx: f32,
+    pub sy: f32,
+    pub sz: f32,
 }
 
 impl RayPre {
     #[inline(always)]
     pub fn new(ray: &Ray) -> Self {
-        const AXES: [Vec3; 3] = [Vec3::X, Vec3::Y, Vec3::Z];
         let d = ray.d;
         let a = d.abs();
         let kz = if a.x > a.y {
@@ -47,11 +47,8 @@ impl RayPre {
             std::mem::swap(&mut kx, &mut ky);
         }
         let sz = 1.0 / dz;
-        let (ex, ey, ez) = (AXES[kx], AXES[ky], AXES[kz]);
-        let shear_x = ex - ez * (ex.dot(d) * sz);
-        let shear_y = ey - ez * (ey.dot(d) * sz);
-        let shear_z = ez * sz;
-        RayPre { o: ray.o, d, o_a: ray.o.into(), inv_d: Vec3A::from(d).recip(), shear_x, shear_y, shear_z }
+        let dd = [d.x, d.y, d.z];
+        RayPre { o: ray.o, d, o_a: ray.o.into(), inv_d: Vec3A::from(d).recip(), kx, ky, kz, sx: dd[kx] * sz, sy: dd[ky] * sz, sz }
     }
 }
 

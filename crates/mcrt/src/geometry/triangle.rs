@@ -45,12 +45,16 @@ impl Triangle {
         let a = self.p0 - r.o;
         let b = self.p1 - r.o;
         let c = self.p2 - r.o;
-        let ax = r.shear_x.dot(a);
-        let ay = r.shear_y.dot(a);
-        let bx = r.shear_x.dot(b);
-        let by = r.shear_y.dot(b);
-        let cx = r.shear_x.dot(c);
-        let cy = r.shear_y.dot(c);
+        // permute by the ray's axes (indices masked into a 4-array: no bounds checks)
+        let (kx, ky, kz) = (r.kx & 3, r.ky & 3, r.kz & 3);
+        let (a, b, c) = (a.extend(0.0).to_array(), b.extend(0.0).to_array(), c.extend(0.0).to_array());
+        let (az, bz, cz) = (a[kz], b[kz], c[kz]);
+        let ax = a[kx] - r.sx * az;
+        let ay = a[ky] - r.sy * az;
+        let bx = b[kx] - r.sx * bz;
+        let by = b[ky] - r.sy * bz;
+        let cx = c[kx] - r.sx * cz;
+        let cy = c[ky] - r.sy * cz;
         let mut u = cx * by - cy * bx;
         let mut v = ax * cy - ay * cx;
         let mut w = bx * ay - by * ax;
@@ -66,7 +70,7 @@ impl Triangle {
         if det == 0.0 {
             return None;
         }
-        let t_scaled = u * r.shear_z.dot(a) + v * r.shear_z.dot(b) + w * r.shear_z.dot(c);
+        let t_scaled = (u * az + v * bz + w * cz) * r.sz;
         // compare t = t_scaled / det against [t_min, t_max] without dividing
         let (ts, dt) = if det < 0.0 { (-t_scaled, -det) } else { (t_scaled, det) };
         if ts < t_min * dt || ts > t_max * dt {
