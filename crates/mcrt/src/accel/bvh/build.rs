@@ -11,8 +11,10 @@ use crate::math::{Aabb, Vec3};
 pub const BINS: usize = 16;
 /// Largest number of primitives in a leaf.
 pub const MAX_LEAF: usize = 8;
-/// Cost of visiting a node relative to one primitive test.
-const TRAVERSAL_COST: f32 = 1.0;
+/// Cost of visiting a node relative to one primitive test. Low, because a child of a wide
+/// node costs a quarter of a 4-lane SIMD box test: it is cheaper to give a primitive its own
+/// lane than to test it in a shared leaf (measured on `cornell` and `sphere-1m`).
+const TRAVERSAL_COST: f32 = 0.5;
 /// Depth after which splits are taken at the median, so the traversal stack cannot overflow.
 pub const MAX_SAH_DEPTH: usize = 96;
 /// Below this many primitives a subtree is built on the current thread.

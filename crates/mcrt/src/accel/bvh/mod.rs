@@ -147,6 +147,10 @@ impl<P: Primitive> Bvh<P> {
             let mut t_near = [0f32; WIDTH];
             let vt_max = Vec4::splat(t_max);
             for h in 0..WIDTH / 4 {
+                // lanes fill from the front: a NaN first lane means this half is unused
+                if h > 0 && n.min_x[4 * h].is_nan() {
+                    break;
+                }
                 let lane = |a: &[f32; WIDTH]| Vec4::from_slice(&a[4 * h..4 * h + 4]);
                 // the slab the ray enters first is chosen by the sign of its direction
                 let (nx, fx) = if neg[0] { (&n.max_x, &n.min_x) } else { (&n.min_x, &n.max_x) };
@@ -177,7 +181,8 @@ impl<P: Primitive> Bvh<P> {
                     prefetch(&self.prims[e.0 as usize]);
                 }
                 let mut j = sp;
-                while j > base && stack.get(j - 1).2 < e.2 {
+                // any-hit queries need no order
+                while !ANY && j > base && stack.get(j - 1).2 < e.2 {
                     stack.set(j, stack.get(j - 1));
                     j -= 1;
                 }
