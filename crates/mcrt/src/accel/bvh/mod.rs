@@ -62,13 +62,14 @@ impl<P: Primitive> Bvh<P> {
             })
             .collect();
         let binary = build_par(&mut refs, 0, 0);
+        // position i of the final order holds primitive order[i]
+        let mut order: Vec<u32> = refs.iter().map(|r| r.index).collect();
+        drop(refs);
         let bounds = binary[0].aabb();
         let nodes = wide::collapse(&binary);
         drop(binary);
-        let mut slots: Vec<Option<P>> = prims.into_iter().map(Some).collect();
-        let mut prims = Vec::with_capacity(refs.len());
-        advise_huge_pages(&prims);
-        prims.extend(refs.iter().map(|r| slots[r.index as usize].take().expect("each primitive is referenced once")));
+        let mut prims = prims;
+        permute_in_place(&mut prims, &mut order);
         Bvh { nodes, prims, bounds }
     }
 
@@ -191,6 +192,21 @@ impl<P: Primitive> Bvh<P> {
             }
         }
         best
+    }
+}
+
+/// Reorders `v` so that `v_new[i] = v_old[order[i]]`, following the permutation's cycles
+/// with swaps (no second copy of the primitives). `order` is consumed (overwritten).
+fn permute_in_place<T>(v: &mut [T], order: &mut [u32]) {
+    for i in 0..v.len() {
+        let mut j = i;
+        while order[j] as usize != i {
+            let k = order[j] as usize;
+            v.swap(j, k);
+            order[j] = j as u32;
+            j = k;
+        }
+        order[j] = j as u32;
     }
 }
 
