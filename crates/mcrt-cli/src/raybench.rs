@@ -132,7 +132,9 @@ pub fn run(a: RaybenchArgs) -> Result<()> {
     }
     mcrt::render::check_threads(a.threads)?;
     let prims = read_mesh(&a.mesh)?;
-    let rays = read_rays(&a.rays)?;
+    if !a.rays.is_file() {
+        return Err(Error::Io { path: a.rays.display().to_string(), reason: "no such file".into() }.into());
+    }
     let pool = rayon::ThreadPoolBuilder::new().num_threads(a.threads).build()?;
     let threads = pool.current_num_threads();
     let ntris = prims.len();
@@ -141,6 +143,8 @@ pub fn run(a: RaybenchArgs) -> Result<()> {
         let bvh = Bvh::build(prims);
         (bvh, t0.elapsed().as_secs_f64() * 1e3)
     });
+    // read after the build, so the build's peak memory does not include the rays
+    let rays = read_rays(&a.rays)?;
     let mut times = Vec::new();
     let mut hits = None;
     for rep in 0..=a.reps.max(1) {
