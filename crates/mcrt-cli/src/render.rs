@@ -84,7 +84,8 @@ pub fn check_outputs_raw(o: &Path) -> Result<(), Error> {
     {
         let dir = o.parent().filter(|p| !p.as_os_str().is_empty()).unwrap_or(Path::new("."));
         if !dir.is_dir() {
-            return Err(Error::Io { path: o.display().to_string(), reason: format!("output folder `{}` does not exist", dir.display()) });
+            let why = if dir.exists() { "is not a folder" } else { "does not exist" };
+            return Err(Error::Io { path: o.display().to_string(), reason: format!("output folder `{}` {why}", dir.display()) });
         }
         if o.is_dir() {
             return Err(Error::Io { path: o.display().to_string(), reason: "is a folder".into() });

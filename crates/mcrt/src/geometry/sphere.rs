@@ -37,7 +37,7 @@ impl Sphere {
         let q = if b >= 0.0 { b + s } else { b - s };
         let (t0, t1) = {
             let x0 = q / a;
-            let x1 = if q != 0.0 { (self.radius * self.radius - f.length_squared()) / q } else { x0 };
+            let x1 = if q != 0.0 { (f.length_squared() - self.radius * self.radius) / q } else { x0 };
             if x0 <= x1 {
                 (x0, x1)
             } else {

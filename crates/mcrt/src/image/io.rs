@@ -77,7 +77,7 @@ fn write_exr(path: &Path, img: &ImageLayers) -> Result<(), String> {
             channels.push(chan(format!("{layer}.{n}"), data, c));
         }
     }
-    let layer = Layer::new((w, h), LayerAttributes::default(), Encoding::SMALL_LOSSLESS, AnyChannels::sort(channels.into()));
+    let layer = Layer::new((w, h), LayerAttributes::default(), Encoding::FAST_LOSSLESS, AnyChannels::sort(channels.into()));
     Image::from_layer(layer).write().to_file(path).map_err(|e| e.to_string())
 }
 

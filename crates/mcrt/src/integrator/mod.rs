@@ -91,12 +91,24 @@ impl IntegratorSpec {
 
     /// Deserialises the options into an integrator's option struct, with a one-line error.
     pub fn options_as<T: DeserializeOwned>(&self) -> Result<T, Error> {
-        Value::Table(self.options.clone()).try_into::<T>().map_err(|e| {
-            let msg = e.message().trim().replace('\n', " ");
-            let field = ["unknown field `", "missing field `"]
+        let parse = |t: &Table| Value::Table(t.clone()).try_into::<T>().map_err(|e| e.message().trim().replace('\n', " "));
+        parse(&self.options).map_err(|msg| {
+            let named = ["unknown field `", "missing field `"]
                 .iter()
-                .find_map(|p| msg.find(p).map(|i| msg[i + p.len()..].split('`').next().unwrap_or("").to_string()))
-                .unwrap_or_else(|| self.name.clone());
+                .find_map(|p| msg.find(p).map(|i| msg[i + p.len()..].split('`').next().unwrap_or("").to_string()));
+            // otherwise find the option that fails on its own (every option has a default)
+            let (field, msg) = match named {
+                Some(f) => (f, msg),
+                None => self
+                    .options
+                    .iter()
+                    .find_map(|(k, v)| {
+                        let one: Table = [(k.clone(), v.clone())].into_iter().collect();
+                        parse(&one).err().map(|m| (k.clone(), m))
+                    })
+                    .unwrap_or((self.name.clone(), msg)),
+            };
+            let msg = if msg.contains("unit variant") { "expected a name (a string); see `mcrt render --help`".to_string() } else { msg };
             Error::Invalid(format!("{}: {field}: {msg}", self.origin))
         })
     }

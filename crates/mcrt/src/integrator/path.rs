@@ -235,7 +235,7 @@ impl PathIntegrator {
             let mut q = 1.0f32;
             if roulette && o.rr == RrMode::Reflectance {
                 q = bsdf.albedo(wo).max_component().min(1.0);
-                if !(sampler.next_1d() < q) {
+                if sampler.next_1d() >= q {
                     break;
                 }
             }
@@ -247,7 +247,7 @@ impl PathIntegrator {
                     RrMode::Throughput => q = ((beta * bs.weight).max_component() * eta_scale * eta_scale).min(0.95),
                     _ => {}
                 }
-                if o.rr != RrMode::Reflectance && !(sampler.next_1d() < q) {
+                if o.rr != RrMode::Reflectance && sampler.next_1d() >= q {
                     break;
                 }
             }

@@ -27,7 +27,8 @@ impl Transform {
         let lin = Mat3::from_mat4(m);
         let det = lin.determinant();
         let scale = lin.x_axis.length() * lin.y_axis.length() * lin.z_axis.length();
-        if !(det.abs() > 1e-12 * scale.max(1e-30)) || det == 0.0 {
+        let well_conditioned = det.abs() > 1e-12 * scale.max(1e-30);
+        if !well_conditioned || det == 0.0 {
             return None;
         }
         Some(Transform { m, inv: m.inverse() })

@@ -1,7 +1,7 @@
 //! From a scene description to a [`Scene`]: every value is checked here, and every error
 //! names the file, the line and the field (`error: FILE:LINE: field: reason`).
 
-use super::desc::{SceneDesc, ShapeDesc};
+use super::desc::{SceneDesc, ShapeDesc, ToWorldDesc};
 use super::load::{obj::load_obj, Source};
 use super::{builtin, Scene, ShapeInfo};
 use crate::accel::Bvh;
@@ -9,13 +9,13 @@ use crate::bsdf::{Bsdf, Diffuse};
 use crate::camera::{FovAxis, Pinhole};
 use crate::error::Error;
 use crate::geometry::{Mesh, Planar, PlanarKind, Prim, Sphere};
-use crate::integrator::IntegratorSpec;
+use crate::integrator::{Integrator, IntegratorSpec};
 use crate::light::{AreaLight, AreaShape, ConstantBackground, Light, LightSelection, LightSelector, PointLight};
 use crate::math::{Aabb, Rgb, Transform, Vec3};
 use crate::sampling::{Distribution1D, SamplerKind};
-use std::collections::HashMap;
+use std::collections::{BTreeMap, HashMap};
 use std::path::Path;
-use toml::{Spanned, Value};
+use toml::{Spanned, Table, Value};
 
 /// Largest film side accepted.
 pub const MAX_RESOLUTION: i64 = 16384;
@@ -121,24 +121,22 @@ impl Builder<'_> {
         Ok(c)
     }
 
-    /// `to_world`: a 4x4 row-major matrix or a list of steps, applied last first.
-    fn transform(&self, v: &Spanned<Value>, field: &str) -> Result<Transform, Error> {
+    /// `to_world`: a 4x4 row-major matrix or a list of steps, applied last first. A bad row
+    /// or step is reported at its own line.
+    fn transform(&self, v: &Spanned<ToWorldDesc>, field: &str) -> Result<Transform, Error> {
         let span = v.span();
-        let arr = match v.get_ref() {
-            Value::Array(a) => a,
-            other => return self.err(span, field, format!("expected a 4x4 matrix or a list of steps, got {}", other.type_str())),
-        };
-        let is_matrix = !arr.is_empty() && arr.iter().all(|r| matches!(r, Value::Array(_)));
+        let arr = &v.get_ref().0;
+        let is_matrix = !arr.is_empty() && arr.iter().all(|r| matches!(r.get_ref(), Value::Array(_)));
         if is_matrix {
             let mut rows = [[0f32; 4]; 4];
             if arr.len() != 4 {
                 return self.err(span, field, format!("a matrix needs 4 rows, got {}", arr.len()));
             }
             for (i, r) in arr.iter().enumerate() {
-                let r = r.as_array().map(|r| r.iter().map(num).collect::<Option<Vec<f32>>>());
-                match r {
-                    Some(Some(r)) if r.len() == 4 => rows[i].copy_from_slice(&r),
-                    _ => return self.err(span, field, format!("row {i} must be 4 numbers")),
+                let nums = r.get_ref().as_array().map(|r| r.iter().map(num).collect::<Option<Vec<f32>>>());
+                match nums {
+                    Some(Some(n)) if n.len() == 4 => rows[i].copy_from_slice(&n),
+                    _ => return self.err(r.span(), field, format!("row {i} must be 4 numbers")),
                 }
             }
             return Transform::from_rows(rows)
@@ -146,7 +144,8 @@ impl Builder<'_> {
         }
         let mut t = Transform::IDENTITY;
         for (i, step) in arr.iter().enumerate() {
-            let bad = |why: String| self.err(span.clone(), format!("{field}[{i}]"), why);
+            let bad = |why: String| self.err(step.span(), format!("{field}[{i}]"), why);
+            let step = step.get_ref();
             let Some(tab) = step.as_table() else { return bad("expected a table such as { translate = [x, y, z] }".into()) };
             if tab.len() != 1 {
                 return bad(format!("a step has exactly one of translate, rotate, scale; got {} keys", tab.len()));
@@ -236,6 +235,14 @@ impl Builder<'_> {
                         if !(1..=crate::render::MAX_SPP as i64).contains(&x) {
                             return self.err(v.span(), "sampler.spp", format!("must be in 1..={}, got {x}", crate::render::MAX_SPP));
                         }
+                        let root = (x as f64).sqrt().round() as i64;
+                        if kind == SamplerKind::Stratified && root * root != x {
+                            return self.err(
+                                v.span(),
+                                "sampler.spp",
+                                format!("the stratified sampler needs a square number of samples (1, 4, 9, 16, …), got {x}"),
+                            );
+                        }
                         x as u32
                     }
                     None => 64,
@@ -247,13 +254,7 @@ impl Builder<'_> {
 
         // integrator
         let integrator = match &d.integrator {
-            Some(t) => {
-                let origin = format!("{}:{}", self.src.name, self.src.line_of_span(&t.span()));
-                let spec = IntegratorSpec::from_table(t.get_ref().clone(), origin)?;
-                // validate now, so a bad file fails at load time
-                crate::integrator::Integrator::from_spec(&spec)?;
-                Some(spec)
-            }
+            Some(t) => Some(self.integrator(t)?),
             None => None,
         };
 
@@ -406,6 +407,33 @@ impl Builder<'_> {
         })
     }
 
+    /// The `[integrator]` table, validated now so that a bad file fails at load time. When it
+    /// is rejected, the error is located at the option at fault: `type` alone is tried first,
+    /// then `type` with each option alone; if only a combination fails, at the table header.
+    fn integrator(&self, t: &Spanned<BTreeMap<String, Spanned<Value>>>) -> Result<IntegratorSpec, Error> {
+        let at = |span: std::ops::Range<usize>| format!("{}:{}", self.src.name, self.src.line_of_span(&span));
+        let check = |keys: &[&str], origin: String| -> Result<IntegratorSpec, Error> {
+            let table: Table =
+                t.get_ref().iter().filter(|(k, _)| keys.contains(&k.as_str())).map(|(k, v)| (k.clone(), v.get_ref().clone())).collect();
+            let spec = IntegratorSpec::from_table(table, origin)?;
+            Integrator::from_spec(&spec)?;
+            Ok(spec)
+        };
+        let all: Vec<&str> = t.get_ref().keys().map(String::as_str).collect();
+        let err = match check(&all, at(t.span())) {
+            Ok(spec) => return Ok(spec),
+            Err(e) => e,
+        };
+        let Some(ty) = t.get_ref().get("type") else { return Err(err) };
+        check(&["type"], at(ty.span()))?;
+        let mut options: Vec<(&String, &Spanned<Value>)> = t.get_ref().iter().filter(|(k, _)| *k != "type").collect();
+        options.sort_by_key(|(_, v)| v.span().start);
+        for (k, v) in options {
+            check(&["type", k], at(v.span()))?;
+        }
+        Err(err)
+    }
+
     fn camera(&self, d: &SceneDesc, width: u32, height: u32) -> Result<Pinhole, Error> {
         let c = d.camera.get_ref();
         if let Some(k) = &c.kind {
@@ -521,7 +549,8 @@ impl Builder<'_> {
             "rectangle" | "disk" => {
                 let pk = if kind == "rectangle" { PlanarKind::Rectangle } else { PlanarKind::Disk };
                 let Some(p) = Planar::new(pk, &to_world, shape) else {
-                    return self.err(span, format!("{field}.to_world"), "the transform gives the shape zero area");
+                    let at = sd.to_world.as_ref().map_or(span, |t| t.span());
+                    return self.err(at, format!("{field}.to_world"), "the transform gives the shape zero area");
                 };
                 prims.push(Prim::Planar(Box::new(p)));
                 Ok(AreaShape::Planar(p))
@@ -574,16 +603,22 @@ impl Builder<'_> {
                 let (Some(v), Some(ix)) = (&sd.vertices, &sd.indices) else {
                     return self.err(span, format!("{field}.vertices"), "an inline mesh needs `vertices` and `indices`");
                 };
-                let positions: Vec<Vec3> = v.get_ref().iter().map(|p| Vec3::from_array(*p)).collect();
-                if positions.iter().any(|p| !p.is_finite()) {
-                    return self.err(v.span(), format!("{field}.vertices"), "every vertex must be finite");
-                }
+                // each vertex, triangle and normal is reported at its own line
+                let finite = |list: &[Spanned<[f32; 3]>], what: &str| -> Result<Vec<Vec3>, Error> {
+                    let mut out = Vec::with_capacity(list.len());
+                    for (j, p) in list.iter().enumerate() {
+                        out.push(self.finite3(p, &format!("{field}.{what}[{j}]"))?);
+                    }
+                    Ok(out)
+                };
+                let positions = finite(v.get_ref(), "vertices")?;
                 let mut indices = Vec::new();
-                for t in ix.get_ref() {
+                for (j, t) in ix.get_ref().iter().enumerate() {
+                    let t = *t.get_ref();
                     if t.iter().any(|&k| k < 0 || k as usize >= positions.len()) {
                         return self.err(
-                            ix.span(),
-                            format!("{field}.indices"),
+                            ix.get_ref()[j].span(),
+                            format!("{field}.indices[{j}]"),
                             format!("index out of range in {t:?}: there are {} vertices (0-based)", positions.len()),
                         );
                     }
@@ -601,7 +636,7 @@ impl Builder<'_> {
                                 format!("needs one normal per vertex ({}), got {}", positions.len(), n.get_ref().len()),
                             );
                         }
-                        Some(n.get_ref().iter().map(|p| Vec3::from_array(*p)).collect())
+                        Some(finite(n.get_ref(), "normals")?)
                     }
                     None => None,
                 };

@@ -6,7 +6,7 @@
 
 use serde::Deserialize;
 use std::collections::BTreeMap;
-use toml::{Spanned, Table, Value};
+use toml::{Spanned, Value};
 
 /// A whole scene file.
 #[derive(Debug, Deserialize)]
@@ -17,7 +17,8 @@ pub struct SceneDesc {
     pub film: Option<Spanned<FilmDesc>>,
     pub sampler: Option<Spanned<SamplerDesc>>,
     /// `type` plus the integrator's options; validated by `integrator::IntegratorSpec`.
-    pub integrator: Option<Spanned<Table>>,
+    /// Each value keeps its position so that an error can name the option's line.
+    pub integrator: Option<Spanned<BTreeMap<String, Spanned<Value>>>>,
     #[serde(default)]
     pub materials: BTreeMap<String, Spanned<MaterialDesc>>,
     #[serde(default)]
@@ -75,7 +76,7 @@ pub struct ShapeDesc {
     pub name: Option<String>,
     pub material: Option<Spanned<String>>,
     /// A 4x4 row-major matrix, or a list of `{translate}`, `{rotate}`, `{scale}` steps.
-    pub to_world: Option<Spanned<Value>>,
+    pub to_world: Option<Spanned<ToWorldDesc>>,
     pub emitter: Option<Spanned<EmitterDesc>>,
     // sphere
     pub center: Option<Spanned<[f32; 3]>>,
@@ -83,9 +84,34 @@ pub struct ShapeDesc {
     // obj
     pub file: Option<Spanned<String>>,
     // inline mesh
-    pub vertices: Option<Spanned<Vec<[f32; 3]>>>,
-    pub indices: Option<Spanned<Vec<[i64; 3]>>>,
-    pub normals: Option<Spanned<Vec<[f32; 3]>>>,
+    pub vertices: Option<Spanned<Vec<Spanned<[f32; 3]>>>>,
+    pub indices: Option<Spanned<Vec<Spanned<[i64; 3]>>>>,
+    pub normals: Option<Spanned<Vec<Spanned<[f32; 3]>>>>,
+}
+
+/// The entries of `to_world` (matrix rows or steps, told apart by the builder), each with
+/// its position. Anything but an array is rejected here, naming both accepted forms.
+#[derive(Debug)]
+pub struct ToWorldDesc(pub Vec<Spanned<Value>>);
+
+impl<'de> Deserialize<'de> for ToWorldDesc {
+    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        struct Entries;
+        impl<'de> serde::de::Visitor<'de> for Entries {
+            type Value = ToWorldDesc;
+            fn expecting(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
+                f.write_str("a 4x4 matrix or a list of steps such as [{ translate = [x, y, z] }]")
+            }
+            fn visit_seq<A: serde::de::SeqAccess<'de>>(self, mut seq: A) -> Result<ToWorldDesc, A::Error> {
+                let mut v = Vec::new();
+                while let Some(x) = seq.next_element()? {
+                    v.push(x);
+                }
+                Ok(ToWorldDesc(v))
+            }
+        }
+        d.deserialize_seq(Entries)
+    }
 }
 
 #[derive(Debug, Deserialize)]

@@ -70,7 +70,10 @@ impl<P: Primitive> Bvh<P> {
         drop(binary);
         let mut prims = prims;
         permute_in_place(&mut prims, &mut order);
-        Bvh { nodes, prims, bounds }
+        let bvh = Bvh { nodes, prims, bounds };
+        // the traversal stack holds at most WIDTH - 1 pending entries per level, plus one
+        assert!(bvh.stats().max_depth * (WIDTH - 1) < STACK, "BVH deeper than the traversal stack allows");
+        bvh
     }
 
     /// The primitives in traversal order; [`Hit::prim`] indexes this slice.
@@ -132,7 +135,10 @@ impl<P: Primitive> Bvh<P> {
             }
             if count > 0 {
                 let first = child as usize;
-                for (i, p) in self.prims[first..first + count as usize].iter().enumerate() {
+                debug_assert!(first + count as usize <= self.prims.len());
+                // SAFETY: leaf ranges are built from the primitive array and always lie in it
+                let leaf = unsafe { self.prims.get_unchecked(first..first + count as usize) };
+                for (i, p) in leaf.iter().enumerate() {
                     if let Some(h) = p.intersect(&r, t_min, t_max) {
                         t_max = h.t;
                         best = Some(Hit { prim: (first + i) as u32, hit: h });
@@ -143,7 +149,9 @@ impl<P: Primitive> Bvh<P> {
                 }
                 continue;
             }
-            let n = &self.nodes[child as usize];
+            debug_assert!((child as usize) < self.nodes.len());
+            // SAFETY: child indices are written by the collapse and always name a node
+            let n = unsafe { self.nodes.get_unchecked(child as usize) };
             let mut mask = 0u32;
             let mut t_near = [0f32; WIDTH];
             let vt_max = Vec4::splat(t_max);
@@ -176,10 +184,11 @@ impl<P: Primitive> Bvh<P> {
                 let e = (n.child[k], n.count[k], tn[k]);
                 // start loading every entered child now: its latency then overlaps the work
                 // on the nearer ones
+                // (prefetching computes an address only: any index is harmless)
                 if e.1 == 0 {
-                    prefetch(&self.nodes[e.0 as usize]);
+                    prefetch(self.nodes.as_ptr().wrapping_add(e.0 as usize));
                 } else {
-                    prefetch(&self.prims[e.0 as usize]);
+                    prefetch(self.prims.as_ptr().wrapping_add(e.0 as usize));
                 }
                 let mut j = sp;
                 // any-hit queries need no order
@@ -212,15 +221,14 @@ fn permute_in_place<T>(v: &mut [T], order: &mut [u32]) {
 
 /// Hints the processor to fetch the cache lines of `v` (a no-op elsewhere).
 #[inline(always)]
-fn prefetch<T>(v: &T) {
+fn prefetch<T>(v: *const T) {
     #[cfg(target_arch = "x86_64")]
     {
-        let p = v as *const T as *const i8;
+        let p = v as *const i8;
         let lines = std::mem::size_of::<T>().div_ceil(64).min(4);
         for i in 0..lines {
-            // SAFETY: prefetching is a hint that never faults; the address lies in `v` or
-            // just past it.
-            unsafe { std::arch::x86_64::_mm_prefetch::<{ std::arch::x86_64::_MM_HINT_T0 }>(p.add(64 * i)) };
+            // SAFETY: a prefetch is a hint that never faults, whatever the address.
+            unsafe { std::arch::x86_64::_mm_prefetch::<{ std::arch::x86_64::_MM_HINT_T0 }>(p.wrapping_add(64 * i)) };
         }
     }
     #[cfg(not(target_arch = "x86_64"))]
@@ -267,15 +275,18 @@ impl Stack {
 
     #[inline(always)]
     fn set(&mut self, i: usize, v: (u32, u32, f32)) {
-        self.items[i] = std::mem::MaybeUninit::new(v);
+        // the tree's depth bounds the stack (see STACK); an overflow would be a build bug
+        debug_assert!(i < STACK);
+        // SAFETY: i < STACK, as above
+        unsafe { *self.items.get_unchecked_mut(i) = std::mem::MaybeUninit::new(v) };
     }
 
     /// Reads slot `i`, which must have been written by `set` during this traversal.
     #[inline(always)]
     fn get(&self, i: usize) -> (u32, u32, f32) {
-        // SAFETY: the traversal only reads slots below the stack pointer, all of which it
-        // wrote first (pushes write slot `sp` before incrementing it).
-        unsafe { self.items[i].assume_init() }
+        // SAFETY: i < STACK, and the traversal only reads slots below the stack pointer, all
+        // of which it wrote first (pushes write slot `sp` before incrementing it).
+        unsafe { self.items.get_unchecked(i).assume_init() }
     }
 }
 

@@ -59,9 +59,38 @@ impl Source {
         toml::from_str::<SceneDesc>(&self.text).map_err(|e| {
             let line = e.span().map(|s| self.line_of(s.start)).unwrap_or(1);
             let msg = e.message().trim().replace('\n', " ");
-            let field = field_from_message(&msg).or_else(|| self.key_at_line(line)).unwrap_or_else(|| "toml".into());
-            Error::scene(&self.name, line, field, msg)
+            let named = field_from_message(&msg);
+            let field = match (self.key_path(&e, line), named) {
+                (Some(path), Some(f)) => Some(format!("{path}.{f}")),
+                (Some(path), None) => Some(path),
+                (None, named) => named.or_else(|| self.key_at_line(line)),
+            };
+            Error::scene(&self.name, line, field.unwrap_or_else(|| "toml".into()), msg)
         })
+    }
+
+    /// The dotted path of the value a deserialisation error is about (`camera.fov`,
+    /// `shapes[2].emitter`), as the builder names fields. `toml` prints that path on a last
+    /// line `in `…`` when the error carries no source text; an element of `[[shapes]]` or
+    /// `[[lights]]` gets its index by counting those headers up to the error's line.
+    fn key_path(&self, e: &toml::de::Error, line: usize) -> Option<String> {
+        let mut e = e.clone();
+        e.set_input(None);
+        let shown = e.to_string();
+        let path = shown.lines().last()?.strip_prefix("in `")?.strip_suffix('`')?;
+        let (first, rest) = path.split_once('.').map_or((path, None), |(a, b)| (a, Some(b)));
+        let mut out = first.to_string();
+        if first == "shapes" || first == "lights" {
+            let header = format!("[[{first}]]");
+            let n = self.text.lines().take(line).filter(|l| l.split('#').next().unwrap_or("").trim() == header).count();
+            if n > 0 {
+                out += &format!("[{}]", n - 1);
+            }
+        }
+        if let Some(rest) = rest {
+            out = format!("{out}.{rest}");
+        }
+        Some(out)
     }
 }
 
