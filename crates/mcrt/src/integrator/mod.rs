@@ -12,8 +12,15 @@
 //! max_depth = 8
 //! ```
 
+mod direct;
+mod distribution;
+mod irradiance;
+pub mod lighting;
 mod path;
 
+pub use direct::{DirectIntegrator, DirectOptions, DirectStrategy, MisModel};
+pub use distribution::{DistributionIntegrator, DistributionOptions};
+pub use irradiance::{IrradianceIntegrator, IrradianceOptions, IrradianceStrategy};
 pub use path::{Lighting, PathIntegrator, PathOptions, RrMode};
 
 use crate::error::Error;
@@ -40,7 +47,7 @@ pub struct IntegratorSpec {
 }
 
 impl IntegratorSpec {
-    pub const NAMES: &'static [&'static str] = &["path"];
+    pub const NAMES: &'static [&'static str] = &["irradiance", "direct", "distribution", "path"];
 
     /// Parses the command-line form `name` or `name:key=value,key=value`. Values are read as
     /// TOML values (numbers, booleans), else taken as strings.
@@ -121,6 +128,9 @@ impl IntegratorSpec {
 /// Any integrator (static dispatch).
 #[derive(Clone, Debug)]
 pub enum Integrator {
+    Irradiance(IrradianceIntegrator),
+    Direct(DirectIntegrator),
+    Distribution(DistributionIntegrator),
     Path(PathIntegrator),
 }
 
@@ -128,6 +138,9 @@ impl Integrator {
     /// Validates a spec and builds the integrator.
     pub fn from_spec(spec: &IntegratorSpec) -> Result<Self, Error> {
         match spec.name.as_str() {
+            "irradiance" => Ok(Integrator::Irradiance(IrradianceIntegrator::new(spec.options_as()?, spec)?)),
+            "direct" => Ok(Integrator::Direct(DirectIntegrator::new(spec.options_as()?, spec)?)),
+            "distribution" => Ok(Integrator::Distribution(DistributionIntegrator::new(spec.options_as()?, spec)?)),
             "path" => Ok(Integrator::Path(PathIntegrator::new(spec.options_as::<PathOptions>()?, spec)?)),
             other => Err(spec.invalid("type", format!("unknown integrator `{other}`; allowed: {}", IntegratorSpec::NAMES.join(", ")))),
         }
@@ -137,6 +150,9 @@ impl Integrator {
     #[inline]
     pub fn li(&self, scene: &Scene, ray: Ray, sampler: &mut Sampler, stats: &mut TraceStats) -> Rgb {
         match self {
+            Integrator::Irradiance(i) => i.li(scene, ray, sampler, stats),
+            Integrator::Direct(i) => i.li(scene, ray, sampler, stats),
+            Integrator::Distribution(i) => i.li(scene, ray, sampler, stats),
             Integrator::Path(i) => i.li(scene, ray, sampler, stats),
         }
     }

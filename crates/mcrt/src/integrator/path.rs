@@ -35,7 +35,7 @@
 //! light_selection = "uniform"  # uniform | power
 //! ```
 
-use super::{IntegratorSpec, TraceStats};
+use super::{lighting, IntegratorSpec, TraceStats};
 use crate::bsdf::{Bsdf, BsdfModel};
 use crate::error::Error;
 use crate::geometry::SurfaceInteraction;
@@ -172,25 +172,18 @@ impl PathIntegrator {
     ) -> Rgb {
         let u_sel = sampler.next_1d();
         let u = sampler.next_2d();
-        let selector = scene.selector(self.opt.light_selection);
-        let Some((k, pmf, _)) = selector.sample(u_sel) else { return Rgb::BLACK };
-        let Some(ls) = scene.lights[k].sample_li(si.p, u) else { return Rgb::BLACK };
-        let wi = si.frame.to_local(ls.wi);
+        let Some(ds) = lighting::sample_direct(scene, si, self.opt.light_selection, u_sel, u, stats) else { return Rgb::BLACK };
+        let wi = si.frame.to_local(ds.wi);
         let f = bsdf.eval(wo, wi);
-        if f.is_black() || ls.li.is_black() {
+        if f.is_black() {
             return Rgb::BLACK;
         }
-        stats.rays += 1;
-        if scene.occluded(&scene.shadow_ray(si, &ls)) {
-            return Rgb::BLACK;
-        }
-        let pdf_l = ls.pdf * pmf;
-        let w = if ls.is_delta || self.opt.lighting == Lighting::Nee {
+        let w = if ds.is_delta || self.opt.lighting == Lighting::Nee {
             1.0
         } else {
-            self.opt.heuristic.weight2(pdf_l, bsdf.pdf(wo, wi), self.opt.beta)
+            self.opt.heuristic.weight2(ds.pdf, bsdf.pdf(wo, wi), self.opt.beta)
         };
-        f * ls.li * (wi.z.abs() * w / pdf_l)
+        f * ds.li * (wi.z.abs() * w / ds.pdf)
     }
 
     pub fn li(&self, scene: &Scene, mut ray: Ray, sampler: &mut Sampler, stats: &mut TraceStats) -> Rgb {
@@ -199,30 +192,16 @@ impl PathIntegrator {
         let mut beta = Rgb::WHITE;
         let mut prev: Option<Prev> = None;
         let mut vertex: i64 = 0;
-        let eta_scale = 1.0f32;
+        let mut eta_scale = 1.0f32;
         loop {
-            stats.rays += 1;
-            let Some(si) = scene.intersect(&ray) else {
-                if let Some(bg) = scene.background {
-                    let le = scene.background_radiance(ray.d);
-                    let w = self.emission_weight(prev, |_| {
-                        scene.selector(o.light_selection).pmf(bg) * scene.lights[bg].pdf_li(Vec3::ZERO, ray.d, Vec3::ZERO, Vec3::ZERO)
-                    });
-                    l += beta * le * w;
-                }
-                break;
-            };
+            let (hit, emitted) = lighting::trace(scene, &ray, stats);
+            if let Some(e) = emitted {
+                let w = self.emission_weight(prev, |p| lighting::light_pdf(scene, o.light_selection, p.p, ray.d, &e));
+                l += beta * e.le * w;
+            }
+            let Some(si) = hit else { break };
             vertex += 1;
             let wo_world = -ray.d;
-            if let Some(k) = scene.shapes[si.shape as usize].light {
-                if si.ng.dot(wo_world) > 0.0 {
-                    let le = scene.area_radiance(k);
-                    let w = self.emission_weight(prev, |p| {
-                        scene.selector(o.light_selection).pmf(k as usize) * scene.lights[k as usize].pdf_li(p.p, ray.d, si.p, si.ng)
-                    });
-                    l += beta * le * w;
-                }
-            }
             if o.max_depth >= 0 && vertex >= o.max_depth {
                 break;
             }
@@ -241,6 +220,7 @@ impl PathIntegrator {
             }
             let u_lobe = sampler.next_1d();
             let Some(bs) = bsdf.sample(wo, u_lobe, sampler.next_2d()) else { break };
+            eta_scale *= bs.eta;
             if roulette {
                 match o.rr {
                     RrMode::Weight => q = bs.weight.max_component().min(1.0),

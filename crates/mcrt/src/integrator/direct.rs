@@ -1,0 +1,293 @@
+//! Direct illumination with a general BRDF: `L(x→v) = L_e(x→v) + ∫_Ω f_r(ω, v) L_e(ω) cos θ dω`,
+//! where `L_e(ω)` is the radiance emitted by the first surface (or the environment) seen in
+//! direction ω. Estimators of the integral, by `strategy`:
+//!
+//! | `strategy` | technique | one sample |
+//! |---|---|---|
+//! | `uniform` | directions uniform on the hemisphere, `p = 1/(2π)` | `f L_e cos θ / p` |
+//! | `cosine` | cosine-weighted directions, `p = cos θ / π` | `π f L_e` |
+//! | `bsdf` | the BSDF's own sampling | `weight · L_e` |
+//! | `light` | a light chosen with `P(k)`, a point on it by area | `f L_e cos θ cos θ_y V / (|x−y|² P(k) p_A)` |
+//! | `mis` | `light_samples = n` light and `bsdf_samples = m` BSDF samples combined | see below |
+//!
+//! The first three and `light` average `light_samples` (or `bsdf_samples` for the
+//! directional ones) samples. **Multiple importance sampling** (Veach & Guibas 1995), with
+//! `q_l = n p_light(ω)`, `q_b = m p_bsdf(ω)` and `w_t = h(q_t; q_l, q_b)` from the
+//! `heuristic` (average, balance, power with `beta`, max; `sampling::mis`):
+//! - `mis = "multi"`: `F = (1/n) Σ_j w_l f L_e cos/p_light + (1/m) Σ_k w_b f L_e cos/p_bsdf`;
+//! - `mis = "one"`: the one-sample model: each of the `n + m` samples picks the light technique
+//!   with probability `c_l = n/(n+m)` (else the BSDF), and contributes
+//!   `w_t f L_e cos / (c_t p_t)`, averaged over the `n + m` samples.
+//!
+//! Delta lights are reached only by light sampling and delta BSDFs only by BSDF sampling;
+//! both get weight 1. Every strategy is unbiased; they differ in variance.
+//!
+//! ```toml
+//! [integrator]
+//! type = "direct"
+//! strategy = "mis"        # uniform | cosine | bsdf | light | mis
+//! light_samples = 1
+//! bsdf_samples = 1
+//! heuristic = "balance"   # average | balance | power | max
+//! beta = 2.0
+//! mis = "multi"           # multi | one
+//! light_selection = "uniform"
+//! ```
+
+use super::{lighting, IntegratorSpec, TraceStats};
+use crate::bsdf::{Bsdf, BsdfModel};
+use crate::error::Error;
+use crate::geometry::SurfaceInteraction;
+use crate::light::LightSelection;
+use crate::math::{Ray, Rgb, Vec3};
+use crate::sampling::mis::Heuristic;
+use crate::sampling::{warp, Sampler};
+use crate::scene::Scene;
+use serde::Deserialize;
+
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum DirectStrategy {
+    Uniform,
+    Cosine,
+    Bsdf,
+    Light,
+    #[default]
+    Mis,
+}
+
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum MisModel {
+    #[default]
+    Multi,
+    One,
+}
+
+fn one() -> u32 {
+    1
+}
+fn balance() -> Heuristic {
+    Heuristic::Balance
+}
+fn two() -> f32 {
+    2.0
+}
+
+#[derive(Clone, Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct DirectOptions {
+    #[serde(default)]
+    pub strategy: DirectStrategy,
+    #[serde(default = "one")]
+    pub light_samples: u32,
+    #[serde(default = "one")]
+    pub bsdf_samples: u32,
+    #[serde(default = "balance")]
+    pub heuristic: Heuristic,
+    #[serde(default = "two")]
+    pub beta: f32,
+    #[serde(default)]
+    pub mis: MisModel,
+    #[serde(default)]
+    pub light_selection: LightSelection,
+    #[serde(default)]
+    pub hide_emitters: bool,
+}
+
+#[derive(Clone, Debug)]
+pub struct DirectIntegrator {
+    pub opt: DirectOptions,
+}
+
+/// Which technique drew a sample.
+#[derive(Clone, Copy, PartialEq, Eq)]
+enum Technique {
+    Light,
+    Bsdf,
+}
+
+impl DirectIntegrator {
+    pub fn new(opt: DirectOptions, spec: &IntegratorSpec) -> Result<Self, Error> {
+        let (n, m) = (opt.light_samples, opt.bsdf_samples);
+        if n > 1 << 16 || m > 1 << 16 {
+            return Err(spec.invalid("light_samples", "light_samples and bsdf_samples must be at most 65536"));
+        }
+        match opt.strategy {
+            DirectStrategy::Mis if n == 0 && m == 0 => {
+                return Err(spec.invalid("light_samples", "mis needs light_samples + bsdf_samples > 0"))
+            }
+            DirectStrategy::Light if n == 0 => return Err(spec.invalid("light_samples", "strategy=light needs light_samples >= 1")),
+            DirectStrategy::Uniform | DirectStrategy::Cosine | DirectStrategy::Bsdf if m == 0 => {
+                return Err(spec.invalid("bsdf_samples", "this strategy draws bsdf_samples directions; it must be >= 1"))
+            }
+            _ => {}
+        }
+        if !(opt.beta.is_finite() && opt.beta > 0.0) {
+            return Err(spec.invalid("beta", format!("must be a positive number, got {}", opt.beta)));
+        }
+        Ok(DirectIntegrator { opt })
+    }
+
+    /// MIS weight of a sample of technique `t` with densities `p_light`, `p_bsdf`.
+    #[inline]
+    fn mis_weight(&self, t: Technique, p_light: f32, p_bsdf: f32) -> f32 {
+        let ql = self.opt.light_samples as f32 * p_light;
+        let qb = self.opt.bsdf_samples as f32 * p_bsdf;
+        match t {
+            Technique::Light => self.opt.heuristic.weight2(ql, qb, self.opt.beta),
+            Technique::Bsdf => self.opt.heuristic.weight2(qb, ql, self.opt.beta),
+        }
+    }
+
+    /// A light-sampling sample: `(f Le cos / p_light, p_light, p_bsdf)`; `delta` when the
+    /// light is a point (no MIS).
+    #[inline]
+    fn light_sample(
+        &self,
+        scene: &Scene,
+        si: &SurfaceInteraction,
+        bsdf: &Bsdf,
+        wo: Vec3,
+        sampler: &mut Sampler,
+        stats: &mut TraceStats,
+    ) -> Option<(Rgb, f32, f32, bool)> {
+        let u_sel = sampler.next_1d();
+        let u = sampler.next_2d();
+        let ds = lighting::sample_direct(scene, si, self.opt.light_selection, u_sel, u, stats)?;
+        let wi = si.frame.to_local(ds.wi);
+        let f = bsdf.eval(wo, wi);
+        if f.is_black() {
+            return None;
+        }
+        Some((f * ds.li * (wi.z.abs() / ds.pdf), ds.pdf, bsdf.pdf(wo, wi), ds.is_delta))
+    }
+
+    /// A directional sample (uniform, cosine or BSDF): `(f Le cos / p, p_light, p_dir, delta)`.
+    #[inline]
+    fn direction_sample(
+        &self,
+        scene: &Scene,
+        si: &SurfaceInteraction,
+        bsdf: &Bsdf,
+        wo: Vec3,
+        sampler: &mut Sampler,
+        stats: &mut TraceStats,
+    ) -> Option<(Rgb, f32, f32, bool)> {
+        let u_lobe = sampler.next_1d();
+        let u = sampler.next_2d();
+        let (wi_local, weight, pdf, delta) = match self.opt.strategy {
+            DirectStrategy::Uniform | DirectStrategy::Cosine => {
+                let (w, pdf) = if self.opt.strategy == DirectStrategy::Uniform {
+                    let w = warp::square_to_uniform_hemisphere(u);
+                    (w, warp::uniform_hemisphere_pdf(w))
+                } else {
+                    let w = warp::square_to_cosine_hemisphere(u);
+                    (w, warp::cosine_hemisphere_pdf(w))
+                };
+                if pdf <= 0.0 {
+                    return None;
+                }
+                (w, bsdf.eval(wo, w) * (w.z / pdf), pdf, false)
+            }
+            _ => {
+                let bs = bsdf.sample(wo, u_lobe, u)?;
+                (bs.wi, bs.weight, bs.pdf, bs.is_delta())
+            }
+        };
+        if weight.is_black() {
+            return None;
+        }
+        let wi = si.frame.to_world(wi_local);
+        let ray = Ray::new(si.spawn_origin(wi), wi);
+        let (_, emitted) = lighting::trace(scene, &ray, stats);
+        let e = emitted?;
+        let p_light = if delta { 0.0 } else { lighting::light_pdf(scene, self.opt.light_selection, si.p, wi, &e) };
+        Some((weight * e.le, p_light, pdf, delta))
+    }
+
+    pub fn li(&self, scene: &Scene, ray: Ray, sampler: &mut Sampler, stats: &mut TraceStats) -> Rgb {
+        let o = &self.opt;
+        let (hit, emitted) = lighting::trace(scene, &ray, stats);
+        let mut l = match emitted {
+            Some(e) if !o.hide_emitters => e.le,
+            _ => Rgb::BLACK,
+        };
+        let Some(si) = hit else { return l };
+        let bsdf = scene.bsdf(si.shape);
+        let wo = si.frame.to_local(-ray.d);
+        let (n, m) = (o.light_samples, o.bsdf_samples);
+        match o.strategy {
+            DirectStrategy::Light => {
+                let mut acc = Rgb::BLACK;
+                for _ in 0..n {
+                    if let Some((c, ..)) = self.light_sample(scene, &si, bsdf, wo, sampler, stats) {
+                        acc += c;
+                    }
+                }
+                l += acc * (1.0 / n as f32);
+            }
+            DirectStrategy::Uniform | DirectStrategy::Cosine | DirectStrategy::Bsdf => {
+                let mut acc = Rgb::BLACK;
+                for _ in 0..m {
+                    if let Some((c, ..)) = self.direction_sample(scene, &si, bsdf, wo, sampler, stats) {
+                        acc += c;
+                    }
+                }
+                l += acc * (1.0 / m as f32);
+            }
+            DirectStrategy::Mis => match o.mis {
+                MisModel::Multi => {
+                    let mut acc = Rgb::BLACK;
+                    if n > 0 && !bsdf.is_delta() {
+                        let mut s = Rgb::BLACK;
+                        for _ in 0..n {
+                            if let Some((c, pl, pb, delta)) = self.light_sample(scene, &si, bsdf, wo, sampler, stats) {
+                                s += if delta { c } else { c * self.mis_weight(Technique::Light, pl, pb) };
+                            }
+                        }
+                        acc += s * (1.0 / n as f32);
+                    }
+                    if m > 0 {
+                        let mut s = Rgb::BLACK;
+                        for _ in 0..m {
+                            if let Some((c, pl, pb, delta)) = self.direction_sample(scene, &si, bsdf, wo, sampler, stats) {
+                                // a point the light technique cannot produce keeps weight 1
+                                s += if delta || n == 0 || pl == 0.0 { c } else { c * self.mis_weight(Technique::Bsdf, pl, pb) };
+                            }
+                        }
+                        acc += s * (1.0 / m as f32);
+                    }
+                    l += acc;
+                }
+                MisModel::One => {
+                    let total = n + m;
+                    let c_light = n as f32 / total as f32;
+                    let mut acc = Rgb::BLACK;
+                    for _ in 0..total {
+                        let pick_light = sampler.next_1d() < c_light;
+                        let s = if pick_light {
+                            self.light_sample(scene, &si, bsdf, wo, sampler, stats).map(|(c, pl, pb, delta)| {
+                                if delta {
+                                    c * (1.0 / c_light)
+                                } else {
+                                    c * (self.mis_weight(Technique::Light, pl, pb) / c_light)
+                                }
+                            })
+                        } else {
+                            self.direction_sample(scene, &si, bsdf, wo, sampler, stats).map(|(c, pl, pb, delta)| {
+                                let w = if delta || n == 0 || pl == 0.0 { 1.0 } else { self.mis_weight(Technique::Bsdf, pl, pb) };
+                                c * (w / (1.0 - c_light))
+                            })
+                        };
+                        if let Some(s) = s {
+                            acc += s;
+                        }
+                    }
+                    l += acc * (1.0 / total as f32);
+                }
+            },
+        }
+        l
+    }
+}

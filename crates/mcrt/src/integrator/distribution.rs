@@ -1,0 +1,146 @@
+//! Distribution ray tracing (Cook, Porter & Carpenter 1984): a recursive estimator that
+//! branches into `branching` directions at every diffuse or glossy hit,
+//!
+//! `L(x→v) = L_e(x→v) + L_direct(x→v) + (1/n) Σ_{j=1..n} f_r cos θ_j / p(ω_j) · L_ind(x_j→x)`,
+//!
+//! with one light sample per hit for `L_direct` and `L_ind` the same estimator without the
+//! emission term (emission reached by a branch is already counted by the light sample of
+//! the hit it left from; after a delta bounce it is counted, since no light sample was taken
+//! there). The recursion stops at `max_depth` path segments (so the result is the series of
+//! light transport truncated after `max_depth` segments, the bias the lecture names) and,
+//! ad hoc, where the throughput of a branch falls below `min_contribution` (a further bias,
+//! always downwards). With branching factor `n` a camera ray spawns up to
+//! `n + n² + … + n^(d−1)` rays: the summary's rays per sample shows the explosion.
+//!
+//! ```toml
+//! [integrator]
+//! type = "distribution"
+//! branching = 4
+//! max_depth = 3          # path segments including the camera ray (>= 1)
+//! min_contribution = 0   # 0 = only max_depth ends a branch
+//! light_selection = "uniform"
+//! ```
+
+use super::{lighting, IntegratorSpec, TraceStats};
+use crate::bsdf::BsdfModel;
+use crate::error::Error;
+use crate::light::LightSelection;
+use crate::math::{Ray, Rgb};
+use crate::sampling::Sampler;
+use crate::scene::Scene;
+use serde::Deserialize;
+
+fn four() -> u32 {
+    4
+}
+fn three() -> i64 {
+    3
+}
+
+/// Largest number of rays one camera sample may spawn (`Σ branching^k`).
+pub const MAX_RAYS_PER_SAMPLE: f64 = 1e7;
+
+#[derive(Clone, Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct DistributionOptions {
+    #[serde(default = "four")]
+    pub branching: u32,
+    #[serde(default = "three")]
+    pub max_depth: i64,
+    #[serde(default)]
+    pub min_contribution: f32,
+    #[serde(default)]
+    pub light_selection: LightSelection,
+}
+
+#[derive(Clone, Debug)]
+pub struct DistributionIntegrator {
+    pub opt: DistributionOptions,
+}
+
+impl DistributionIntegrator {
+    pub fn new(opt: DistributionOptions, spec: &IntegratorSpec) -> Result<Self, Error> {
+        if opt.branching < 1 {
+            return Err(spec.invalid("branching", "must be at least 1"));
+        }
+        if opt.max_depth < 1 {
+            return Err(spec.invalid(
+                "max_depth",
+                format!("must be at least 1 (distribution ray tracing needs a finite depth), got {}", opt.max_depth),
+            ));
+        }
+        let rays: f64 = (0..opt.max_depth).map(|k| (opt.branching as f64).powi(k as i32)).sum();
+        if rays > MAX_RAYS_PER_SAMPLE {
+            return Err(spec.invalid(
+                "branching",
+                format!(
+                    "branching={} with max_depth={} spawns up to {rays:.3e} rays per camera sample; the limit is {MAX_RAYS_PER_SAMPLE:.0e}",
+                    opt.branching, opt.max_depth
+                ),
+            ));
+        }
+        if !(opt.min_contribution.is_finite() && opt.min_contribution >= 0.0) {
+            return Err(spec.invalid("min_contribution", format!("must be a non-negative number, got {}", opt.min_contribution)));
+        }
+        Ok(DistributionIntegrator { opt })
+    }
+
+    pub fn li(&self, scene: &Scene, ray: Ray, sampler: &mut Sampler, stats: &mut TraceStats) -> Rgb {
+        self.radiance(scene, ray, 1, Rgb::WHITE, true, sampler, stats)
+    }
+
+    /// Radiance along `ray`, the `depth`-th segment of its path, whose throughput so far is
+    /// `beta` (only used for `min_contribution`); `count_emission` after a camera ray or a
+    /// delta bounce.
+    #[allow(clippy::too_many_arguments)]
+    fn radiance(
+        &self,
+        scene: &Scene,
+        ray: Ray,
+        depth: i64,
+        beta: Rgb,
+        count_emission: bool,
+        sampler: &mut Sampler,
+        stats: &mut TraceStats,
+    ) -> Rgb {
+        let (hit, emitted) = lighting::trace(scene, &ray, stats);
+        let mut l = match emitted {
+            Some(e) if count_emission => e.le,
+            _ => Rgb::BLACK,
+        };
+        let Some(si) = hit else { return l };
+        if depth >= self.opt.max_depth {
+            return l;
+        }
+        let bsdf = scene.bsdf(si.shape);
+        let wo = si.frame.to_local(-ray.d);
+        let delta = bsdf.is_delta();
+        if !delta {
+            let u_sel = sampler.next_1d();
+            let u = sampler.next_2d();
+            if let Some(ds) = lighting::sample_direct(scene, &si, self.opt.light_selection, u_sel, u, stats) {
+                let wi = si.frame.to_local(ds.wi);
+                l += bsdf.eval(wo, wi) * ds.li * (wi.z.abs() / ds.pdf);
+            }
+        }
+        if depth + 1 >= self.opt.max_depth {
+            return l; // the next segment could only carry emission, which the light sample has
+        }
+        // a delta BSDF has one direction: no branching needed
+        let n = if delta { 1 } else { self.opt.branching };
+        let mut acc = Rgb::BLACK;
+        for _ in 0..n {
+            let u_lobe = sampler.next_1d();
+            let u = sampler.next_2d();
+            let Some(bs) = bsdf.sample(wo, u_lobe, u) else { continue };
+            let b = beta * bs.weight * (1.0 / n as f32);
+            if b.max_component() < self.opt.min_contribution || b.is_black() {
+                continue;
+            }
+            let wi = si.frame.to_world(bs.wi);
+            let next = Ray::new(si.spawn_origin(wi), wi);
+            acc += bs.weight * self.radiance(scene, next, depth + 1, b, bs.is_delta(), sampler, stats);
+        }
+        l + acc * (1.0 / n as f32)
+    }
+}

@@ -1,0 +1,87 @@
+//! Light transport steps that several integrators share: sampling a light from a surface
+//! point (with its shadow ray), the emission a ray finds where it ends, and the density with
+//! which light sampling would have produced that ray (for MIS).
+
+use super::TraceStats;
+use crate::geometry::SurfaceInteraction;
+use crate::light::LightSelection;
+use crate::math::{Ray, Rgb, Vec2, Vec3};
+use crate::scene::Scene;
+
+/// A light sample seen from a surface point, already tested for visibility.
+#[derive(Clone, Copy, Debug)]
+pub struct DirectSample {
+    /// World direction towards the light.
+    pub wi: Vec3,
+    /// Incident radiance (or `I / r²` for a point light).
+    pub li: Rgb,
+    /// Solid-angle density of `wi`, including the probability of choosing the light
+    /// (for a delta light: the choice probability alone).
+    pub pdf: f32,
+    pub is_delta: bool,
+}
+
+/// Picks a light with `u_sel`, samples it with `u`, and traces the shadow ray.
+/// `None` when the light cannot contribute or is occluded.
+#[inline]
+pub fn sample_direct(
+    scene: &Scene,
+    si: &SurfaceInteraction,
+    how: LightSelection,
+    u_sel: f32,
+    u: Vec2,
+    stats: &mut TraceStats,
+) -> Option<DirectSample> {
+    let (k, pmf, _) = scene.selector(how).sample(u_sel)?;
+    let ls = scene.lights[k].sample_li(si.p, u)?;
+    if ls.li.is_black() || ls.pdf <= 0.0 {
+        return None;
+    }
+    stats.rays += 1;
+    if scene.occluded(&scene.shadow_ray(si, &ls)) {
+        return None;
+    }
+    Some(DirectSample { wi: ls.wi, li: ls.li, pdf: ls.pdf * pmf, is_delta: ls.is_delta })
+}
+
+/// What a ray found where it ended: emitted radiance towards the ray's origin, and the
+/// light it belongs to (`None` for no emission).
+#[derive(Clone, Copy, Debug)]
+pub struct Emission {
+    pub le: Rgb,
+    pub light: usize,
+    /// The emitting point and its normal (unused for the environment).
+    pub p: Vec3,
+    pub n: Vec3,
+}
+
+/// Emission seen along `ray` when it hits `hit` (front side only) or escapes (environment).
+#[inline]
+pub fn emission(scene: &Scene, ray: &Ray, hit: Option<&SurfaceInteraction>) -> Option<Emission> {
+    match hit {
+        Some(si) => {
+            let k = scene.shapes[si.shape as usize].light? as usize;
+            (si.ng.dot(ray.d) < 0.0).then(|| Emission { le: scene.area_radiance(k as u32), light: k, p: si.p, n: si.ng })
+        }
+        None => {
+            let k = scene.background?;
+            Some(Emission { le: scene.background_radiance(ray.d), light: k, p: Vec3::ZERO, n: Vec3::ZERO })
+        }
+    }
+}
+
+/// The solid-angle density (with the choice probability) with which light sampling from
+/// `from` would have produced the direction `dir` towards the emission `e`.
+#[inline]
+pub fn light_pdf(scene: &Scene, how: LightSelection, from: Vec3, dir: Vec3, e: &Emission) -> f32 {
+    scene.selector(how).pmf(e.light) * scene.lights[e.light].pdf_li(from, dir, e.p, e.n)
+}
+
+/// Traces `ray` and returns what it hits and the emission found there.
+#[inline]
+pub fn trace(scene: &Scene, ray: &Ray, stats: &mut TraceStats) -> (Option<SurfaceInteraction>, Option<Emission>) {
+    stats.rays += 1;
+    let hit = scene.intersect(ray);
+    let e = emission(scene, ray, hit.as_ref());
+    (hit, e)
+}
