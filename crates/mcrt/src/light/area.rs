@@ -4,7 +4,14 @@
 //! Sampling is the lecture's uniform area sampling: a point `y` uniform on the surface,
 //! `p_A(y) = 1/A`, converted to solid angle at the reference point `x`:
 //! `p_ω = p_A |x - y|² / |cos θ_y|`. Meshes pick a triangle by area first, so the point is
-//! still uniform over the whole mesh.
+//! still uniform over the whole mesh. Spheres can instead be sampled by solid angle
+//! (`sampling = "solid_angle"`): a direction uniform in the cone the sphere subtends from
+//! `x`, `p_ω = 1 / (2π (1 − cos θ_max))` with `sin θ_max = r / |x − c|`, which never wastes a
+//! sample on the far side (from inside the sphere it falls back to area sampling).
+//!
+//! ```toml
+//! emitter = { radiance = [10, 10, 10], sampling = "solid_angle" }   # spheres only
+//! ```
 
 use super::LightSample;
 use crate::geometry::{Planar, PlanarKind, Sphere, Triangle};
@@ -56,10 +63,21 @@ impl AreaShape {
     }
 }
 
+/// How an area light picks its sample points.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum EmitterSampling {
+    /// Uniform in area (any shape).
+    #[default]
+    Area,
+    /// Uniform in the subtended cone (spheres).
+    SolidAngle,
+}
+
 #[derive(Clone, Debug)]
 pub struct AreaLight {
     pub shape: AreaShape,
     pub radiance: Rgb,
+    pub sampling: EmitterSampling,
     /// Scene shape index of the emitting surface.
     pub shape_index: u32,
     area: f32,
@@ -68,7 +86,37 @@ pub struct AreaLight {
 impl AreaLight {
     pub fn new(shape: AreaShape, radiance: Rgb, shape_index: u32) -> Self {
         let area = shape.area();
-        AreaLight { shape, radiance, shape_index, area }
+        AreaLight { shape, radiance, sampling: EmitterSampling::Area, shape_index, area }
+    }
+
+    /// Sampling by solid angle; only spheres support it (else `None`).
+    pub fn with_solid_angle_sampling(mut self) -> Option<Self> {
+        matches!(self.shape, AreaShape::Sphere(_)).then(|| {
+            self.sampling = EmitterSampling::SolidAngle;
+            self
+        })
+    }
+
+    /// The cone a sphere subtends from `x`: `(axis, distance to centre, 1 − cos θ_max)`,
+    /// or `None` when `x` is inside (or on) the sphere or area sampling is selected.
+    #[inline]
+    fn cone(&self, x: Vec3) -> Option<(Vec3, f32, f32)> {
+        let AreaShape::Sphere(s) = &self.shape else { return None };
+        if self.sampling != EmitterSampling::SolidAngle {
+            return None;
+        }
+        let d = s.center - x;
+        let dist2 = d.length_squared();
+        let r2 = s.radius * s.radius;
+        if dist2 <= r2 * (1.0 + 1e-4) {
+            return None;
+        }
+        let dist = dist2.sqrt();
+        let sin2 = r2 / dist2;
+        let cos_max = (1.0 - sin2).max(0.0).sqrt();
+        // 1 − cos θ_max without cancellation for small spheres
+        let one_minus = sin2 / (1.0 + cos_max);
+        Some((d / dist, dist, one_minus))
     }
 
     pub fn area(&self) -> f32 {
@@ -87,6 +135,22 @@ impl AreaLight {
 
     #[inline]
     pub fn sample_li(&self, x: Vec3, u: Vec2) -> Option<LightSample> {
+        if let Some((axis, dist_c, one_minus)) = self.cone(x) {
+            let AreaShape::Sphere(s) = &self.shape else { return None };
+            // uniform in the cone: cos θ = 1 − u (1 − cos θ_max)
+            let cos_t = 1.0 - u.x * one_minus;
+            let sin_t = (1.0 - cos_t * cos_t).max(0.0).sqrt();
+            let (sp, cp) = (2.0 * PI * u.y).sin_cos();
+            let wi = crate::math::Frame::from_normal(axis).to_world(Vec3::new(sin_t * cp, sin_t * sp, cos_t));
+            // nearest intersection with the sphere along wi
+            let b = dist_c * cos_t;
+            let disc = (s.radius * s.radius - (dist_c * dist_c - b * b)).max(0.0);
+            let t = b - disc.sqrt();
+            let y = x + wi * t;
+            let n = (y - s.center).normalize();
+            let pdf = 1.0 / (2.0 * PI * one_minus);
+            return Some(LightSample { wi, dist: t, p: y, n, li: self.radiance, pdf, is_delta: false });
+        }
         let (y, n) = self.shape.sample_area(u);
         let d = y - x;
         let dist2 = d.length_squared();
@@ -105,6 +169,9 @@ impl AreaLight {
 
     #[inline]
     pub fn pdf_li(&self, x: Vec3, y: Vec3, n_y: Vec3) -> f32 {
+        if let Some((.., one_minus)) = self.cone(x) {
+            return 1.0 / (2.0 * PI * one_minus);
+        }
         let d = y - x;
         let dist2 = d.length_squared();
         let cos_y = n_y.dot(d).abs() / dist2.sqrt();

@@ -27,7 +27,7 @@ mod background;
 mod point;
 mod select;
 
-pub use area::{AreaLight, AreaShape};
+pub use area::{AreaLight, AreaShape, EmitterSampling};
 pub use background::ConstantBackground;
 pub use point::PointLight;
 pub use select::{LightSelection, LightSelector};
