@@ -19,16 +19,19 @@
 //! position = [0, 1.9, 0]
 //! intensity = [10, 10, 10]
 //!
-//! background = [0.1, 0.1, 0.1]     # a constant environment
+//! background = [0.1, 0.1, 0.1]     # a constant environment, or an image:
+//! # background = { type = "envmap", file = "sky.exr", scale = 1.0 }
 //! ```
 
 mod area;
 mod background;
+mod envmap;
 mod point;
 mod select;
 
 pub use area::{AreaLight, AreaShape, EmitterSampling};
 pub use background::ConstantBackground;
+pub use envmap::EnvMap;
 pub use point::PointLight;
 pub use select::{LightSelection, LightSelector};
 
@@ -57,6 +60,7 @@ pub enum Light {
     Area(AreaLight),
     Point(PointLight),
     Background(ConstantBackground),
+    EnvMap(EnvMap),
 }
 
 impl Light {
@@ -67,6 +71,7 @@ impl Light {
             Light::Area(l) => l.sample_li(p, u),
             Light::Point(l) => l.sample_li(p),
             Light::Background(l) => l.sample_li(u),
+            Light::EnvMap(l) => l.sample_li(u),
         }
     }
 
@@ -78,6 +83,7 @@ impl Light {
             Light::Area(l) => l.pdf_li(p, y, n_y),
             Light::Point(_) => 0.0,
             Light::Background(l) => l.pdf_li(wi),
+            Light::EnvMap(l) => l.pdf_li(wi),
         }
     }
 
@@ -92,6 +98,7 @@ impl Light {
             Light::Area(l) => l.power(),
             Light::Point(l) => l.power(),
             Light::Background(l) => l.power(scene_radius),
+            Light::EnvMap(l) => l.power(scene_radius),
         }
     }
 }

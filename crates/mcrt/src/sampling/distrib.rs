@@ -95,3 +95,48 @@ mod tests {
         assert!(Distribution1D::new(&[1.0, f32::NAN]).is_none());
     }
 }
+
+/// A piecewise-constant distribution over the cells of a `width × height` grid, sampled as a
+/// marginal over rows and a conditional over the columns of the chosen row.
+#[derive(Clone, Debug)]
+pub struct Distribution2D {
+    width: usize,
+    rows: Distribution1D,
+    cols: Vec<Option<Distribution1D>>,
+}
+
+impl Distribution2D {
+    /// `weights` row-major, `width × height`; `None` when no weight is positive.
+    pub fn new(weights: &[f32], width: usize, height: usize) -> Option<Self> {
+        if width == 0 || height == 0 || weights.len() != width * height {
+            return None;
+        }
+        let cols: Vec<Option<Distribution1D>> = weights.chunks_exact(width).map(Distribution1D::new).collect();
+        let row_weights: Vec<f32> = cols.iter().map(|c| c.as_ref().map_or(0.0, |d| d.total() as f32)).collect();
+        let rows = Distribution1D::new(&row_weights)?;
+        Some(Distribution2D { width, rows, cols })
+    }
+
+    /// A cell `(x, y)`, its probability, and `u` rescaled within the cell (so the position
+    /// inside the cell can be drawn from it).
+    #[inline]
+    pub fn sample(&self, u: glam::Vec2) -> ((usize, usize), f32, glam::Vec2) {
+        let (y, py, uy) = self.rows.sample(u.y);
+        let col = self.cols[y].as_ref().expect("rows of zero weight are never chosen");
+        let (x, px, ux) = col.sample(u.x);
+        ((x, y), py * px, glam::Vec2::new(ux, uy))
+    }
+
+    /// Probability of cell `(x, y)`.
+    #[inline]
+    pub fn pmf(&self, x: usize, y: usize) -> f32 {
+        match &self.cols[y] {
+            Some(c) => self.rows.pmf(y) * c.pmf(x),
+            None => 0.0,
+        }
+    }
+
+    pub fn width(&self) -> usize {
+        self.width
+    }
+}

@@ -83,6 +83,7 @@ impl Scene {
     pub fn background_radiance(&self, dir: Vec3) -> Rgb {
         match self.background.map(|i| &self.lights[i]) {
             Some(Light::Background(b)) => b.le(dir),
+            Some(Light::EnvMap(e)) => e.le(dir),
             _ => Rgb::BLACK,
         }
     }
