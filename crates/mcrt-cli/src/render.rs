@@ -156,7 +156,7 @@ pub fn run(a: RenderArgs) -> Result<()> {
     if !a.quiet {
         let names: Vec<String> = outputs.iter().map(|o| o.display().to_string()).collect();
         let mut line = format!(
-            "{}: {} spp, {}x{}, {:.2} s, {:.2} Msamples/s, {:.2} Mrays/s, integrator {}",
+            "{}: {} spp, {}x{}, {:.2} s, {:.2} Msamples/s, {:.2} Mrays/s, {:.1} rays/sample, integrator {}",
             scene.name,
             stats.spp,
             film.width,
@@ -164,6 +164,7 @@ pub fn run(a: RenderArgs) -> Result<()> {
             stats.seconds,
             stats.msamples_per_s(),
             stats.mrays_per_s(),
+            stats.rays as f64 / stats.samples.max(1) as f64,
             spec.name
         );
         if stats.bad_samples > 0 {
