@@ -3,6 +3,7 @@
 //! With no arguments it renders the built-in `cornell` scene to `cornell.exr` and
 //! `cornell.png`. Every error is one line, `error: …`, with exit code 2.
 
+mod integrate;
 mod progress;
 mod raybench;
 mod render;
@@ -25,6 +26,8 @@ enum Command {
     Scenes,
     /// Measure BVH build time and ray throughput on binary mesh / ray files.
     Raybench(raybench::RaybenchArgs),
+    /// Monte Carlo integration on [0,1]: uniform, importance and MIS estimators side by side.
+    Integrate(integrate::IntegrateArgs),
 }
 
 fn main() -> ExitCode {
@@ -67,6 +70,7 @@ fn main() -> ExitCode {
             Ok(())
         }
         Some(Command::Raybench(a)) => raybench::run(a),
+        Some(Command::Integrate(a)) => integrate::run(a),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

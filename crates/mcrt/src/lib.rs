@@ -30,6 +30,7 @@ pub mod image;
 pub mod integrator;
 pub mod light;
 pub mod math;
+pub mod mc;
 pub mod render;
 pub mod sampling;
 pub mod scene;

@@ -10,7 +10,7 @@
 //! | average | `1/n` (the arithmetic average of the techniques' estimates, bad) |
 //! | balance | `q_k / sum_i q_i` (near-optimal) |
 //! | power(β) | `q_k^β / sum_i q_i^β` (β = 2 is Veach's choice) |
-//! | max | 1 if `q_k` is the largest, else 0 |
+//! | max | 1 if `q_k` is the largest, else 0 (an exact tie is shared equally) |
 //!
 //! `[integrator] heuristic = "balance" | "power" | "max" | "average"`, `beta = 2`.
 
@@ -51,37 +51,48 @@ impl Heuristic {
                 (q[k] / qmax).powf(beta) / s
             }
             Heuristic::Max => {
-                // ties go to the lowest index so the weights still sum to one
-                let first_max = q.iter().enumerate().fold((0, f32::NEG_INFINITY), |b, (i, &x)| if x > b.1 { (i, x) } else { b }).0;
-                if first_max == k {
-                    1.0
-                } else {
+                // the largest takes all; an exact tie is shared, so the weights sum to one
+                let qmax = q.iter().cloned().fold(f32::NEG_INFINITY, f32::max);
+                if q[k] < qmax {
                     0.0
+                } else {
+                    1.0 / q.iter().filter(|&&x| x == qmax).count() as f32
                 }
             }
         }
     }
 
-    /// Two-technique form: weight of the technique with `q_a` against one with `q_b`.
+    /// Two-technique form: weight of the technique with `q_a` against one with `q_b`
+    /// (the same as `weight(0, &[q_a, q_b], beta)`). An exact tie under `max` gives 1/2 to
+    /// each, so the weights of the two techniques, computed separately, still sum to one.
     #[inline]
     pub fn weight2(self, q_a: f32, q_b: f32, beta: f32) -> f32 {
         match self {
             Heuristic::Average => 0.5,
-            Heuristic::Balance => q_a / (q_a + q_b),
-            Heuristic::Power => {
-                if beta == 2.0 {
-                    let (a, b) = (q_a * q_a, q_b * q_b);
-                    if a.is_infinite() {
-                        return 1.0;
-                    }
-                    a / (a + b)
+            Heuristic::Balance => {
+                let s = q_a + q_b;
+                if s > 0.0 {
+                    q_a / s
                 } else {
+                    0.0
+                }
+            }
+            Heuristic::Power if beta == 2.0 => {
+                let (a, b) = (q_a * q_a, q_b * q_b);
+                let s = a + b;
+                if s > 0.0 && s.is_finite() {
+                    a / s
+                } else {
+                    // squares that overflow or underflow: the scaled form
                     self.weight(0, &[q_a, q_b], beta)
                 }
             }
+            Heuristic::Power => self.weight(0, &[q_a, q_b], beta),
             Heuristic::Max => {
-                if q_a >= q_b {
+                if q_a > q_b {
                     1.0
+                } else if q_a == q_b {
+                    0.5
                 } else {
                     0.0
                 }
@@ -96,7 +107,7 @@ mod tests {
 
     #[test]
     fn weights_sum_to_one() {
-        let qs: [&[f32]; 4] = [&[1.0, 2.0], &[0.3, 0.3, 5.0], &[1e-20, 1e20], &[7.0]];
+        let qs: [&[f32]; 6] = [&[1.0, 2.0], &[0.3, 0.3, 5.0], &[1e-20, 1e20], &[7.0], &[1e-25, 3e-25], &[2.5e30, 1e30]];
         for h in [Heuristic::Average, Heuristic::Balance, Heuristic::Power, Heuristic::Max] {
             for q in qs {
                 for beta in [1.0, 2.0, 3.5] {
@@ -104,11 +115,11 @@ mod tests {
                     assert!((s - 1.0).abs() < 1e-5, "{h:?} {q:?} {beta}: {s}");
                 }
                 if q.len() == 2 {
-                    let s = h.weight2(q[0], q[1], 2.0) + h.weight2(q[1], q[0], 2.0);
-                    if h != Heuristic::Max {
-                        assert!((s - 1.0).abs() < 1e-5);
+                    for beta in [1.5, 2.0, 4.0] {
+                        let s = h.weight2(q[0], q[1], beta) + h.weight2(q[1], q[0], beta);
+                        assert!((s - 1.0).abs() < 1e-5, "{h:?} {q:?}: weight2 sums to {s}");
+                        assert!((h.weight2(q[0], q[1], beta) - h.weight(0, q, beta)).abs() < 1e-5);
                     }
-                    assert!((h.weight2(q[0], q[1], 2.0) - h.weight(0, q, 2.0)).abs() < 1e-5);
                 }
             }
         }

@@ -1,0 +1,147 @@
+//! `mcrt integrate` through the binary: JSON output, the SVG plot, the integrand list, and
+//! one-line errors with exit code 2 for bad arguments.
+
+use std::path::Path;
+use std::process::Command;
+
+struct Run {
+    code: Option<i32>,
+    stdout: String,
+    stderr: String,
+}
+
+fn mcrt(dir: &Path, args: &[&str]) -> Run {
+    let out = Command::new(env!("CARGO_BIN_EXE_mcrt")).current_dir(dir).args(args).output().expect("run mcrt");
+    Run {
+        code: out.status.code(),
+        stdout: String::from_utf8_lossy(&out.stdout).into_owned(),
+        stderr: String::from_utf8_lossy(&out.stderr).into_owned(),
+    }
+}
+
+/// Every file in `dir`.
+fn files(dir: &Path) -> Vec<String> {
+    let mut v: Vec<String> =
+        std::fs::read_dir(dir).expect("read folder").flatten().map(|e| e.file_name().to_string_lossy().into_owned()).collect();
+    v.sort();
+    v
+}
+
+const ESTIMATORS: [&str; 11] = [
+    "uniform",
+    "p1",
+    "p2",
+    "mis-average",
+    "mis-balance",
+    "mis-power",
+    "mis-max",
+    "one-sample-average",
+    "one-sample-balance",
+    "one-sample-power",
+    "one-sample-max",
+];
+
+#[test]
+fn json_lists_every_estimator() {
+    let tmp = tempfile::tempdir().unwrap();
+    let r = mcrt(tmp.path(), &["integrate", "--json", "--samples", "100000", "--seed", "3"]);
+    assert_eq!(r.code, Some(0), "stderr: {}", r.stderr);
+    let doc: serde_json::Value = serde_json::from_str(&r.stdout).expect("stdout is JSON");
+    assert_eq!(doc["integrand"], "bimodal");
+    let exact = doc["exact"].as_f64().unwrap();
+    let ests = doc["estimators"].as_array().unwrap();
+    let names: Vec<&str> = ests.iter().map(|e| e["name"].as_str().unwrap()).collect();
+    assert_eq!(names, ESTIMATORS);
+    for e in ests {
+        let (est, se) = (e["estimate"].as_f64().unwrap(), e["std_error"].as_f64().unwrap());
+        let (ve, va) = (e["variance_empirical"].as_f64().unwrap(), e["variance_analytic"].as_f64().unwrap());
+        assert!(se > 0.0 && ve > 0.0 && va > 0.0, "{e}");
+        assert_eq!(e["exact"].as_f64().unwrap(), exact);
+        // se and the variance per sample are the same number seen two ways
+        let n = e["samples"].as_f64().unwrap();
+        assert!((se * se * n / ve - 1.0).abs() < 1e-9, "{e}");
+        assert!((e["error_over_se"].as_f64().unwrap() - (est - exact).abs() / se).abs() < 1e-9);
+    }
+    // the same seed gives the same output
+    let again = mcrt(tmp.path(), &["integrate", "--json", "--samples", "100000", "--seed", "3"]);
+    assert_eq!(again.stdout, r.stdout);
+}
+
+#[test]
+fn json_of_the_zero_variance_case() {
+    let tmp = tempfile::tempdir().unwrap();
+    let r = mcrt(tmp.path(), &["integrate", "--integrand", "power", "--estimator", "p1,uniform", "--json", "--samples", "1000"]);
+    assert_eq!(r.code, Some(0), "stderr: {}", r.stderr);
+    let doc: serde_json::Value = serde_json::from_str(&r.stdout).unwrap();
+    let p1 = &doc["estimators"][0];
+    assert_eq!(p1["name"], "p1");
+    assert_eq!(p1["estimate"].as_f64(), Some(0.25));
+    assert_eq!(p1["variance_empirical"].as_f64(), Some(0.0));
+    assert!(p1["error_over_se"].is_null());
+    assert_eq!(doc["estimators"][1]["name"], "uniform");
+}
+
+#[test]
+fn table_and_list() {
+    let tmp = tempfile::tempdir().unwrap();
+    let r = mcrt(tmp.path(), &["integrate", "--integrand", "step", "--samples", "10000", "--n1", "2", "--n2", "3"]);
+    assert_eq!(r.code, Some(0), "stderr: {}", r.stderr);
+    for name in ESTIMATORS {
+        assert!(r.stdout.lines().any(|l| l.starts_with(&format!("{name} "))), "no row {name}:\n{}", r.stdout);
+    }
+    assert!(r.stdout.contains("n1 = 2, n2 = 3"));
+    let l = mcrt(tmp.path(), &["integrate", "--list"]);
+    assert_eq!(l.code, Some(0));
+    for name in ["bimodal", "power", "step"] {
+        assert!(l.stdout.lines().any(|s| s.starts_with(name)), "{}", l.stdout);
+    }
+    assert!(l.stdout.contains("4 x^3"));
+}
+
+#[test]
+fn plot_writes_an_svg_atomically() {
+    let tmp = tempfile::tempdir().unwrap();
+    let r = mcrt(tmp.path(), &["integrate", "--samples", "1000", "--plot", "w.svg", "--n1", "3", "--estimator", "mis-balance"]);
+    assert_eq!(r.code, Some(0), "stderr: {}", r.stderr);
+    let svg = std::fs::read_to_string(tmp.path().join("w.svg")).unwrap();
+    let head = svg.trim_start();
+    assert!(head.starts_with("<svg") || head.starts_with("<?xml"), "{}", &svg[..svg.len().min(100)]);
+    assert!(svg.trim_end().ends_with("</svg>"));
+    // f, p1, p2 and the four weights are drawn as lines (plotters writes them as polylines)
+    let lines = svg.matches("<polyline").count() + svg.matches("<path").count();
+    assert!(lines >= 7, "{lines} line elements");
+    for label in ["p1", "p2", "balance", "power", "max", "average", "n1 = 3, n2 = 1"] {
+        assert!(svg.contains(label), "no `{label}` in the plot");
+    }
+    // no temporary file is left behind
+    assert_eq!(files(tmp.path()), ["w.svg"]);
+}
+
+#[test]
+fn bad_arguments_give_one_line_and_exit_code_2() {
+    let tmp = tempfile::tempdir().unwrap();
+    let cases: &[(&[&str], &str)] = &[
+        (&["--samples", "0"], "error: --samples: "),
+        (&["--samples", "1", "--estimator", "mis-balance"], "error: --samples: "),
+        (&["--integrand", "nope"], "error: --integrand: unknown integrand `nope`"),
+        (&["--estimator", "p1,bogus"], "error: --estimator: unknown estimator `bogus`"),
+        (&["--beta", "-1"], "error: --beta: "),
+        (&["--beta", "inf"], "error: --beta: "),
+        (&["--n1", "0"], "error: --n1: "),
+        (&["--n2", "0"], "error: --n2: "),
+        (&["--plot", "out.png"], "error: --plot: "),
+        (&["--plot", "missing/out.svg"], "error: --plot: "),
+        (&["--samples", "many"], "error: "),
+        (&["--bogus"], "error: "),
+    ];
+    for (args, prefix) in cases {
+        let mut all = vec!["integrate"];
+        all.extend_from_slice(args);
+        let r = mcrt(tmp.path(), &all);
+        assert_eq!(r.code, Some(2), "{args:?}: stderr {}", r.stderr);
+        assert_eq!(r.stderr.lines().count(), 1, "{args:?}: not one line: {}", r.stderr);
+        assert!(r.stderr.starts_with(prefix), "{args:?}: {}", r.stderr);
+        assert!(r.stdout.is_empty(), "{args:?}: printed {}", r.stdout);
+    }
+    assert!(files(tmp.path()).is_empty(), "files left: {:?}", files(tmp.path()));
+}
