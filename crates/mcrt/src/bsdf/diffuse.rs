@@ -34,7 +34,12 @@ impl BsdfModel for Diffuse {
         if wo.z <= 0.0 {
             return None;
         }
-        let wi = warp::square_to_cosine_hemisphere(u);
+        let mut wi = warp::square_to_cosine_hemisphere(u);
+        if wi.z <= 0.0 {
+            // the concentric map reaches the circle's edge for u on the square's edge: lift
+            // the direction just above the horizon rather than fail
+            wi = Vec3::new(wi.x, wi.y, 1e-6).normalize();
+        }
         let pdf = warp::cosine_hemisphere_pdf(wi);
         if pdf <= 0.0 {
             return None;

@@ -73,21 +73,26 @@ impl Aabb {
     }
 
     /// Slab test against a ray given by origin, reciprocal direction and interval.
-    /// Returns the entry distance when the ray overlaps the box in `[t_min, t_max]`.
-    /// NaNs from `0 * inf` are resolved by `min`/`max` in favour of a hit, so a box is never
-    /// missed by a ray that lies in one of its planes.
+    /// Returns the entry distance when the ray overlaps the box in `[t_min, t_max]`. An axis
+    /// along which the ray does not move (infinite reciprocal) is a containment test, so a
+    /// ray lying in a face plane of the box hits it (no `0 · ∞` NaN).
     #[inline]
     pub fn hit(&self, o: Vec3, inv_d: Vec3, t_min: f32, t_max: f32) -> Option<f32> {
-        let t0 = (self.min - o) * inv_d;
-        let t1 = (self.max - o) * inv_d;
-        let tn = t0.min(t1).max_element().max(t_min);
-        let tf = t0.max(t1).min_element().min(t_max);
-        // Robust slab test: scale the far distance up by 2 ulp-ish (Ize 2013).
-        if tn <= tf * (1.0 + 2.0 * gamma(3)) {
-            Some(tn)
-        } else {
-            None
+        let (mut tn, mut tf) = (t_min, t_max);
+        for i in 0..3 {
+            if inv_d[i].is_infinite() {
+                if o[i] < self.min[i] || o[i] > self.max[i] {
+                    return None;
+                }
+                continue;
+            }
+            let a = (self.min[i] - o[i]) * inv_d[i];
+            let b = (self.max[i] - o[i]) * inv_d[i];
+            tn = tn.max(a.min(b));
+            tf = tf.min(a.max(b));
         }
+        // robust slab test: the far distance is scaled up by 2 γ(3) (Ize 2013)
+        (tn <= tf * (1.0 + 2.0 * gamma(3))).then_some(tn)
     }
 }
 

@@ -1,0 +1,130 @@
+//! Images depend on (scene, integrator, sampler, seed, spp) only: not on the number of
+//! threads, not on how the samples were split between render calls, and not on whether the
+//! scene came from a file or from the built-in copy of it. Films are compared bit for bit
+//! (every sum, sum of squares and count of every pixel).
+//!
+//! The built-in Cornell box at 4 spp (256 x 256, path tracer with max_depth 8) keeps each
+//! render well under a second in release mode.
+
+use mcrt::film::{Film, PixelSums};
+use mcrt::integrator::Integrator;
+use mcrt::render::{render, Budget, RenderControl, RenderSettings, RenderStats};
+use mcrt::sampling::SamplerKind;
+use mcrt::scene::{load_scene, SceneSource};
+use mcrt::Scene;
+use std::path::PathBuf;
+
+const SPP: u32 = 4;
+
+fn cornell_file() -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../scenes/cornell.toml")
+}
+
+fn load(src: &SceneSource) -> (Scene, Integrator) {
+    let scene = load_scene(src).unwrap_or_else(|e| panic!("loading {src:?}: {e}"));
+    let integrator = Integrator::from_spec(scene.integrator.as_ref().expect("the Cornell box names its integrator")).unwrap();
+    (scene, integrator)
+}
+
+/// How a render is run, besides the scene and the sample range.
+#[derive(Clone, Copy)]
+struct Job {
+    threads: usize,
+    seed: u64,
+    sampler: SamplerKind,
+}
+
+/// Renders samples `start..end` of every pixel into `film`.
+fn render_into(scene: &Scene, integrator: &Integrator, film: &mut Film, start: u32, end: u32, job: Job) -> RenderStats {
+    let settings = RenderSettings { budget: Budget::Spp(end), threads: job.threads, seed: job.seed, sampler: job.sampler };
+    let stats = render(scene, integrator, &settings, film, start, &RenderControl::default()).unwrap();
+    assert_eq!(stats.spp, end);
+    assert!(!stats.cancelled);
+    stats
+}
+
+fn render_new(scene: &Scene, integrator: &Integrator, job: Job) -> Film {
+    let mut film = Film::new(scene.width, scene.height);
+    render_into(scene, integrator, &mut film, 0, SPP, job);
+    film
+}
+
+fn job(threads: usize, seed: u64, sampler: SamplerKind) -> Job {
+    Job { threads, seed, sampler }
+}
+
+/// Every number a pixel holds, as bits.
+fn pixel_bits(p: &PixelSums) -> Vec<u64> {
+    p.sum.iter().chain(&p.sum_sq).map(|v| v.to_bits()).chain([p.count]).collect()
+}
+
+fn bits(f: &Film) -> Vec<u64> {
+    f.pixels.iter().flat_map(pixel_bits).collect()
+}
+
+fn assert_identical(a: &Film, b: &Film, what: &str) {
+    assert_eq!((a.width, a.height), (b.width, b.height), "{what}: sizes differ");
+    let differ: Vec<usize> = (0..a.pixels.len()).filter(|&i| pixel_bits(&a.pixels[i]) != pixel_bits(&b.pixels[i])).collect();
+    if let Some(&i) = differ.first() {
+        let (x, y) = (i as u32 % a.width, i as u32 / a.width);
+        panic!("{what}: {} pixels differ, first ({x}, {y}): {:?} vs {:?}", differ.len(), a.pixels[i], b.pixels[i]);
+    }
+}
+
+/// The comparisons below would pass for a renderer that ignores its input (a black image);
+/// these checks make sure the films carry an image and depend on the seed.
+fn assert_nontrivial(f: &Film) {
+    assert!(f.pixels.iter().all(|p| p.count == SPP as u64), "every pixel holds {SPP} samples");
+    let m = f.channel_means();
+    assert!(m.iter().all(|&c| c > 0.01), "the image is black: channel means {m:?}");
+    let distinct = f.pixels.iter().filter(|p| p.sum != f.pixels[0].sum).count();
+    assert!(distinct > f.pixels.len() / 2, "the image is nearly uniform");
+}
+
+#[test]
+fn thread_count_does_not_change_the_image() {
+    let (scene, integrator) = load(&SceneSource::Builtin("cornell"));
+    let one = render_new(&scene, &integrator, job(1, 3, SamplerKind::Independent));
+    assert_nontrivial(&one);
+    let two = render_new(&scene, &integrator, job(2, 3, SamplerKind::Independent));
+    assert_identical(&one, &two, "1 thread vs 2 threads");
+    let three = render_new(&scene, &integrator, job(3, 3, SamplerKind::Independent));
+    assert_identical(&one, &three, "1 thread vs 3 threads");
+    let other_seed = render_new(&scene, &integrator, job(2, 4, SamplerKind::Independent));
+    assert_ne!(bits(&one), bits(&other_seed), "the seed does not change the image");
+}
+
+#[test]
+fn thread_count_does_not_change_the_stratified_image() {
+    let (scene, integrator) = load(&SceneSource::Builtin("cornell"));
+    let one = render_new(&scene, &integrator, job(1, 5, SamplerKind::Stratified));
+    assert_nontrivial(&one);
+    let two = render_new(&scene, &integrator, job(2, 5, SamplerKind::Stratified));
+    assert_identical(&one, &two, "stratified, 1 thread vs 2 threads");
+    let independent = render_new(&scene, &integrator, job(2, 5, SamplerKind::Independent));
+    assert_ne!(bits(&one), bits(&independent), "the sampler does not change the image");
+}
+
+#[test]
+fn resumed_render_equals_one_render() {
+    let (scene, integrator) = load(&SceneSource::Builtin("cornell"));
+    let whole = render_new(&scene, &integrator, job(2, 6, SamplerKind::Independent));
+    assert_nontrivial(&whole);
+    let mut film = Film::new(scene.width, scene.height);
+    render_into(&scene, &integrator, &mut film, 0, SPP / 2, job(2, 6, SamplerKind::Independent));
+    assert!(film.pixels.iter().all(|p| p.count == (SPP / 2) as u64));
+    assert_ne!(bits(&film), bits(&whole), "half the samples already give the whole image");
+    render_into(&scene, &integrator, &mut film, SPP / 2, SPP, job(1, 6, SamplerKind::Independent));
+    assert_identical(&whole, &film, "4 spp at once vs 2 + 2 spp");
+}
+
+#[test]
+fn builtin_and_file_give_the_same_image() {
+    let (builtin, integrator) = load(&SceneSource::Builtin("cornell"));
+    let (file, file_integrator) = load(&SceneSource::File(cornell_file()));
+    assert_eq!((builtin.width, builtin.height), (file.width, file.height));
+    let a = render_new(&builtin, &integrator, job(2, 7, SamplerKind::Independent));
+    assert_nontrivial(&a);
+    let b = render_new(&file, &file_integrator, job(2, 7, SamplerKind::Independent));
+    assert_identical(&a, &b, "built-in vs scenes/cornell.toml");
+}
