@@ -216,8 +216,13 @@ fn parameter_of_another_shape_type() {
 #[test]
 fn unknown_material_type() {
     let d = Dir::new();
-    let text = with("\n[materials.glass]\ntype = \"dielectric\"\n");
-    d.scene_fails(&text, line_of(&text, "dielectric"), "materials.glass.type", &["`dielectric`", "allowed: diffuse"]);
+    let text = with("\n[materials.cloth]\ntype = \"velvet\"\n");
+    d.scene_fails(
+        &text,
+        line_of(&text, "velvet"),
+        "materials.cloth.type",
+        &["`velvet`", "allowed: diffuse, phong, mirror, dielectric, roughconductor"],
+    );
 }
 
 #[test]
@@ -448,7 +453,7 @@ fn unknown_output_extension() {
 fn unknown_integrator() {
     let d = Dir::new();
     d.write("s.toml", BASE);
-    let msg = d.fails(&["render", "s.toml", "-o", "out.exr", "-i", "foo"], &["`foo`", "allowed: path"]);
+    let msg = d.fails(&["render", "s.toml", "-o", "out.exr", "-i", "foo"], &["`foo`", "allowed: irradiance, direct, distribution, path"]);
     assert!(msg.starts_with("-i foo: "), "{msg}");
 }
 
@@ -488,7 +493,7 @@ fn integrator_table_errors_name_the_option_line() {
     let text = with("\n[integrator]\ntype = \"path\"\nrr_depth = 3\nmax_depth = 0\n");
     d.scene_fails(&text, line_of(&text, "max_depth"), "max_depth", &["got 0"]);
     let text = with("\n[integrator]\nrr_depth = 3\ntype = \"bdpt\"\n");
-    d.scene_fails(&text, line_of(&text, "bdpt"), "type", &["`bdpt`", "allowed: path"]);
+    d.scene_fails(&text, line_of(&text, "bdpt"), "type", &["`bdpt`", "allowed: irradiance, direct, distribution, path"]);
     let text = with("\n[integrator]\ntype = \"path\"\nmax_depth = 4\nbogus = 1\n");
     d.scene_fails(&text, line_of(&text, "bogus"), "bogus", &["unknown field `bogus`", "max_depth"]);
     let text = with("\n[integrator]\ntype = \"path\"\nrr = \"off\"\n");

@@ -4,8 +4,10 @@
 //! closest primitive at the same `t`, except where several primitives are hit at the same
 //! distance (to the tolerance `T_REL`): then the BVH may report any of them, provided that
 //! primitive really is hit there. `occluded` must agree with whether brute force finds a hit.
-//! Every primitive carries a unique id in its `shape` field (and triangles also in `index`),
-//! since `Bvh::build` reorders them.
+//! The one allowed difference: a hit that a primitive test reports on a ray missing the
+//! primitive's own bounding box (by an ulp, at its very edge), which no BVH can see (see
+//! [`compare`]). Every primitive carries a unique id in its `shape` field (and triangles also
+//! in `index`), since `Bvh::build` reorders them.
 //!
 //! Scenes: random triangles of all sizes, long thin slivers, meshes whose triangles share
 //! edges and vertices, spheres, rectangles and disks in every orientation, triangles and
@@ -382,8 +384,8 @@ fn compare(name: &str, prims: Vec<Prim>, rays: &[Ray]) -> Tally {
     tally
 }
 
-/// Runs [`compare`] and checks that the rays exercised the structure: enough hits (and, for
-/// scenes that must produce them, ties).
+/// Runs [`compare`] and checks that the rays exercised the structure (at least a tenth hit
+/// something).
 fn run(name: &str, prims: Vec<Prim>, n_rays: usize, seed: u64) -> Tally {
     let mut g = Gen::new(seed);
     let rs = rays(&mut g, &prims, n_rays);
@@ -498,9 +500,9 @@ fn coincident_centroids() {
     run("coincident centroids", prims, 10_000, 111);
 }
 
-/// `Aabb::hit` promises that "a box is never missed by a ray that lies in one of its planes".
-/// A ray in the plane of a face has `0 · ∞ = NaN` for that axis; `Vec3::min`/`max` return the
-/// other operand (±∞), which empties the slab.
+/// `Aabb::hit` on rays that lie in a face plane of the box: for that axis the slab distances
+/// are `0 · ∞ = NaN` (or `±∞` for the other face), which must not empty the slab; the ray
+/// touches the box and hits it. Rays beside the box in that plane still miss.
 #[test]
 fn aabb_hit_accepts_rays_in_face_planes() {
     let b = Aabb { min: Vec3::ZERO, max: Vec3::ONE };

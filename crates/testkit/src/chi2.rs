@@ -60,10 +60,12 @@ impl Chi2Result {
         self.p_value >= sidak_alpha(alpha, n_tests)
     }
 
-    /// Panics with the full report unless [`Chi2Result::passes`].
+    /// Panics with the full report unless [`Chi2Result::passes`]. Prints the summary line
+    /// either way (shown by `cargo test -- --nocapture`).
     #[track_caller]
     pub fn assert_passes(&self, alpha: f64, n_tests: usize) {
         let level = sidak_alpha(alpha, n_tests);
+        println!("{}", self.to_string().lines().next().unwrap_or_default());
         assert!(self.p_value >= level, "chi-square test rejected the null hypothesis (p < {level:.3e}):\n{self}");
     }
 }

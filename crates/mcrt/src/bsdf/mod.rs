@@ -10,7 +10,19 @@
 //! - `albedo(wo)` is the directional albedo `ρ(wo) = ∫ f_r |cos θ_i| dω_i` (or an upper bound
 //!   where it has no closed form), which Russian roulette "by reflectance" uses.
 //!
-//! The chi-square and consistency tests in `tests/bsdfs.rs` check every model against this.
+//! **Models** (one file each, whose docs give the formula, the sampling strategy and its pdf,
+//! the albedo and the scene-file snippet):
+//!
+//! | `type` | model | lobes | sides | `albedo` |
+//! |---|---|---|---|---|
+//! | `diffuse` | [`Diffuse`]: Lambertian `ρ/π` | diffuse | one | exact |
+//! | `phong` | [`Phong`]: modified Phong, `k_d/π + k_s (n+2)/(2π) cos^n α` | diffuse + glossy | one | upper bound `k_d + k_s` |
+//! | `mirror` | [`Mirror`]: perfect specular reflection | delta | one | exact |
+//! | `dielectric` | [`Dielectric`]: smooth glass, Fresnel reflection + refraction | delta | two | exact (without the `1/η²` radiance scale) |
+//! | `roughconductor` | [`RoughConductor`]: GGX microfacets, `F = 1` | glossy | one | upper bound `R` |
+//!
+//! The chi-square and consistency tests in `tests/bsdfs.rs` and `tests/bsdf_models.rs` check
+//! the models against this contract.
 //!
 //! ```toml
 //! [materials.white]
@@ -18,11 +30,25 @@
 //! reflectance = [0.8, 0.8, 0.8]
 //! ```
 
+mod dielectric;
 mod diffuse;
+mod mirror;
+mod phong;
+mod roughconductor;
 
+pub use dielectric::{fresnel_dielectric, Dielectric};
 pub use diffuse::Diffuse;
+pub use mirror::Mirror;
+pub use phong::Phong;
+pub use roughconductor::RoughConductor;
 
 use crate::math::{Rgb, Vec2, Vec3};
+
+/// The mirror reflection `(-w.x, -w.y, w.z)` of a local direction about the normal.
+#[inline]
+pub fn reflect(w: Vec3) -> Vec3 {
+    Vec3::new(-w.x, -w.y, w.z)
+}
 
 /// What kind of scattering a sample or model represents.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -68,17 +94,14 @@ pub trait BsdfModel {
 #[derive(Clone, Debug, PartialEq)]
 pub enum Bsdf {
     Diffuse(Diffuse),
+    Phong(Phong),
+    Mirror(Mirror),
+    Dielectric(Dielectric),
+    RoughConductor(RoughConductor),
 }
 
 impl Bsdf {
-    pub const NAMES: &'static [&'static str] = &["diffuse"];
-
-    #[inline]
-    fn model(&self) -> &dyn BsdfModel {
-        match self {
-            Bsdf::Diffuse(b) => b,
-        }
-    }
+    pub const NAMES: &'static [&'static str] = &["diffuse", "phong", "mirror", "dielectric", "roughconductor"];
 }
 
 impl BsdfModel for Bsdf {
@@ -86,6 +109,10 @@ impl BsdfModel for Bsdf {
     fn eval(&self, wo: Vec3, wi: Vec3) -> Rgb {
         match self {
             Bsdf::Diffuse(b) => b.eval(wo, wi),
+            Bsdf::Phong(b) => b.eval(wo, wi),
+            Bsdf::Mirror(b) => b.eval(wo, wi),
+            Bsdf::Dielectric(b) => b.eval(wo, wi),
+            Bsdf::RoughConductor(b) => b.eval(wo, wi),
         }
     }
 
@@ -93,6 +120,10 @@ impl BsdfModel for Bsdf {
     fn sample(&self, wo: Vec3, u_lobe: f32, u: Vec2) -> Option<BsdfSample> {
         match self {
             Bsdf::Diffuse(b) => b.sample(wo, u_lobe, u),
+            Bsdf::Phong(b) => b.sample(wo, u_lobe, u),
+            Bsdf::Mirror(b) => b.sample(wo, u_lobe, u),
+            Bsdf::Dielectric(b) => b.sample(wo, u_lobe, u),
+            Bsdf::RoughConductor(b) => b.sample(wo, u_lobe, u),
         }
     }
 
@@ -100,15 +131,32 @@ impl BsdfModel for Bsdf {
     fn pdf(&self, wo: Vec3, wi: Vec3) -> f32 {
         match self {
             Bsdf::Diffuse(b) => b.pdf(wo, wi),
+            Bsdf::Phong(b) => b.pdf(wo, wi),
+            Bsdf::Mirror(b) => b.pdf(wo, wi),
+            Bsdf::Dielectric(b) => b.pdf(wo, wi),
+            Bsdf::RoughConductor(b) => b.pdf(wo, wi),
         }
     }
 
+    #[inline]
     fn albedo(&self, wo: Vec3) -> Rgb {
-        self.model().albedo(wo)
+        match self {
+            Bsdf::Diffuse(b) => b.albedo(wo),
+            Bsdf::Phong(b) => b.albedo(wo),
+            Bsdf::Mirror(b) => b.albedo(wo),
+            Bsdf::Dielectric(b) => b.albedo(wo),
+            Bsdf::RoughConductor(b) => b.albedo(wo),
+        }
     }
 
     #[inline]
     fn is_delta(&self) -> bool {
-        self.model().is_delta()
+        match self {
+            Bsdf::Diffuse(b) => b.is_delta(),
+            Bsdf::Phong(b) => b.is_delta(),
+            Bsdf::Mirror(b) => b.is_delta(),
+            Bsdf::Dielectric(b) => b.is_delta(),
+            Bsdf::RoughConductor(b) => b.is_delta(),
+        }
     }
 }

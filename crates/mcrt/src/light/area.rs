@@ -78,6 +78,8 @@ pub struct AreaLight {
     pub shape: AreaShape,
     pub radiance: Rgb,
     pub sampling: EmitterSampling,
+    /// The front side is the inside (spheres with `flip_normals`).
+    pub flip: bool,
     /// Scene shape index of the emitting surface.
     pub shape_index: u32,
     area: f32,
@@ -86,7 +88,7 @@ pub struct AreaLight {
 impl AreaLight {
     pub fn new(shape: AreaShape, radiance: Rgb, shape_index: u32) -> Self {
         let area = shape.area();
-        AreaLight { shape, radiance, sampling: EmitterSampling::Area, shape_index, area }
+        AreaLight { shape, radiance, sampling: EmitterSampling::Area, flip: false, shape_index, area }
     }
 
     /// Sampling by solid angle; only spheres support it (else `None`).
@@ -102,7 +104,8 @@ impl AreaLight {
     #[inline]
     fn cone(&self, x: Vec3) -> Option<(Vec3, f32, f32)> {
         let AreaShape::Sphere(s) = &self.shape else { return None };
-        if self.sampling != EmitterSampling::SolidAngle {
+        // from outside, a flipped sphere shows only its back: nothing to sample by cone
+        if self.sampling != EmitterSampling::SolidAngle || self.flip {
             return None;
         }
         let d = s.center - x;
@@ -152,6 +155,7 @@ impl AreaLight {
             return Some(LightSample { wi, dist: t, p: y, n, li: self.radiance, pdf, is_delta: false });
         }
         let (y, n) = self.shape.sample_area(u);
+        let n = if self.flip { -n } else { n };
         let d = y - x;
         let dist2 = d.length_squared();
         if dist2 <= 0.0 {

@@ -5,12 +5,12 @@ use super::desc::{SceneDesc, ShapeDesc, ToWorldDesc};
 use super::load::{obj::load_obj, Source};
 use super::{builtin, Scene, ShapeInfo};
 use crate::accel::Bvh;
-use crate::bsdf::{Bsdf, Diffuse};
+use crate::bsdf::{Bsdf, Dielectric, Diffuse, Mirror, Phong, RoughConductor};
 use crate::camera::{FovAxis, Pinhole};
 use crate::error::Error;
 use crate::geometry::{Mesh, Planar, PlanarKind, Prim, Sphere};
 use crate::integrator::{Integrator, IntegratorSpec};
-use crate::light::{AreaLight, AreaShape, ConstantBackground, Light, LightSelection, LightSelector, PointLight};
+use crate::light::{AreaLight, AreaShape, ConstantBackground, EnvMap, Light, LightSelection, LightSelector, PointLight};
 use crate::math::{Aabb, Rgb, Transform, Vec3};
 use crate::sampling::{Distribution1D, SamplerKind};
 use std::collections::{BTreeMap, HashMap};
@@ -264,14 +264,13 @@ impl Builder<'_> {
         for (name, m) in &d.materials {
             let field = format!("materials.{name}");
             let md = m.get_ref();
-            let bsdf = match md.kind.get_ref().as_str() {
-                "diffuse" => {
-                    let r = match &md.reflectance {
-                        Some(v) => self.rgb(v, &format!("{field}.reflectance"), Some(1.0))?,
-                        None => Rgb::splat(0.5),
-                    };
-                    Bsdf::Diffuse(Diffuse { reflectance: r })
-                }
+            let kind = md.kind.get_ref().as_str();
+            // which parameters each type takes
+            let allowed: &[&str] = match kind {
+                "diffuse" | "mirror" => &["reflectance"],
+                "phong" => &["kd", "ks", "exponent"],
+                "dielectric" => &["int_ior", "ext_ior", "specular_reflectance", "specular_transmittance"],
+                "roughconductor" => &["alpha", "specular_reflectance"],
                 other => {
                     return self.err(
                         md.kind.span(),
@@ -279,6 +278,80 @@ impl Builder<'_> {
                         format!("unknown material `{other}`; allowed: {}", Bsdf::NAMES.join(", ")),
                     )
                 }
+            };
+            let given: [(&str, Option<std::ops::Range<usize>>); 9] = [
+                ("reflectance", md.reflectance.as_ref().map(|v| v.span())),
+                ("kd", md.kd.as_ref().map(|v| v.span())),
+                ("ks", md.ks.as_ref().map(|v| v.span())),
+                ("exponent", md.exponent.as_ref().map(|v| v.span())),
+                ("int_ior", md.int_ior.as_ref().map(|v| v.span())),
+                ("ext_ior", md.ext_ior.as_ref().map(|v| v.span())),
+                ("specular_reflectance", md.specular_reflectance.as_ref().map(|v| v.span())),
+                ("specular_transmittance", md.specular_transmittance.as_ref().map(|v| v.span())),
+                ("alpha", md.alpha.as_ref().map(|v| v.span())),
+            ];
+            for (k, sp) in given {
+                if let Some(sp) = sp {
+                    if !allowed.contains(&k) {
+                        return self.err(
+                            sp,
+                            format!("{field}.{k}"),
+                            format!("not a parameter of `{kind}`; allowed: {}", allowed.join(", ")),
+                        );
+                    }
+                }
+            }
+            // a reflectance-like colour: each channel in [0, 1]
+            let colour = |v: &Option<Spanned<Value>>, key: &str, default: f32| -> Result<Rgb, Error> {
+                match v {
+                    Some(v) => self.rgb(v, &format!("{field}.{key}"), Some(1.0)),
+                    None => Ok(Rgb::splat(default)),
+                }
+            };
+            // a number, checked by `ok` (`rule` says what it requires)
+            let number = |v: &Option<Spanned<f32>>, key: &str, default: f32, ok: fn(f32) -> bool, rule: &str| -> Result<f32, Error> {
+                match v {
+                    Some(v) if ok(*v.get_ref()) => Ok(*v.get_ref()),
+                    Some(v) => self.err(v.span(), format!("{field}.{key}"), format!("{rule}, got {}", v.get_ref())),
+                    None => Ok(default),
+                }
+            };
+            let positive = |x: f32| x.is_finite() && x > 0.0;
+            const POSITIVE: &str = "must be a positive finite number";
+            let bsdf = match kind {
+                "diffuse" => Bsdf::Diffuse(Diffuse { reflectance: colour(&md.reflectance, "reflectance", 0.5)? }),
+                "phong" => {
+                    let kd = colour(&md.kd, "kd", 0.5)?;
+                    let ks = colour(&md.ks, "ks", 0.2)?;
+                    let exponent = number(&md.exponent, "exponent", 30.0, positive, POSITIVE)?;
+                    let sum = kd + ks;
+                    // a little slack for decimal inputs such as 0.7 + 0.3, inexact in binary
+                    if sum.max_component() > 1.0 + 1e-6 {
+                        let (at, key) = match (&md.ks, &md.kd) {
+                            (Some(v), _) => (v.span(), "ks"),
+                            (None, Some(v)) => (v.span(), "kd"),
+                            (None, None) => (m.span(), "ks"),
+                        };
+                        return self.err(
+                            at,
+                            format!("{field}.{key}"),
+                            format!("kd + ks must be at most 1 in every channel (energy conservation), got kd + ks = {:?}", sum.to_array()),
+                        );
+                    }
+                    Bsdf::Phong(Phong { kd, ks, exponent })
+                }
+                "mirror" => Bsdf::Mirror(Mirror { reflectance: colour(&md.reflectance, "reflectance", 1.0)? }),
+                "dielectric" => Bsdf::Dielectric(Dielectric {
+                    int_ior: number(&md.int_ior, "int_ior", 1.5, positive, POSITIVE)?,
+                    ext_ior: number(&md.ext_ior, "ext_ior", 1.0, positive, POSITIVE)?,
+                    specular_reflectance: colour(&md.specular_reflectance, "specular_reflectance", 1.0)?,
+                    specular_transmittance: colour(&md.specular_transmittance, "specular_transmittance", 1.0)?,
+                }),
+                "roughconductor" => Bsdf::RoughConductor(RoughConductor {
+                    alpha: number(&md.alpha, "alpha", 0.1, |a| (1e-4..=1.0).contains(&a), "must be in [0.0001, 1]")?,
+                    specular_reflectance: colour(&md.specular_reflectance, "specular_reflectance", 1.0)?,
+                }),
+                _ => unreachable!("checked above"),
             };
             by_name.insert(name.as_str(), materials.len() as u32);
             materials.push(bsdf);
@@ -315,7 +388,19 @@ impl Builder<'_> {
             };
             let shape_index = shapes.len() as u32;
             let area_shape = self.shape(sd, s.span(), &field, shape_index, &mut prims, &mut meshes)?;
-            let mut info = ShapeInfo { name: sd.name.clone().unwrap_or_else(|| format!("shape{i}")), material, light: None, mesh: None };
+            let area_shape = if sd.flip_normals.as_ref().is_some_and(|f| *f.get_ref()) {
+                flip_built(area_shape, &mut prims, &mut meshes)
+            } else {
+                area_shape
+            };
+            let flip = sd.flip_normals.as_ref().is_some_and(|f| *f.get_ref());
+            let mut info = ShapeInfo {
+                name: sd.name.clone().unwrap_or_else(|| format!("shape{i}")),
+                material,
+                light: None,
+                mesh: None,
+                flip: flip && sd.kind.get_ref() == "sphere",
+            };
             if let AreaShape::Mesh { .. } = &area_shape {
                 if meshes.last().is_some_and(|m: &Mesh| m.normals.is_some()) {
                     info.mesh = Some(meshes.len() as u32 - 1);
@@ -337,8 +422,32 @@ impl Builder<'_> {
                 if !(area > 0.0 && area.is_finite()) {
                     return self.err(e.span(), format!("{field}.emitter"), format!("an emitter needs a positive finite area, got {area}"));
                 }
+                let mut light = AreaLight::new(area_shape, radiance, shape_index);
+                light.flip = info.flip;
+                if let Some(smp) = &ed.sampling {
+                    light = match smp.get_ref().as_str() {
+                        "area" => light,
+                        "solid_angle" => match light.with_solid_angle_sampling() {
+                            Some(l) => l,
+                            None => {
+                                return self.err(
+                                    smp.span(),
+                                    format!("{field}.emitter.sampling"),
+                                    "solid_angle sampling is for spheres only; use area",
+                                )
+                            }
+                        },
+                        other => {
+                            return self.err(
+                                smp.span(),
+                                format!("{field}.emitter.sampling"),
+                                format!("unknown sampling `{other}`; allowed: area, solid_angle"),
+                            )
+                        }
+                    };
+                }
                 info.light = Some(lights.len() as u32);
-                lights.push(Light::Area(AreaLight::new(area_shape, radiance, shape_index)));
+                lights.push(Light::Area(light));
             }
             shapes.push(info);
             if prims.len() > MAX_TRIANGLES {
@@ -366,6 +475,10 @@ impl Builder<'_> {
             }
         }
         let background = match &d.background {
+            Some(b) if b.get_ref().is_table() => {
+                lights.push(Light::EnvMap(self.envmap(b)?));
+                Some(lights.len() - 1)
+            }
             Some(b) => {
                 let radiance = self.rgb(b, "background", None)?;
                 if radiance.is_black() {
@@ -432,6 +545,62 @@ impl Builder<'_> {
             check(&["type", k], at(v.span()))?;
         }
         Err(err)
+    }
+
+    /// `background = { type = "envmap", file = "…exr", scale = 1 }`.
+    fn envmap(&self, b: &Spanned<Value>) -> Result<EnvMap, Error> {
+        let span = b.span();
+        let t = b.get_ref().as_table().expect("checked by the caller");
+        for k in t.keys() {
+            if !["type", "file", "scale"].contains(&k.as_str()) {
+                return self.err(span, format!("background.{k}"), "unknown key; allowed: type, file, scale");
+            }
+        }
+        match t.get("type").and_then(Value::as_str) {
+            Some("envmap") => {}
+            Some(other) => {
+                return self.err(span, "background.type", format!("unknown background `{other}`; allowed: envmap (or an RGB colour)"))
+            }
+            None => return self.err(span, "background.type", "missing; allowed: envmap (or an RGB colour)"),
+        }
+        let Some(file) = t.get("file").and_then(Value::as_str) else {
+            return self.err(span, "background.file", "an envmap needs `file` (a lat-long EXR)");
+        };
+        let scale = match t.get("scale") {
+            None => 1.0,
+            Some(v) => match num(v) {
+                Some(x) if x.is_finite() && x >= 0.0 => x,
+                _ => return self.err(span, "background.scale", "must be a non-negative finite number"),
+            },
+        };
+        let path = self.src.dir.join(file);
+        if !path.is_file() {
+            return self.err(span, "background.file", format!("cannot read `{}`: no such file", path.display()));
+        }
+        let (w, h, mut rgb) = crate::image::read_exr(&path)?;
+        if w as i64 > MAX_RESOLUTION || h as i64 > MAX_RESOLUTION || w == 0 || h == 0 {
+            return self.err(
+                span,
+                "background.file",
+                format!("{}: {w}x{h} pixels; each side must be in 1..={MAX_RESOLUTION}", path.display()),
+            );
+        }
+        if let Some(i) = rgb.iter().position(|v| !(v.is_finite() && *v >= 0.0)) {
+            let px = i / 3;
+            return self.err(
+                span,
+                "background.file",
+                format!(
+                    "{}: pixel ({}, {}) is {} (must be finite and non-negative)",
+                    path.display(),
+                    px % w as usize,
+                    px / w as usize,
+                    rgb[i]
+                ),
+            );
+        }
+        rgb.iter_mut().for_each(|v| *v *= scale);
+        Ok(EnvMap::new(w as usize, h as usize, &rgb))
     }
 
     fn camera(&self, d: &SceneDesc, width: u32, height: u32) -> Result<Pinhole, Error> {
@@ -644,5 +813,40 @@ impl Builder<'_> {
             }
             _ => unreachable!("checked above"),
         }
+    }
+}
+
+/// Turns a just-built shape inside out: planar normals negated, mesh windings reversed and
+/// shading normals negated (the primitives of the shape are the last ones in `prims`).
+/// Spheres are flipped by their `ShapeInfo` instead.
+fn flip_built(shape: AreaShape, prims: &mut [Prim], meshes: &mut [Mesh]) -> AreaShape {
+    match shape {
+        AreaShape::Planar(mut p) => {
+            p.n = -p.n;
+            if let Some(Prim::Planar(q)) = prims.last_mut() {
+                q.n = -q.n;
+            }
+            AreaShape::Planar(p)
+        }
+        AreaShape::Mesh { mut triangles, by_area } => {
+            for t in triangles.iter_mut() {
+                std::mem::swap(&mut t.p1, &mut t.p2);
+            }
+            let n = triangles.len();
+            let start = prims.len() - n;
+            for (p, t) in prims[start..].iter_mut().zip(&triangles) {
+                *p = Prim::Triangle(*t);
+            }
+            if let Some(m) = meshes.last_mut() {
+                for ix in m.indices.iter_mut() {
+                    ix.swap(1, 2);
+                }
+                if let Some(ns) = &mut m.normals {
+                    ns.iter_mut().for_each(|v| *v = -*v);
+                }
+            }
+            AreaShape::Mesh { triangles, by_area }
+        }
+        s @ AreaShape::Sphere(_) => s,
     }
 }

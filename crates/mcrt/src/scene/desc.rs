@@ -65,7 +65,20 @@ pub struct SamplerDesc {
 pub struct MaterialDesc {
     #[serde(rename = "type")]
     pub kind: Spanned<String>,
+    // diffuse, mirror (colour)
     pub reflectance: Option<Spanned<Value>>,
+    // phong (colours, number)
+    pub kd: Option<Spanned<Value>>,
+    pub ks: Option<Spanned<Value>>,
+    pub exponent: Option<Spanned<f32>>,
+    // dielectric (numbers, colours)
+    pub int_ior: Option<Spanned<f32>>,
+    pub ext_ior: Option<Spanned<f32>>,
+    pub specular_transmittance: Option<Spanned<Value>>,
+    // dielectric, roughconductor (colour)
+    pub specular_reflectance: Option<Spanned<Value>>,
+    // roughconductor (number)
+    pub alpha: Option<Spanned<f32>>,
 }
 
 #[derive(Debug, Deserialize)]
@@ -78,6 +91,8 @@ pub struct ShapeDesc {
     /// A 4x4 row-major matrix, or a list of `{translate}`, `{rotate}`, `{scale}` steps.
     pub to_world: Option<Spanned<ToWorldDesc>>,
     pub emitter: Option<Spanned<EmitterDesc>>,
+    /// Turns the front side (normals, emission, one-sided BSDFs) inside out.
+    pub flip_normals: Option<Spanned<bool>>,
     // sphere
     pub center: Option<Spanned<[f32; 3]>>,
     pub radius: Option<Spanned<f32>>,
@@ -120,6 +135,8 @@ pub struct EmitterDesc {
     #[serde(rename = "type")]
     pub kind: Option<Spanned<String>>,
     pub radiance: Spanned<Value>,
+    /// `area` (default) or `solid_angle` (spheres only).
+    pub sampling: Option<Spanned<String>>,
 }
 
 #[derive(Debug, Deserialize)]

@@ -31,6 +31,9 @@ pub struct ShapeInfo {
     pub light: Option<u32>,
     /// Index into [`Scene::meshes`] for meshes with shading normals.
     pub mesh: Option<u32>,
+    /// Spheres with `flip_normals`: the front side is the inside. (Planar shapes and meshes
+    /// are flipped when they are built.)
+    pub flip: bool,
 }
 
 /// A scene ready to render.
@@ -128,8 +131,9 @@ impl Scene {
                 }
             }
             Prim::Sphere(s) => {
-                let n = (ray.at(h.hit.t) - s.center).normalize();
-                (s.center + n * s.radius, n, n)
+                let d = (ray.at(h.hit.t) - s.center).normalize();
+                let n = if self.shapes[s.shape as usize].flip { -d } else { d };
+                (s.center + d * s.radius, n, n)
             }
             Prim::Planar(q) => (q.point(crate::math::Vec2::new(h.hit.u, h.hit.v)), q.n, q.n),
         };

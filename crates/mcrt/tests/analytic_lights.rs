@@ -1,0 +1,121 @@
+//! Estimators against closed forms: irradiance under a constant sky (`E = π L`), from a disk
+//! light (`E = π L R² / (h² + R²)`), from a rectangle light (the view factor of a parallel
+//! rectangle), and direct light from a sphere light on a Lambertian plane
+//! (`L_o = ρ L r² / d²`).
+//!
+//! The camera looks straight down at the origin with a 0.01° field of view, so every pixel
+//! sees the point below the light (the irradiance changes by a relative 1e-9 across it).
+//! Each case is a z-test of the image mean against the closed form with the standard error
+//! from the render's own per-pixel variance (thousands of independent samples: close to
+//! normal), Šidák-corrected over the cases of the test at family-wise α = 1e-4. The seeds
+//! are fixed, so the outcome never changes between runs.
+
+mod common;
+use common::*;
+use std::f64::consts::PI;
+
+/// A plane through the origin facing +y, seen from above, plus `extra` TOML (tables; a
+/// top-level key such as `background` goes first).
+fn plane_scene(extra: &str, albedo: f64) -> mcrt::Scene {
+    let (top, tables) = if extra.starts_with('[') { ("", extra) } else { (extra, "") };
+    scene(&format!(
+        r#"
+{top}
+[camera]
+origin = [0, 0.2, 0]
+target = [0, 0, 0]
+up = [0, 0, -1]
+fov = 0.01
+[film]
+width = 8
+height = 8
+[materials.m]
+type = "diffuse"
+reflectance = {albedo}
+[[shapes]]
+type = "rectangle"
+material = "m"
+to_world = [{{ rotate = {{ axis = [1, 0, 0], angle = -90 }} }}, {{ scale = 100 }}]
+{tables}
+"#
+    ))
+}
+
+fn check(cases: &[(&mcrt::Scene, &str, f64)], spp: u32) {
+    let z = z_sidak(1e-4, cases.len());
+    for (i, (s, spec, expected)) in cases.iter().enumerate() {
+        let (m, se) = mean_and_se(&render_film(s, spec, spp, 17 + i as u64));
+        assert_mean(spec, m, se, *expected, z);
+    }
+}
+
+#[test]
+fn constant_sky_irradiance_is_pi_l() {
+    let l = 0.7;
+    let s = plane_scene(&format!("background = {l}"), 0.5);
+    check(
+        &[
+            (&s, "irradiance:strategy=uniform", PI * l),
+            (&s, "irradiance:strategy=light", PI * l),
+            (&s, "irradiance:strategy=cosine", PI * l),
+        ],
+        256,
+    );
+    // cosine sampling cancels cos θ / p exactly: every sample is π L, zero variance
+    let film = render_film(&s, "irradiance:strategy=cosine", 16, 3);
+    for p in &film.pixels {
+        assert!((p.mean()[0] - PI * l).abs() < 1e-5 && p.variance_of_mean()[0] < 1e-10, "{:?}", p);
+    }
+}
+
+#[test]
+fn disk_light_irradiance() {
+    let (l, r, h): (f64, f64, f64) = (2.0, 0.5, 1.0);
+    let disk = format!(
+        "[[shapes]]\ntype = \"disk\"\nto_world = [{{ translate = [0, {h}, 0] }}, {{ rotate = {{ axis = [1, 0, 0], angle = 90 }} }}, {{ scale = {r} }}]\nemitter = {{ radiance = {l} }}"
+    );
+    let s = plane_scene(&disk, 0.5);
+    let e = PI * l * r * r / (h * h + r * r);
+    check(&[(&s, "irradiance:strategy=uniform", e), (&s, "irradiance:strategy=cosine", e), (&s, "irradiance:strategy=light", e)], 256);
+}
+
+#[test]
+fn rectangle_light_irradiance() {
+    let (l, a, b, h): (f64, f64, f64, f64) = (3.0, 0.4, 0.25, 0.8);
+    let rect = format!(
+        "[[shapes]]\ntype = \"rectangle\"\nto_world = [{{ translate = [0, {h}, 0] }}, {{ rotate = {{ axis = [1, 0, 0], angle = 90 }} }}, {{ scale = [{a}, {b}, 1] }}]\nemitter = {{ radiance = {l} }}"
+    );
+    let s = plane_scene(&rect, 0.5);
+    // view factor of a parallel a x b rectangle with a corner above the point (X = a/h, Y = b/h):
+    // F = (1/2π) [X/√(1+X²) atan(Y/√(1+X²)) + Y/√(1+Y²) atan(X/√(1+Y²))]; four quadrants
+    let (x, y) = (a / h, b / h);
+    let f = (x / (1.0 + x * x).sqrt() * (y / (1.0 + x * x).sqrt()).atan() + y / (1.0 + y * y).sqrt() * (x / (1.0 + y * y).sqrt()).atan())
+        / (2.0 * PI);
+    let e = 4.0 * PI * l * f;
+    check(&[(&s, "irradiance:strategy=uniform", e), (&s, "irradiance:strategy=cosine", e), (&s, "irradiance:strategy=light", e)], 256);
+}
+
+#[test]
+fn sphere_light_on_a_lambertian_plane() {
+    let (l, r, d, rho): (f64, f64, f64, f64) = (5.0, 0.1, 0.6, 0.8);
+    let light = |sampling: &str| {
+        format!(
+            "[[shapes]]\ntype = \"sphere\"\ncenter = [0, {d}, 0]\nradius = {r}\nemitter = {{ radiance = {l}, sampling = \"{sampling}\" }}"
+        )
+    };
+    let area = plane_scene(&light("area"), rho);
+    let cone = plane_scene(&light("solid_angle"), rho);
+    let lo = rho * l * r * r / (d * d);
+    check(
+        &[
+            (&area, "direct:strategy=light", lo),
+            (&cone, "direct:strategy=light", lo),
+            (&area, "direct:strategy=bsdf", lo),
+            (&area, "direct:strategy=mis,heuristic=balance", lo),
+            (&cone, "direct:strategy=mis,heuristic=power", lo),
+            (&cone, "direct:strategy=mis,mis=one,heuristic=balance", lo),
+            (&area, "path:max_depth=2", lo),
+        ],
+        1024,
+    );
+}

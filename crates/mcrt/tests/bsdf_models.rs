@@ -1,0 +1,720 @@
+//! The scattering models `phong`, `roughconductor`, `mirror` and `dielectric` of `mcrt::bsdf`,
+//! against the contract of its module docs and against their own formulas, and the checks
+//! the scene loader makes of their parameters.
+//!
+//! **Statistics, and why a wrong model cannot pass by accident.** All seeds are fixed, so each
+//! test always passes or always fails; the levels say how often a correct model would fail
+//! over random seeds.
+//! - *Chi-square* of `sample` against `pdf` (phong, roughconductor): `10^6` samples per case,
+//!   binned twice over the whole sphere, once on a 25 x 51 grid in `(cos θ, φ)` of the shading
+//!   frame and once in a frame around the mirror direction, on a 21 x 41 grid over a cap that
+//!   holds most of the glossy lobe plus one cell for the rest of the sphere (the peak of a narrow
+//!   lobe then spans many cells). Expected counts are the pdf integrated over each cell by
+//!   adaptive quadrature (`testkit::quad`), rejected samples fall in a cell of probability
+//!   `1 - ∫ pdf`, cells expected below 5 are pooled, and the p-value is the regularized upper
+//!   incomplete gamma function `Q(dof/2, χ²/2)`. Each test is held to the Šidák level
+//!   `1 - (1 - α)^(1/N_CHI2)` with `α = 0.01` for the family of all of them. A direction where
+//!   the pdf is 0 fails outright. A density wrong by a relative `ε` over a region of
+//!   probability `m` raises the statistic by about `n m ε²` (its non-centrality): 2500 for
+//!   `ε = 5%` everywhere and 250 over a tenth of the sphere, against a standard deviation
+//!   `sqrt(2 dof) ≈ 40` of the statistic and a level of about 3.7 of them. Checked: scaling
+//!   `α` by 1.03 in `RoughConductor::pdf` alone, or phong's glossy density by 1.05, fails
+//!   nearly every one of these tests.
+//! - *z-tests* (an albedo estimated from samples against its quadrature value, the frequency of
+//!   reflection against the Fresnel factor): `|z| < 5`, which a correct model exceeds with
+//!   probability `5.7e-7` per test; the standard errors are estimated from the same samples.
+//! - *Energy*: the mean sample weight, an estimate of `∫ f |cos θ_i| dω_i`, must not exceed 1
+//!   (nor the model's `albedo`, documented as exact or an upper bound) by more than 4 standard
+//!   errors: probability `3.2e-5` per case for a model right at the bound.
+//! - *Identities* (sample against `eval`/`pdf`, reciprocity, Snell's law, the ideal weights)
+//!   hold per sample up to `f32` rounding (relative `1e-5`, a few dozen ulps), and a wrong
+//!   formula is off by far more.
+
+use mcrt::bsdf::{fresnel_dielectric, reflect, Bsdf, BsdfModel, BsdfSample, Dielectric, Diffuse, Lobe, Mirror, Phong, RoughConductor};
+use mcrt::math::{Frame, Rgb, Vec2, Vec3};
+use mcrt::sampling::{warp, Pcg32};
+use mcrt::scene::build::build_scene;
+use mcrt::scene::load::Source;
+use std::f64::consts::PI;
+use std::sync::atomic::{AtomicUsize, Ordering};
+use std::sync::Mutex;
+use testkit::{direction, integrate_2d, Chi2Result, MeanVar, Quadrature, SphereGrid};
+
+/// Family-wise significance of the chi-square tests, and their number: (10 phong + 3 GGX
+/// configurations) x 4 directions `wo` x 2 grids.
+const ALPHA: f64 = 0.01;
+const N_CHI2: usize = (10 + 3) * 4 * 2;
+const CHI2_SAMPLES: u64 = 1_000_000;
+/// Two-sided z-test threshold: `P(|Z| > 5) = 5.7e-7`.
+const Z_MAX: f64 = 5.0;
+/// One-sided energy bound: `P(Z > 4) = 3.2e-5`.
+const Z_ENERGY: f64 = 4.0;
+/// Relative agreement of quantities computed two ways in `f32`.
+const REL: f32 = 1e-5;
+
+// ---------------------------------------------------------------------------------------
+// cases
+
+fn dir(theta_deg: f32, phi_deg: f32) -> Vec3 {
+    let (t, p) = (theta_deg.to_radians(), phi_deg.to_radians());
+    Vec3::new(t.sin() * p.cos(), t.sin() * p.sin(), t.cos())
+}
+
+/// Directions above the surface: normal incidence, 30 and 60 degrees, and grazing
+/// (`cos θ = 0.1`), at assorted azimuths.
+fn wos() -> [Vec3; 4] {
+    [Vec3::Z, dir(30.0, 20.0), dir(60.0, 135.0), dir(0.1f32.acos().to_degrees(), 250.0)]
+}
+
+/// Exponents 1, 10, 100, each with a mostly diffuse, a mostly glossy and a purely glossy mix,
+/// and one purely diffuse configuration.
+fn phong_cases() -> Vec<(String, Phong)> {
+    let mixes = [(Rgb::new(0.6, 0.3, 0.1), Rgb::splat(0.3)), (Rgb::splat(0.1), Rgb::new(0.8, 0.7, 0.6)), (Rgb::BLACK, Rgb::splat(0.9))];
+    let mut v = Vec::new();
+    for n in [1.0, 10.0, 100.0] {
+        for (kd, ks) in mixes {
+            v.push((format!("phong n = {n}, kd = {:?}, ks = {:?}", kd.to_array(), ks.to_array()), Phong { kd, ks, exponent: n }));
+        }
+    }
+    v.push(("phong kd only".into(), Phong { kd: Rgb::new(0.7, 0.5, 0.3), ks: Rgb::BLACK, exponent: 10.0 }));
+    v
+}
+
+fn ggx_cases() -> Vec<(String, RoughConductor)> {
+    [0.05, 0.2, 0.7]
+        .into_iter()
+        .map(|alpha| (format!("roughconductor alpha = {alpha}"), RoughConductor { alpha, specular_reflectance: Rgb::new(1.0, 0.8, 0.6) }))
+        .collect()
+}
+
+/// The non-delta models under test, with the cosine of the cap (around the mirror direction)
+/// that the second chi-square grid covers: about 95% of the phong lobe (`P(cos α < c) =
+/// c^(n+1)`), about 90% of the GGX normals (`P(tan² θ_h < 9 α²) = 0.9`, and `ωi` turns by
+/// `2 θ_h`).
+fn glossy_cases() -> Vec<(String, Bsdf, f64)> {
+    let mut v: Vec<(String, Bsdf, f64)> =
+        phong_cases().into_iter().map(|(n, p)| (n, Bsdf::Phong(p.clone()), 0.05f64.powf(1.0 / (p.exponent as f64 + 1.0)))).collect();
+    for (n, g) in ggx_cases() {
+        let cap = (2.0 * (3.0 * g.alpha as f64).atan()).min(PI - 0.1).cos();
+        v.push((n, Bsdf::RoughConductor(g), cap));
+    }
+    v
+}
+
+// ---------------------------------------------------------------------------------------
+// helpers
+
+fn to_f64(w: Vec3) -> [f64; 3] {
+    [w.x as f64, w.y as f64, w.z as f64]
+}
+
+fn to_vec3(d: [f64; 3]) -> Vec3 {
+    Vec3::new(d[0] as f32, d[1] as f32, d[2] as f32)
+}
+
+fn rel_close(a: f32, b: f32, rel: f32) -> bool {
+    a == b || (a - b).abs() <= rel * a.abs().max(b.abs())
+}
+
+fn rgb_close(a: Rgb, b: Rgb, rel: f32) -> bool {
+    (0..3).all(|c| rel_close(a[c], b[c], rel))
+}
+
+fn draw(bsdf: &impl BsdfModel, wo: Vec3, rng: &mut Pcg32) -> Option<BsdfSample> {
+    let u_lobe = rng.next_f32();
+    bsdf.sample(wo, u_lobe, Vec2::new(rng.next_f32(), rng.next_f32()))
+}
+
+/// `f(i, item)` for every item, on all cores (results in order).
+fn par_map<T: Sync, R: Send>(items: &[T], f: impl Fn(usize, &T) -> R + Sync) -> Vec<R> {
+    let next = AtomicUsize::new(0);
+    let out: Mutex<Vec<Option<R>>> = Mutex::new((0..items.len()).map(|_| None).collect());
+    let threads = std::thread::available_parallelism().map_or(4, |n| n.get()).clamp(1, items.len().max(1));
+    std::thread::scope(|s| {
+        for _ in 0..threads {
+            s.spawn(|| loop {
+                let i = next.fetch_add(1, Ordering::Relaxed);
+                if i >= items.len() {
+                    break;
+                }
+                let r = f(i, &items[i]);
+                out.lock().unwrap()[i] = Some(r);
+            });
+        }
+    });
+    out.into_inner().unwrap().into_iter().map(|r| r.expect("every item mapped")).collect()
+}
+
+/// Quadrature settings for the integrals of this file: a relative `1e-5` per piece, well above
+/// the `f32` noise of the integrands (the default `1e-6` costs ten times as much here); the
+/// normalisation integrals of [`ggx_normalisation`] come out within `2e-6` of 1 with it.
+const QUAD: Quadrature = Quadrature { tol: 1e-11, rel: 1e-5, min_depth: 1, max_depth: 20, probe: 1e-3 };
+
+/// `∫ g dω` over the band `z0 ≤ cos θ ≤ z1` of the sphere, by adaptive quadrature over a
+/// grid of 32 x 64 cells in `(cos θ, φ)` (fine enough that each cell sees the peak of the
+/// narrowest lobe tested). A jump of `g` must lie on an edge of the band.
+fn band_integral(g: &dyn Fn([f64; 3]) -> f64, z0: f64, z1: f64) -> f64 {
+    let (n_cos, n_phi) = (32, 64);
+    let q = QUAD;
+    let h = |z: f64, phi: f64| g(direction(z, phi));
+    let mut sum = 0.0;
+    for i in 0..n_cos {
+        for j in 0..n_phi {
+            let (za, zb) = (z0 + (z1 - z0) * i as f64 / n_cos as f64, z0 + (z1 - z0) * (i + 1) as f64 / n_cos as f64);
+            let (p0, p1) = (2.0 * PI * j as f64 / n_phi as f64, 2.0 * PI * (j + 1) as f64 / n_phi as f64);
+            sum += integrate_2d(&h, za, zb, p0, p1, &q);
+        }
+    }
+    sum
+}
+
+/// `∫ g dω` over the upper hemisphere.
+fn hemisphere_integral(g: &dyn Fn([f64; 3]) -> f64) -> f64 {
+    band_integral(g, 0.0, 1.0)
+}
+
+/// The directional albedo `∫ f cos θ_i dω_i` per channel, by quadrature.
+fn albedo_by_quadrature(bsdf: &impl BsdfModel, wo: Vec3) -> [f64; 3] {
+    [0, 1, 2].map(|c| hemisphere_integral(&|w| bsdf.eval(wo, to_vec3(w))[c] as f64 * w[2]))
+}
+
+/// Mean sample weight per channel over `n` samples (a rejected sample counts 0); with
+/// `undo_radiance_scale`, refracted weights are multiplied by `η²`.
+fn mean_weight(bsdf: &impl BsdfModel, wo: Vec3, n: usize, seed: u64, undo_radiance_scale: bool) -> [MeanVar; 3] {
+    let mut rng = Pcg32::new(seed, 3);
+    let mut m = [MeanVar::new(); 3];
+    for _ in 0..n {
+        let w = match draw(bsdf, wo, &mut rng) {
+            Some(s) if undo_radiance_scale => s.weight * (s.eta * s.eta),
+            Some(s) => s.weight,
+            None => Rgb::BLACK,
+        };
+        for (c, mc) in m.iter_mut().enumerate() {
+            mc.add(w[c] as f64);
+        }
+    }
+    m
+}
+
+// ---------------------------------------------------------------------------------------
+// phong and roughconductor: sampling against pdf
+
+#[test]
+fn chi2_sample_matches_pdf() {
+    let mut jobs = Vec::new();
+    for (name, bsdf, cap) in glossy_cases() {
+        for wo in wos() {
+            jobs.push((name.clone(), bsdf.clone(), cap, wo));
+        }
+    }
+    assert_eq!(2 * jobs.len(), N_CHI2, "N_CHI2 must count every chi-square test of this file");
+    let results: Vec<[Chi2Result; 2]> = par_map(&jobs, |k, (name, bsdf, cap, wo)| {
+        let wo = *wo;
+        let seed = 1000 + k as u64;
+        let mut rng = Pcg32::new(seed, 0);
+        let local = SphereGrid { quad: QUAD, ..SphereGrid::sphere().with_resolution(25, 51) }.chi2(
+            &format!("{name}, wo = {wo}, shading frame"),
+            CHI2_SAMPLES,
+            || draw(bsdf, wo, &mut rng).map(|s| to_f64(s.wi)),
+            |wi| bsdf.pdf(wo, to_vec3(wi)) as f64,
+        );
+        let frame = Frame::from_normal(reflect(wo));
+        let mut rng = Pcg32::new(seed, 1);
+        let lobe = SphereGrid { quad: QUAD, ..SphereGrid::cap(*cap).with_resolution(21, 41) }.chi2(
+            &format!("{name}, wo = {wo}, cap cos >= {cap:.4} around the mirror direction"),
+            CHI2_SAMPLES,
+            || draw(bsdf, wo, &mut rng).map(|s| to_f64(frame.to_local(s.wi))),
+            |w| bsdf.pdf(wo, frame.to_world(to_vec3(w)).normalize()) as f64,
+        );
+        [local, lobe]
+    });
+    let failed: Vec<String> = results.iter().flatten().filter(|r| !r.passes(ALPHA, N_CHI2)).map(|r| r.to_string()).collect();
+    assert!(failed.is_empty(), "{} of {N_CHI2} chi-square tests failed:\n{}", failed.len(), failed.join("\n"));
+}
+
+/// Each sample's `f`, `pdf` and `weight` against `eval`, `pdf` and `f cos θ_i / pdf`.
+#[test]
+fn sample_agrees_with_eval_and_pdf() {
+    let mut rng = Pcg32::new(7, 2);
+    for (name, bsdf, _) in glossy_cases() {
+        assert!(!bsdf.is_delta(), "{name}");
+        for wo in wos() {
+            let mut accepted = 0;
+            for _ in 0..20_000 {
+                let Some(s) = draw(&bsdf, wo, &mut rng) else { continue };
+                accepted += 1;
+                let ctx = || format!("{name}, wo = {wo}, wi = {}", s.wi);
+                assert!((s.wi.length() - 1.0).abs() < 1e-5, "{}: wi is not a unit vector", ctx());
+                assert!(s.wi.z > 0.0, "{}: a reflection below the surface", ctx());
+                assert!(matches!(s.lobe, Lobe::Diffuse | Lobe::Glossy) && !s.is_delta() && s.eta == 1.0, "{}: {s:?}", ctx());
+                assert!(s.pdf > 0.0 && s.pdf.is_finite(), "{}: pdf {}", ctx(), s.pdf);
+                let f = bsdf.eval(wo, s.wi);
+                assert!(rgb_close(s.f, f, REL), "{}: f = {:?}, eval = {f:?}", ctx(), s.f);
+                let p = bsdf.pdf(wo, s.wi);
+                assert!(rel_close(s.pdf, p, REL), "{}: pdf = {}, pdf() = {p}", ctx(), s.pdf);
+                let w = s.f * (s.wi.z / s.pdf);
+                assert!(rgb_close(s.weight, w, REL), "{}: weight = {:?}, f cos / pdf = {w:?}", ctx(), s.weight);
+            }
+            // phong loses glossy samples below the surface, but none at normal incidence
+            assert!(accepted > 0, "{name}, wo = {wo}: every sample rejected");
+            if wo == Vec3::Z && matches!(bsdf, Bsdf::Phong(_)) {
+                assert_eq!(accepted, 20_000, "{name}: samples rejected at normal incidence");
+            }
+        }
+    }
+}
+
+/// One-sided models: nothing below the surface, from either direction.
+#[test]
+fn one_sided() {
+    let mut rng = Pcg32::new(11, 2);
+    let below = [-Vec3::Z, Vec3::new(0.6, 0.0, -0.8), Vec3::new(0.0, 1.0, 0.0)];
+    let mut models: Vec<(String, Bsdf)> = glossy_cases().into_iter().map(|(n, b, _)| (n, b)).collect();
+    models.push(("mirror".into(), Bsdf::Mirror(Mirror { reflectance: Rgb::WHITE })));
+    for (name, bsdf) in models {
+        for wo in below {
+            assert!(bsdf.albedo(wo).is_black(), "{name}: albedo below the surface, wo = {wo}");
+            for _ in 0..200 {
+                assert!(draw(&bsdf, wo, &mut rng).is_none(), "{name}: a sample for wo = {wo} below the surface");
+                let wi = warp::square_to_uniform_sphere(Vec2::new(rng.next_f32(), rng.next_f32()));
+                assert!(bsdf.eval(wo, wi).is_black() && bsdf.pdf(wo, wi) == 0.0, "{name}: wo = {wo}, wi = {wi}");
+                assert!(bsdf.eval(wi, wo).is_black() && bsdf.pdf(wi, wo) == 0.0, "{name}: wo = {wi}, wi = {wo}");
+            }
+        }
+    }
+}
+
+#[test]
+fn reciprocity() {
+    let mut rng = Pcg32::new(12, 2);
+    for (name, bsdf, _) in glossy_cases() {
+        for _ in 0..20_000 {
+            let wo = warp::square_to_uniform_hemisphere(Vec2::new(rng.next_f32(), rng.next_f32()));
+            let wi = warp::square_to_uniform_hemisphere(Vec2::new(rng.next_f32(), rng.next_f32()));
+            let (a, b) = (bsdf.eval(wo, wi), bsdf.eval(wi, wo));
+            assert!(rgb_close(a, b, REL), "{name}: f(wo = {wo}, wi = {wi}) = {a:?} but f(wi, wo) = {b:?}");
+        }
+    }
+}
+
+// ---------------------------------------------------------------------------------------
+// energy
+
+/// The mean weight, an estimate of `∫ f |cos θ_i| dω_i`, is at most 1 and at most the
+/// model's `albedo` (exact or an upper bound); where `albedo` is exact (mirror, dielectric) it
+/// also matches it. For the dielectric the radiance scale `1/η²` of refraction, which moves
+/// radiance between media without absorbing energy, is undone first.
+#[test]
+fn energy_is_conserved() {
+    let mut models: Vec<(String, Bsdf, bool)> = glossy_cases().into_iter().map(|(n, b, _)| (n, b, false)).collect();
+    for n in [1.0, 100.0] {
+        models.push((
+            format!("phong kd + ks = 1, n = {n}"),
+            Bsdf::Phong(Phong { kd: Rgb::splat(0.5), ks: Rgb::splat(0.5), exponent: n }),
+            false,
+        ));
+    }
+    for alpha in [0.05, 0.7] {
+        models.push((
+            format!("white roughconductor alpha = {alpha}"),
+            Bsdf::RoughConductor(RoughConductor { alpha, specular_reflectance: Rgb::WHITE }),
+            false,
+        ));
+    }
+    models.push(("mirror".into(), Bsdf::Mirror(Mirror { reflectance: Rgb::new(1.0, 0.9, 0.5) }), true));
+    let glass =
+        |int_ior, ext_ior, r, t| Bsdf::Dielectric(Dielectric { int_ior, ext_ior, specular_reflectance: r, specular_transmittance: t });
+    models.push(("glass".into(), glass(1.5, 1.0, Rgb::WHITE, Rgb::WHITE), true));
+    models.push(("tinted glass in water".into(), glass(1.5, 1.33, Rgb::new(0.9, 1.0, 0.3), Rgb::new(1.0, 0.5, 0.7)), true));
+    let mut jobs = Vec::new();
+    for (name, bsdf, exact) in models {
+        let two_sided = matches!(bsdf, Bsdf::Dielectric(_));
+        for wo in wos() {
+            jobs.push((name.clone(), bsdf.clone(), exact, wo));
+            if two_sided {
+                jobs.push((name.clone(), bsdf.clone(), exact, -wo));
+            }
+        }
+    }
+    par_map(&jobs, |k, (name, bsdf, exact, wo)| {
+        let m = mean_weight(bsdf, *wo, 200_000, 500 + k as u64, true);
+        let albedo = bsdf.albedo(*wo);
+        for (c, mc) in m.iter().enumerate() {
+            let (mean, se) = (mc.mean(), mc.std_error());
+            let ctx = format!("{name}, wo = {wo}, channel {c}: mean weight {mean:.6} ± {se:.2e}, albedo {}", albedo[c]);
+            assert!(mean <= 1.0 + Z_ENERGY * se + 1e-6, "{ctx}: more energy out than in");
+            assert!(mean <= albedo[c] as f64 + Z_ENERGY * se + 1e-6, "{ctx}: above the albedo");
+            if *exact {
+                assert!((mean - albedo[c] as f64).abs() <= Z_MAX * se + 1e-5, "{ctx}: the albedo is not exact");
+            }
+        }
+    });
+}
+
+/// `ρ(wo)` estimated from the sample weights (with rejected samples as 0) against the
+/// integral `∫ f cos θ_i dω_i` by quadrature (z-test); this checks the sampler's weights as a
+/// whole, including the losses below the horizon. `albedo` is an upper bound, exact at normal
+/// incidence for phong.
+#[test]
+fn albedo_matches_quadrature() {
+    let mut jobs = Vec::new();
+    for (name, bsdf, _) in glossy_cases() {
+        for wo in wos() {
+            jobs.push((name.clone(), bsdf.clone(), wo));
+        }
+    }
+    jobs.push(("phong kd + ks = 1".into(), Bsdf::Phong(Phong { kd: Rgb::splat(0.4), ks: Rgb::splat(0.6), exponent: 5.0 }), wos()[2]));
+    par_map(&jobs, |k, (name, bsdf, wo)| {
+        let quad = albedo_by_quadrature(bsdf, *wo);
+        let m = mean_weight(bsdf, *wo, 1_000_000, 700 + k as u64, false);
+        let albedo = bsdf.albedo(*wo);
+        for c in 0..3 {
+            let t = m[c].z_test(quad[c]);
+            let ctx = format!("{name}, wo = {wo}, channel {c}");
+            // the quadrature's own error (about 1e-6) matters only when the weights have no
+            // variance, as with ideal sampling
+            assert!((t.mean - t.expected).abs() < Z_MAX * t.se + 2e-6, "{ctx}: {t}");
+            assert!(albedo[c] as f64 >= quad[c] - 1e-5, "{ctx}: albedo {} below ρ = {}", albedo[c], quad[c]);
+            if matches!(bsdf, Bsdf::Phong(_)) && *wo == Vec3::Z {
+                assert!((albedo[c] as f64 - quad[c]).abs() < 1e-4, "{ctx}: albedo {} != ρ = {} at normal incidence", albedo[c], quad[c]);
+            }
+        }
+    });
+}
+
+/// With `ks = 0`, phong samples are cosine-distributed, proportional to `f cos θ_i`: none is
+/// lost, and every weight is `kd`, exactly. Includes `u` on the edges of the square, which the
+/// concentric map sends to the horizon.
+#[test]
+fn phong_diffuse_sampling_is_ideal() {
+    let mut rng = Pcg32::new(13, 2);
+    for kd in [Rgb::new(0.7, 0.5, 0.3), Rgb::splat(1.0), Rgb::new(0.0, 0.2, 0.9)] {
+        for exponent in [1.0, 30.0] {
+            let p = Phong { kd, ks: Rgb::BLACK, exponent };
+            for wo in wos() {
+                for _ in 0..20_000 {
+                    let s = draw(&p, wo, &mut rng).unwrap_or_else(|| panic!("no sample for wo = {wo}"));
+                    assert_eq!(s.weight, kd, "kd = {kd:?}, wo = {wo}, wi = {}", s.wi);
+                    assert_eq!(s.lobe, Lobe::Diffuse);
+                }
+                for u in [Vec2::ZERO, Vec2::new(0.0, 0.3), Vec2::new(0.7, 0.0)] {
+                    let s = p.sample(wo, 0.5, u).unwrap_or_else(|| panic!("no sample for wo = {wo}, u = {u}"));
+                    assert!(s.wi.z > 0.0 && s.weight == kd, "wo = {wo}, u = {u}: {s:?}");
+                }
+                assert_eq!(p.albedo(wo), kd);
+            }
+        }
+    }
+}
+
+// ---------------------------------------------------------------------------------------
+// roughconductor: the microfacet distribution
+
+/// `∫ D cos θ_h dω_h = 1`, `∫ D_wo dω_h = 1`, and `∫ pdf dω_i = 1 - P(rejection)`, with
+/// `P(rejection)` the same density `G1(wo) D(h) / (4 cos θ_o)` (`h = (wo + wi)/|wo + wi|`)
+/// integrated over the directions `wi` below the surface (it vanishes below
+/// `cos θ_i = -cos θ_o`, where `h` leaves the upper hemisphere: that jump and the horizon are
+/// edges of the bands integrated over). At normal incidence `P(rejection) = α² / (1 + α²)`.
+#[test]
+fn ggx_normalisation() {
+    let mut jobs = Vec::new();
+    for (name, g) in ggx_cases() {
+        for wo in wos() {
+            jobs.push((name.clone(), g.clone(), wo));
+        }
+    }
+    par_map(&jobs, |_, (name, g, wo)| {
+        let wo = *wo;
+        let ctx = format!("{name}, wo = {wo}");
+        let d = hemisphere_integral(&|h| g.distribution(to_vec3(h)) as f64 * h[2]);
+        assert!((d - 1.0).abs() < 2e-5, "{ctx}: ∫ D cos = {d}");
+        let v = hemisphere_integral(&|h| g.visible_normal_pdf(wo, to_vec3(h)) as f64);
+        assert!((v - 1.0).abs() < 2e-5, "{ctx}: ∫ D_wo = {v}");
+        let p = hemisphere_integral(&|wi| g.pdf(wo, to_vec3(wi)) as f64);
+        let unclamped = |wi: [f64; 3]| {
+            let h = (wo + to_vec3(wi)).normalize_or_zero();
+            (g.smith_g1(wo) * g.distribution(h) / (4.0 * wo.z)) as f64
+        };
+        let lost = band_integral(&unclamped, -wo.z as f64, 0.0);
+        assert!((p + lost - 1.0).abs() < 2e-5, "{ctx}: ∫ pdf = {p}, P(rejection) = {lost}");
+        if wo == Vec3::Z {
+            let a2 = (g.alpha as f64).powi(2);
+            assert!((lost - a2 / (1.0 + a2)).abs() < 1e-4, "{ctx}: P(rejection) = {lost}, expected α²/(1 + α²) = {}", a2 / (1.0 + a2));
+        }
+    });
+}
+
+/// The weight of a VNDF sample is `R G1(wi)`: the masking of the outgoing direction only.
+#[test]
+fn ggx_weight_is_masking() {
+    let mut rng = Pcg32::new(14, 2);
+    for (name, g) in ggx_cases() {
+        for wo in wos() {
+            for _ in 0..5000 {
+                let Some(s) = draw(&g, wo, &mut rng) else { continue };
+                let want = g.specular_reflectance * g.smith_g1(s.wi);
+                assert!(rgb_close(s.weight, want, REL), "{name}, wo = {wo}: weight {:?} != R G1(wi) = {want:?}", s.weight);
+                assert_eq!(s.lobe, Lobe::Glossy);
+            }
+        }
+    }
+}
+
+// ---------------------------------------------------------------------------------------
+// mirror
+
+#[test]
+fn mirror_reflects() {
+    let r = Rgb::new(0.9, 0.6, 0.3);
+    let m = Bsdf::Mirror(Mirror { reflectance: r });
+    assert!(m.is_delta());
+    let mut rng = Pcg32::new(15, 2);
+    for _ in 0..10_000 {
+        let wo = warp::square_to_uniform_hemisphere(Vec2::new(rng.next_f32(), rng.next_f32()));
+        if wo.z <= 0.0 {
+            continue;
+        }
+        let s = draw(&m, wo, &mut rng).unwrap_or_else(|| panic!("no sample for wo = {wo}"));
+        assert_eq!(s.wi, Vec3::new(-wo.x, -wo.y, wo.z));
+        assert_eq!((s.weight, s.pdf, s.lobe, s.eta), (r, 1.0, Lobe::Specular, 1.0));
+        assert!(rgb_close(s.f * (s.wi.z / s.pdf), r, REL), "f = {:?}", s.f);
+        assert!(m.eval(wo, s.wi).is_black() && m.pdf(wo, s.wi) == 0.0);
+        assert_eq!(m.albedo(wo), r);
+    }
+}
+
+// ---------------------------------------------------------------------------------------
+// dielectric
+
+/// Fresnel reflectance from the angle form of the Fresnel equations, in `f64`:
+/// `r_s = -sin(θ_i - θ_t) / sin(θ_i + θ_t)`, `r_p = tan(θ_i - θ_t) / tan(θ_i + θ_t)`.
+fn fresnel_reference(cos_i: f64, eta: f64) -> f64 {
+    let ti = cos_i.clamp(0.0, 1.0).acos();
+    let st = ti.sin() / eta;
+    if st >= 1.0 {
+        return 1.0;
+    }
+    if ti == 0.0 {
+        return ((eta - 1.0) / (eta + 1.0)).powi(2);
+    }
+    let tt = st.asin();
+    let rs = (ti - tt).sin() / (ti + tt).sin();
+    let rp = (ti - tt).tan() / (ti + tt).tan();
+    0.5 * (rs * rs + rp * rp)
+}
+
+fn glass() -> Dielectric {
+    Dielectric {
+        int_ior: 1.5,
+        ext_ior: 1.0,
+        specular_reflectance: Rgb::new(0.9, 0.8, 1.0),
+        specular_transmittance: Rgb::new(1.0, 0.5, 0.7),
+    }
+}
+
+#[test]
+fn fresnel_matches_the_angle_form() {
+    for eta in [1.5f32, 1.0 / 1.5, 1.33, 1.5 / 1.33, 2.4] {
+        for k in 0..=2000 {
+            let c = k as f32 / 2000.0;
+            let (f, cos_t) = fresnel_dielectric(c, eta);
+            let want = fresnel_reference(c as f64, eta as f64);
+            // near the critical angle, cos θ_t = sqrt(1 - sin² θ_t) amplifies the f32 rounding
+            // of sin² θ_t by 1 / (2 cos θ_t), and F changes at a rate of a few per unit cos θ_t
+            let sin2_t = (1.0 - (c as f64).powi(2)) / (eta as f64).powi(2);
+            let cos_t_ref = (1.0 - sin2_t).max(0.0).sqrt();
+            let tol = 2e-6 + 1e-6 / cos_t_ref.max(1e-3);
+            assert!((f as f64 - want).abs() < tol, "eta = {eta}, cos θ_i = {c}: F = {f}, reference {want}");
+            if sin2_t < 1.0 {
+                assert!((cos_t as f64 - cos_t_ref).abs() < 1e-6 / cos_t_ref.max(1e-3), "eta = {eta}, cos θ_i = {c}: cos θ_t = {cos_t}");
+            } else {
+                assert_eq!((f, cos_t), (1.0, 0.0), "eta = {eta}, cos θ_i = {c}: total internal reflection");
+            }
+        }
+    }
+}
+
+/// For random `wo` on both sides, binned by side and by `|cos θ_o|` in tenths, the number of
+/// reflections is a sum of Bernoulli trials with probabilities `F(wo)`: its z-score against
+/// `Σ F` with variance `Σ F (1 - F)` is below 5 (where `F = 1` for all, as under total
+/// internal reflection, every sample must reflect). Every sample is checked on the way:
+/// reflections against the mirror direction, refractions against Snell's law.
+#[test]
+fn dielectric_chooses_by_fresnel_and_refracts_by_snell() {
+    for g in [
+        glass(),
+        Dielectric { int_ior: 1.33, ext_ior: 1.0, specular_reflectance: Rgb::WHITE, specular_transmittance: Rgb::WHITE },
+        Dielectric { int_ior: 1.5, ext_ior: 1.33, specular_reflectance: Rgb::WHITE, specular_transmittance: Rgb::WHITE },
+    ] {
+        let mut rng = Pcg32::new(16, g.int_ior.to_bits() as u64 ^ g.ext_ior.to_bits() as u64);
+        for side in [1.0f32, -1.0] {
+            let eta = if side > 0.0 { g.int_ior / g.ext_ior } else { g.ext_ior / g.int_ior };
+            for bin in 0..10 {
+                let (mut k, mut sum_p, mut var) = (0u64, 0.0f64, 0.0f64);
+                let n = 100_000;
+                for _ in 0..n {
+                    let c = (bin as f32 + rng.next_f32()) / 10.0;
+                    let phi = 2.0 * std::f32::consts::PI * rng.next_f32();
+                    let s = (1.0 - c * c).max(0.0).sqrt();
+                    let wo = Vec3::new(s * phi.cos(), s * phi.sin(), side * c);
+                    if wo.z == 0.0 {
+                        continue;
+                    }
+                    let p = fresnel_reference(c as f64, eta as f64);
+                    sum_p += p;
+                    var += p * (1.0 - p);
+                    let smp = draw(&g, wo, &mut rng).unwrap_or_else(|| panic!("no sample for wo = {wo}"));
+                    let ctx = || format!("{g:?}, wo = {wo}, sample {smp:?}");
+                    assert_eq!(smp.lobe, Lobe::Specular, "{}", ctx());
+                    assert!(
+                        (smp.f * (smp.wi.z.abs() / smp.pdf) - smp.weight).max_component().abs() <= 1e-4 * smp.weight.max_component(),
+                        "{}",
+                        ctx()
+                    );
+                    if smp.wi.z * wo.z > 0.0 {
+                        k += 1;
+                        assert_eq!(smp.wi, reflect(wo), "{}", ctx());
+                        assert_eq!((smp.eta, smp.weight), (1.0, g.specular_reflectance), "{}", ctx());
+                        assert!((smp.pdf as f64 - p).abs() < 1e-3, "{}: pdf != F = {p}", ctx());
+                    } else {
+                        assert!((smp.wi.length() - 1.0).abs() < 1e-5, "{}: not a unit vector", ctx());
+                        assert!(smp.wi.z * wo.z < 0.0, "{}: a refraction on the same side", ctx());
+                        let (sin_o, sin_t) = (wo.truncate().length(), smp.wi.truncate().length());
+                        assert!(
+                            (sin_t - sin_o / eta).abs() <= 1e-5 * sin_o.max(1e-3),
+                            "{}: Snell: sin θ_t = {sin_t}, sin θ_o / η = {}",
+                            ctx(),
+                            sin_o / eta
+                        );
+                        // in the plane of incidence, on the far side of the normal
+                        assert!(
+                            smp.wi.truncate().dot(wo.truncate()) <= 0.0 && smp.wi.truncate().perp_dot(wo.truncate()).abs() < 1e-5,
+                            "{}",
+                            ctx()
+                        );
+                        assert_eq!(smp.eta, eta, "{}", ctx());
+                        assert!(rgb_close(smp.weight, g.specular_transmittance / (eta * eta), REL), "{}: weight != T / η²", ctx());
+                        assert!((smp.pdf as f64 - (1.0 - p)).abs() < 1e-3, "{}: pdf != 1 - F = {}", ctx(), 1.0 - p);
+                    }
+                    assert!(g.eval(wo, smp.wi).is_black() && g.pdf(wo, smp.wi) == 0.0, "{}", ctx());
+                }
+                let ctx = format!(
+                    "{g:?}, side {side}, |cos θ_o| in [{}, {}): {k} reflections, expected {sum_p:.1}",
+                    bin as f32 / 10.0,
+                    (bin + 1) as f32 / 10.0
+                );
+                if var == 0.0 {
+                    assert_eq!(k as f64, sum_p, "{ctx}");
+                } else {
+                    let z = (k as f64 - sum_p) / var.sqrt();
+                    assert!(z.abs() < Z_MAX, "{ctx}: z = {z:.2}");
+                }
+            }
+        }
+    }
+}
+
+/// At normal incidence, from either side, reflection has probability `((η - 1)/(η + 1))²` and
+/// refraction goes straight through.
+#[test]
+fn dielectric_at_normal_incidence() {
+    let g = glass();
+    let f0 = (0.5f64 / 2.5).powi(2);
+    let mut rng = Pcg32::new(17, 2);
+    for wo in [Vec3::Z, -Vec3::Z] {
+        assert!((g.fresnel(wo) as f64 - f0).abs() < 1e-6, "F({wo}) = {}", g.fresnel(wo));
+        let n = 1_000_000u64;
+        let mut k = 0u64;
+        for _ in 0..n {
+            let s = draw(&g, wo, &mut rng).expect("a sample");
+            if s.wi == wo {
+                k += 1;
+            } else {
+                assert_eq!(s.wi, -wo);
+            }
+        }
+        let z = (k as f64 - n as f64 * f0) / (n as f64 * f0 * (1.0 - f0)).sqrt();
+        assert!(z.abs() < Z_MAX, "wo = {wo}: {k} reflections of {n}, expected {}: z = {z:.2}", n as f64 * f0);
+    }
+}
+
+/// Beyond the critical angle (`sin θ > 1/1.5` inside glass) every sample reflects, whatever
+/// `u_lobe`.
+#[test]
+fn dielectric_total_internal_reflection() {
+    let g = glass();
+    let crit = (1.0f32 / 1.5).asin().to_degrees();
+    for k in 1..=50 {
+        let theta = crit + (90.0 - crit) * k as f32 / 51.0;
+        let wo = -dir(theta, 37.0 * k as f32);
+        assert_eq!(g.fresnel(wo), 1.0, "θ = {theta}");
+        for u_lobe in [0.0, 0.5, 0.999, 1.0 - f32::EPSILON / 2.0] {
+            let s = g.sample(wo, u_lobe, Vec2::splat(0.5)).expect("a sample");
+            assert_eq!((s.wi, s.eta, s.pdf), (reflect(wo), 1.0, 1.0), "θ = {theta}, u_lobe = {u_lobe}");
+            assert_eq!(s.weight, g.specular_reflectance);
+        }
+        assert_eq!(g.albedo(wo), g.specular_reflectance);
+    }
+}
+
+// ---------------------------------------------------------------------------------------
+// the scene loader
+
+fn load(materials: &str) -> Result<Vec<Bsdf>, String> {
+    let text = format!("[camera]\norigin = [0, 0, 5]\ntarget = [0, 0, 0]\nup = [0, 1, 0]\nfov = 40\n\n[materials.m]\n{materials}\n");
+    let src = Source { name: "t.toml".into(), text, dir: ".".into() };
+    build_scene(&src).map(|s| s.materials).map_err(|e| e.to_string())
+}
+
+#[test]
+fn scene_materials_and_defaults() {
+    let first = |m: &str| load(m).unwrap_or_else(|e| panic!("{m}: {e}"))[0].clone();
+    assert_eq!(first("type = \"diffuse\""), Bsdf::Diffuse(Diffuse { reflectance: Rgb::splat(0.5) }));
+    assert_eq!(first("type = \"phong\""), Bsdf::Phong(Phong { kd: Rgb::splat(0.5), ks: Rgb::splat(0.2), exponent: 30.0 }));
+    assert_eq!(
+        first("type = \"phong\"\nkd = [0.7, 0.2, 0.1]\nks = 0.3\nexponent = 8"),
+        Bsdf::Phong(Phong { kd: Rgb::new(0.7, 0.2, 0.1), ks: Rgb::splat(0.3), exponent: 8.0 })
+    );
+    assert_eq!(first("type = \"mirror\""), Bsdf::Mirror(Mirror { reflectance: Rgb::WHITE }));
+    assert_eq!(
+        first("type = \"dielectric\""),
+        Bsdf::Dielectric(Dielectric { int_ior: 1.5, ext_ior: 1.0, specular_reflectance: Rgb::WHITE, specular_transmittance: Rgb::WHITE })
+    );
+    assert_eq!(first("type = \"roughconductor\""), Bsdf::RoughConductor(RoughConductor { alpha: 0.1, specular_reflectance: Rgb::WHITE }));
+    assert_eq!(
+        first("type = \"roughconductor\"\nalpha = 1\nspecular_reflectance = [0.9, 0.6, 0.5]"),
+        Bsdf::RoughConductor(RoughConductor { alpha: 1.0, specular_reflectance: Rgb::new(0.9, 0.6, 0.5) })
+    );
+}
+
+#[test]
+fn scene_material_errors() {
+    let cases = [
+        ("type = \"phong\"\nkd = 0.6\nks = 0.5", "t.toml:10: materials.m.ks: kd + ks must be at most 1 in every channel"),
+        ("type = \"phong\"\nkd = [0.9, 0.1, 0.1]", "t.toml:9: materials.m.kd: kd + ks must be at most 1 in every channel"),
+        ("type = \"phong\"\nexponent = 0", "materials.m.exponent: must be a positive finite number, got 0"),
+        ("type = \"phong\"\nexponent = nan", "materials.m.exponent: must be a positive finite number, got NaN"),
+        ("type = \"phong\"\nks = -0.1", "materials.m.ks: must be finite and non-negative"),
+        ("type = \"roughconductor\"\nalpha = 0", "materials.m.alpha: must be in [0.0001, 1], got 0"),
+        ("type = \"roughconductor\"\nalpha = 1.5", "materials.m.alpha: must be in [0.0001, 1], got 1.5"),
+        ("type = \"roughconductor\"\nspecular_reflectance = 1.2", "materials.m.specular_reflectance: must be at most 1"),
+        ("type = \"dielectric\"\nint_ior = -1", "materials.m.int_ior: must be a positive finite number, got -1"),
+        ("type = \"dielectric\"\next_ior = inf", "materials.m.ext_ior: must be a positive finite number, got inf"),
+        ("type = \"dielectric\"\nspecular_transmittance = [1, 2, 1]", "materials.m.specular_transmittance: must be at most 1"),
+        ("type = \"mirror\"\nreflectance = 1.01", "materials.m.reflectance: must be at most 1"),
+        ("type = \"diffuse\"\nalpha = 0.1", "t.toml:9: materials.m.alpha: not a parameter of `diffuse`; allowed: reflectance"),
+        ("type = \"mirror\"\nkd = 0.1", "materials.m.kd: not a parameter of `mirror`; allowed: reflectance"),
+        (
+            "type = \"dielectric\"\nreflectance = 0.5",
+            "not a parameter of `dielectric`; allowed: int_ior, ext_ior, specular_reflectance, specular_transmittance",
+        ),
+        ("type = \"glass\"", "materials.m.type: unknown material `glass`; allowed: diffuse, phong, mirror, dielectric, roughconductor"),
+        ("type = \"phong\"\nshininess = 3", "unknown field `shininess`"),
+    ];
+    for (m, want) in cases {
+        match load(m) {
+            Ok(_) => panic!("accepted:\n{m}"),
+            Err(e) => assert!(e.contains(want), "{m}:\n  got  {e}\n  want {want}"),
+        }
+    }
+}

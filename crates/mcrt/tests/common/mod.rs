@@ -1,0 +1,77 @@
+//! Rendering helpers shared by the estimator tests.
+#![allow(dead_code)]
+
+use mcrt::film::Film;
+use mcrt::integrator::{Integrator, IntegratorSpec};
+use mcrt::render::{render, Budget, RenderControl, RenderSettings};
+use mcrt::sampling::SamplerKind;
+use mcrt::scene::build::build_scene;
+use mcrt::scene::load::Source;
+use mcrt::Scene;
+
+pub fn scene(toml: &str) -> Scene {
+    let src = Source { name: "test.toml".into(), text: toml.to_string(), dir: std::env::temp_dir() };
+    build_scene(&src).unwrap_or_else(|e| panic!("{e}"))
+}
+
+/// Renders `scene` with the integrator `spec` (the `-i` syntax) and returns the film.
+pub fn render_film(scene: &Scene, spec: &str, spp: u32, seed: u64) -> Film {
+    let spec = IntegratorSpec::parse_cli(spec).unwrap();
+    let integrator = Integrator::from_spec(&spec).unwrap_or_else(|e| panic!("{e}"));
+    let settings = RenderSettings { budget: Budget::Spp(spp), threads: 0, seed, sampler: SamplerKind::Independent };
+    let mut film = Film::new(scene.width, scene.height);
+    render(scene, &integrator, &settings, &mut film, 0, &RenderControl::default()).unwrap();
+    film
+}
+
+/// Image mean of channel 0 and its standard error (pixels are independent, so the variance
+/// of the image mean is the sum of the pixels' variances of the mean over N²).
+pub fn mean_and_se(film: &Film) -> (f64, f64) {
+    let n = film.pixels.len() as f64;
+    let m: f64 = film.pixels.iter().map(|p| p.mean()[0]).sum::<f64>() / n;
+    let v: f64 = film.pixels.iter().map(|p| p.variance_of_mean()[0]).sum::<f64>() / (n * n);
+    (m, v.sqrt())
+}
+
+/// Asserts `|mean - expected| <= z_max · se` (or an absolute `tiny` tolerance for estimators
+/// with zero variance), with a message naming the case.
+pub fn assert_mean(case: &str, mean: f64, se: f64, expected: f64, z_max: f64) {
+    let tiny = 1e-5 * expected.abs().max(1e-3);
+    let ok = (mean - expected).abs() <= z_max * se + tiny;
+    assert!(ok, "{case}: mean {mean} vs expected {expected}, se {se}, z = {:.2}", (mean - expected) / se.max(1e-300));
+}
+
+/// The two-sided z threshold of a family of `n` tests at family-wise level `alpha`
+/// (Šidák), by bisection on the normal tail.
+pub fn z_sidak(alpha: f64, n: usize) -> f64 {
+    let a = 1.0 - (1.0 - alpha).powf(1.0 / n as f64);
+    let (mut lo, mut hi) = (0.0f64, 40.0f64);
+    for _ in 0..200 {
+        let mid = 0.5 * (lo + hi);
+        if erfc(mid / std::f64::consts::SQRT_2) > a {
+            lo = mid;
+        } else {
+            hi = mid;
+        }
+    }
+    0.5 * (lo + hi)
+}
+
+/// Complementary error function (Chebyshev fit, relative error < 1.2e-7).
+pub fn erfc(x: f64) -> f64 {
+    let z = x.abs();
+    let t = 1.0 / (1.0 + 0.5 * z);
+    let r = t
+        * (-z * z - 1.26551223
+            + t * (1.00002368
+                + t * (0.37409196
+                    + t * (0.09678418
+                        + t * (-0.18628806
+                            + t * (0.27886807 + t * (-1.13520398 + t * (1.48851587 + t * (-0.82215223 + t * 0.17087277)))))))))
+            .exp();
+    if x >= 0.0 {
+        r
+    } else {
+        2.0 - r
+    }
+}

@@ -1,0 +1,75 @@
+//! Every unbiased estimator converges to the same Cornell box. Each estimator's image is
+//! reduced to 16 region means (4 x 4 blocks of 64 x 64 pixels, red channel) with standard
+//! errors from the per-pixel variances, and compared with a reference estimator of the same
+//! path length by `z = (a − b) / √(se_a² + se_b²)`. Each region mean averages 4096 pixels × spp
+//! independent samples, so z is close to normal; the threshold is Šidák-corrected over all
+//! comparisons at family-wise α = 1e-4, and the seeds are fixed.
+
+mod common;
+use common::*;
+use mcrt::film::Film;
+use mcrt::scene::{load_scene, SceneSource};
+
+const BLOCKS: usize = 4;
+
+fn regions(film: &Film) -> Vec<(f64, f64)> {
+    let (w, h) = (film.width as usize, film.height as usize);
+    let (bw, bh) = (w / BLOCKS, h / BLOCKS);
+    let mut out = Vec::new();
+    for by in 0..BLOCKS {
+        for bx in 0..BLOCKS {
+            let (mut m, mut v) = (0.0, 0.0);
+            for y in by * bh..(by + 1) * bh {
+                for x in bx * bw..(bx + 1) * bw {
+                    let p = &film.pixels[y * w + x];
+                    m += p.mean()[0];
+                    v += p.variance_of_mean()[0];
+                }
+            }
+            let n = (bw * bh) as f64;
+            out.push((m / n, v.sqrt() / n));
+        }
+    }
+    out
+}
+
+#[test]
+fn unbiased_estimators_agree_on_the_cornell_box() {
+    let s = load_scene(&SceneSource::Builtin("cornell")).unwrap();
+    // (reference, [estimators that must agree with it])
+    let groups: Vec<(&str, Vec<&str>)> = vec![
+        (
+            "path:max_depth=8",
+            vec![
+                "path:max_depth=8,lighting=nee",
+                "path:max_depth=8,lighting=implicit,rr=reflectance,rr_depth=2",
+                "path:max_depth=8,rr=off",
+                "path:max_depth=8,rr=weight,rr_depth=1",
+                "path:max_depth=8,heuristic=balance,light_selection=power",
+            ],
+        ),
+        ("path:max_depth=3", vec!["distribution:max_depth=3,branching=2", "path:max_depth=3,lighting=implicit,rr=off"]),
+        (
+            "path:max_depth=2",
+            vec![
+                "direct:strategy=light",
+                "direct:strategy=bsdf",
+                "direct:strategy=mis,heuristic=max",
+                "direct:strategy=mis,mis=one,light_samples=3,bsdf_samples=1",
+            ],
+        ),
+    ];
+    let comparisons: usize = groups.iter().map(|g| g.1.len()).sum::<usize>() * BLOCKS * BLOCKS;
+    let z_max = z_sidak(1e-4, comparisons);
+    for (gi, (reference, others)) in groups.iter().enumerate() {
+        let r = regions(&render_film(&s, reference, 16, 500 + gi as u64));
+        for (k, spec) in others.iter().enumerate() {
+            let spp = if spec.contains("implicit") { 64 } else { 16 };
+            let e = regions(&render_film(&s, spec, spp, 900 + (10 * gi + k) as u64));
+            for (i, ((a, sa), (b, sb))) in e.iter().zip(&r).enumerate() {
+                let z = (a - b) / (sa * sa + sb * sb).sqrt();
+                assert!(z.abs() < z_max, "{spec} vs {reference}, region {i}: {a} vs {b}, z = {z:.2} (limit {z_max:.2})");
+            }
+        }
+    }
+}
