@@ -25,39 +25,6 @@ const SPP: u32 = 64;
 const REF_SPP: f64 = 16384.0;
 const BLOCK: usize = 16;
 
-/// Two-sided normal quantile for the upper tail probability `p / 2`, by bisection on erfc.
-fn z_for_two_sided(p: f64) -> f64 {
-    let (mut lo, mut hi) = (0.0f64, 40.0f64);
-    for _ in 0..200 {
-        let mid = 0.5 * (lo + hi);
-        if erfc(mid / std::f64::consts::SQRT_2) > p {
-            lo = mid;
-        } else {
-            hi = mid;
-        }
-    }
-    0.5 * (lo + hi)
-}
-
-/// Complementary error function (Numerical Recipes' Chebyshev fit, relative error < 1.2e-7).
-fn erfc(x: f64) -> f64 {
-    let z = x.abs();
-    let t = 1.0 / (1.0 + 0.5 * z);
-    let r = t
-        * (-z * z - 1.26551223
-            + t * (1.00002368
-                + t * (0.37409196
-                    + t * (0.09678418
-                        + t * (-0.18628806
-                            + t * (0.27886807 + t * (-1.13520398 + t * (1.48851587 + t * (-0.82215223 + t * 0.17087277)))))))))
-            .exp();
-    if x >= 0.0 {
-        r
-    } else {
-        2.0 - r
-    }
-}
-
 #[test]
 fn cornell_matches_mitsuba_reference() {
     let scene = load_scene(&SceneSource::Builtin("cornell")).unwrap();
@@ -89,8 +56,7 @@ fn cornell_matches_mitsuba_reference() {
 
     // 16x16 blocks
     let blocks = (w / BLOCK) * (h / BLOCK) * 3;
-    let alpha_each = 1.0 - (1.0 - 1e-4f64).powf(1.0 / blocks as f64);
-    let z_max = z_for_two_sided(alpha_each);
+    let z_max = testkit::z_sidak(1e-4, blocks);
     let mut worst = (0.0f64, 0, 0, 0);
     for by in 0..h / BLOCK {
         for bx in 0..w / BLOCK {

@@ -28,4 +28,4 @@ pub use quad::{integrate_2d, integrate_2d_with_budget, Quadrature, MAX_EVALS};
 pub use rng::SplitMix64;
 pub use special::{chi2_sf, gamma_p, gamma_q, ln_gamma};
 pub use sphere::{direction, SphereBin, SphereGrid};
-pub use stats::{assert_z, z_score, MeanVar, ZTest};
+pub use stats::{assert_z, z_score, z_sidak, MeanVar, ZTest};

@@ -227,3 +227,32 @@ mod tests {
         assert_z(f64::NAN, 1.0, 0.0, 5.0);
     }
 }
+
+/// The two-sided z threshold of a family of `n` tests at family-wise level `alpha`: the
+/// Šidák-corrected level per test `a`, and `z` with `P(|Z| > z) = a` for a standard normal,
+/// found by bisection on `P(|Z| > z) = Q(1/2, z²/2)` (regularized upper incomplete gamma).
+pub fn z_sidak(alpha: f64, n: usize) -> f64 {
+    let a = crate::sidak_alpha(alpha, n);
+    let (mut lo, mut hi) = (0.0f64, 40.0f64);
+    for _ in 0..200 {
+        let mid = 0.5 * (lo + hi);
+        if crate::gamma_q(0.5, 0.5 * mid * mid) > a {
+            lo = mid;
+        } else {
+            hi = mid;
+        }
+    }
+    0.5 * (lo + hi)
+}
+
+#[cfg(test)]
+mod z_sidak_tests {
+    #[test]
+    fn known_normal_quantiles() {
+        // two-sided 5% and 0.1% points of the standard normal
+        assert!((super::z_sidak(0.05, 1) - 1.959964).abs() < 1e-5);
+        assert!((super::z_sidak(1e-3, 1) - 3.290527).abs() < 1e-5);
+        // more tests in the family push the threshold out
+        assert!(super::z_sidak(1e-3, 100) > super::z_sidak(1e-3, 1));
+    }
+}

@@ -41,37 +41,4 @@ pub fn assert_mean(case: &str, mean: f64, se: f64, expected: f64, z_max: f64) {
     assert!(ok, "{case}: mean {mean} vs expected {expected}, se {se}, z = {:.2}", (mean - expected) / se.max(1e-300));
 }
 
-/// The two-sided z threshold of a family of `n` tests at family-wise level `alpha`
-/// (Šidák), by bisection on the normal tail.
-pub fn z_sidak(alpha: f64, n: usize) -> f64 {
-    let a = 1.0 - (1.0 - alpha).powf(1.0 / n as f64);
-    let (mut lo, mut hi) = (0.0f64, 40.0f64);
-    for _ in 0..200 {
-        let mid = 0.5 * (lo + hi);
-        if erfc(mid / std::f64::consts::SQRT_2) > a {
-            lo = mid;
-        } else {
-            hi = mid;
-        }
-    }
-    0.5 * (lo + hi)
-}
-
-/// Complementary error function (Chebyshev fit, relative error < 1.2e-7).
-pub fn erfc(x: f64) -> f64 {
-    let z = x.abs();
-    let t = 1.0 / (1.0 + 0.5 * z);
-    let r = t
-        * (-z * z - 1.26551223
-            + t * (1.00002368
-                + t * (0.37409196
-                    + t * (0.09678418
-                        + t * (-0.18628806
-                            + t * (0.27886807 + t * (-1.13520398 + t * (1.48851587 + t * (-0.82215223 + t * 0.17087277)))))))))
-            .exp();
-    if x >= 0.0 {
-        r
-    } else {
-        2.0 - r
-    }
-}
+pub use testkit::z_sidak;
