@@ -499,7 +499,12 @@ impl Builder<'_> {
         let selectors =
             [LightSelector::new(&lights, LightSelection::Uniform, radius), LightSelector::new(&lights, LightSelection::Power, radius)];
         let accel = Bvh::build(prims);
-        let source_hash = crate::sampling::rng::hash_words(&self.src.text.bytes().map(|b| b as u64).collect::<Vec<_>>());
+        // eight bytes per word, folded in place (no copy of the text)
+        let source_hash = self.src.text.as_bytes().chunks(8).fold(self.src.text.len() as u64, |h, c| {
+            let mut w = [0u8; 8];
+            w[..c.len()].copy_from_slice(c);
+            crate::sampling::rng::hash_words(&[h, u64::from_le_bytes(w)])
+        });
         Ok(Scene {
             name: d.name.clone().unwrap_or_else(|| self.src.name.clone()),
             camera,
