@@ -76,7 +76,7 @@ pub fn read_mesh(path: &Path) -> Result<Vec<Prim>, Error> {
         if a >= nv || b >= nv || c >= nv {
             return Err(bad(path, &format!("triangle {i}"), format!("vertex index out of range ({a}, {b}, {c}; {nv} vertices)")));
         }
-        prims.push(Prim::Triangle(Triangle { p0: v[a], p1: v[b], p2: v[c], shape: 0, index: i as u32 }));
+        prims.push(Prim::Triangle(Triangle::new(v[a], v[b], v[c], 0, i as u32)));
     }
     Ok(prims)
 }

@@ -24,8 +24,8 @@ fn sphere(n: usize) -> Vec<Prim> {
         for j in 0..2 * n {
             let (a, b, c, d) = (p(i, j), p(i + 1, j), p(i + 1, j + 1), p(i, j + 1));
             let k = tris.len() as u32;
-            tris.push(Prim::Triangle(Triangle { p0: a, p1: b, p2: c, shape: 0, index: k }));
-            tris.push(Prim::Triangle(Triangle { p0: a, p1: c, p2: d, shape: 0, index: k + 1 }));
+            tris.push(Prim::Triangle(Triangle::new(a, b, c, 0, k)));
+            tris.push(Prim::Triangle(Triangle::new(a, c, d, 0, k + 1)));
         }
     }
     tris

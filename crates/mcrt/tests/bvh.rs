@@ -64,7 +64,7 @@ impl Gen {
 
     fn triangle(&mut self, p0: Vec3, p1: Vec3, p2: Vec3) -> Prim {
         let id = self.id();
-        Prim::Triangle(Triangle { p0, p1, p2, shape: id, index: id })
+        Prim::Triangle(Triangle::new(p0, p1, p2, id, id))
     }
 
     /// A triangle of size from 0.01 to 5 around a random point.
@@ -195,7 +195,7 @@ fn targets(prims: &[Prim]) -> Vec<Vec3> {
     let mut t = Vec::new();
     for p in prims {
         match p {
-            Prim::Triangle(tr) => t.extend([tr.p0, tr.p1, tr.p2, (tr.p0 + tr.p1) * 0.5, (tr.p0 + tr.p1 + tr.p2) / 3.0]),
+            Prim::Triangle(tr) => t.extend([tr.p0(), tr.p1(), tr.p2(), (tr.p0() + tr.p1()) * 0.5, (tr.p0() + tr.p1() + tr.p2()) / 3.0]),
             Prim::Sphere(s) => t.extend([s.center, s.center + Vec3::X * s.radius]),
             Prim::Planar(q) => t.extend([q.center, q.center + q.a, q.center + q.a + q.b]),
         }

@@ -81,7 +81,7 @@ fn rectangle_mesh() -> AreaShape {
     let t = placement();
     let p = |x: f32, y: f32| t.point(Vec3::new(x, y, 0.0));
     let (pa, pb, pc, pd, pe) = (p(-a, -b), p(a, -b), p(a, b), p(-a, b), p(e, b));
-    let tri = |p0, p1, p2, index| Triangle { p0, p1, p2, shape: 0, index };
+    let tri = |p0, p1, p2, index| Triangle::new(p0, p1, p2, 0, index);
     mesh_shape(vec![tri(pa, pb, pc, 0), tri(pa, pc, pe, 1), tri(pa, pe, pd, 2)])
 }
 
@@ -89,9 +89,9 @@ fn rectangle_mesh() -> AreaShape {
 fn scattered_mesh() -> Vec<Triangle> {
     let v = Vec3::new;
     vec![
-        Triangle { p0: v(0.0, 0.0, 0.0), p1: v(1.0, 0.0, 0.0), p2: v(0.0, 1.0, 0.0), shape: 0, index: 0 },
-        Triangle { p0: v(3.0, 0.0, 0.0), p1: v(3.0, 2.0, 0.0), p2: v(3.0, 0.0, 2.5), shape: 0, index: 1 },
-        Triangle { p0: v(0.0, 0.0, 5.0), p1: v(1.5, 0.0, 5.5), p2: v(0.0, 1.2, 6.0), shape: 0, index: 2 },
+        Triangle::new(v(0.0, 0.0, 0.0), v(1.0, 0.0, 0.0), v(0.0, 1.0, 0.0), 0, 0),
+        Triangle::new(v(3.0, 0.0, 0.0), v(3.0, 2.0, 0.0), v(3.0, 0.0, 2.5), 0, 1),
+        Triangle::new(v(0.0, 0.0, 5.0), v(1.5, 0.0, 5.5), v(0.0, 1.2, 6.0), 0, 2),
     ]
 }
 
@@ -192,12 +192,12 @@ fn scattered_mesh_points_are_uniform() {
         CHI2_SAMPLES,
         || {
             let (y, n) = shape.sample_area(next_u(&mut rng));
-            let dist = |t: &Triangle| dot(sub(dvec(y), dvec(t.p0)), dvec(t.normal_unnormalized().normalize())).abs();
+            let dist = |t: &Triangle| dot(sub(dvec(y), dvec(t.p0())), dvec(t.normal_unnormalized().normalize())).abs();
             let k = (0..tris.len()).min_by(|&i, &j| dist(&tris[i]).total_cmp(&dist(&tris[j]))).unwrap();
             let t = &tris[k];
             assert!(dist(t) < 1e-5, "{y} lies on no triangle");
             assert!((n - t.normal_unnormalized().normalize()).length() < 1e-6, "normal {n} is not triangle {k}'s");
-            let b = coords(sub(dvec(y), dvec(t.p0)), dvec(t.p1 - t.p0), dvec(t.p2 - t.p0));
+            let b = coords(sub(dvec(y), dvec(t.p0())), dvec(t.p1() - t.p0()), dvec(t.p2() - t.p0()));
             Some([1.2 * k as f64 + b[0], b[1]])
         },
         |p| {

@@ -28,7 +28,7 @@ impl Mesh {
 
     pub fn triangle(&self, i: usize, shape: u32) -> Triangle {
         let [a, b, c] = self.indices[i];
-        Triangle { p0: self.positions[a as usize], p1: self.positions[b as usize], p2: self.positions[c as usize], shape, index: i as u32 }
+        Triangle::new(self.positions[a as usize], self.positions[b as usize], self.positions[c as usize], shape, i as u32)
     }
 
     /// The cube `[-1,1]^3`: 6 faces of 4 vertices and 2 triangles each, counter-clockwise seen
@@ -70,7 +70,7 @@ mod tests {
         let mut area = 0.0;
         for i in 0..12 {
             let t = m.triangle(i, 0);
-            let centroid = (t.p0 + t.p1 + t.p2) / 3.0;
+            let centroid = (t.p0() + t.p1() + t.p2()) / 3.0;
             assert!(t.normal_unnormalized().dot(centroid) > 0.0, "face {i} points inwards");
             area += t.area();
         }

@@ -3,15 +3,14 @@
 
 use super::{Planar, Sphere, Triangle};
 use crate::math::{Aabb, Ray, Vec3};
-use glam::Vec3A;
+use glam::{Vec3A, Vec4};
 
 /// A ray with the quantities every box and triangle test needs, computed once per ray.
 #[derive(Clone, Copy, Debug)]
 pub struct RayPre {
     pub o: Vec3,
     pub d: Vec3,
-    /// Origin and reciprocal direction in SIMD form, for the box tests.
-    pub o_a: Vec3A,
+    /// Reciprocal direction, for the box tests.
     pub inv_d: Vec3A,
     /// Axis permutation of the watertight triangle test (Woop et al. 2013): `kz` is the
     /// dominant axis of `d`, `(kx, ky)` the other two (swapped when `d[kz] < 0`, to keep the
@@ -19,16 +18,19 @@ pub struct RayPre {
     pub kx: usize,
     pub ky: usize,
     pub kz: usize,
-    /// Shear constants: `sx = d[kx] / d[kz]`, `sy = d[ky] / d[kz]`, `sz = 1 / d[kz]`.
-    pub sx: f32,
-    pub sy: f32,
+    /// `o[kx], o[ky], o[kz]`, each in all four lanes.
+    pub o_k: [Vec4; 3],
+    /// Shear constants `sx = d[kx] / d[kz]`, `sy = d[ky] / d[kz]` (in all lanes) and
+    /// `sz = 1 / d[kz]`.
+    pub sx: Vec4,
+    pub sy: Vec4,
     pub sz: f32,
 }
 
 impl RayPre {
     #[inline(always)]
     pub fn new(ray: &Ray) -> Self {
-        let d = ray.d;
+        let (o, d) = (ray.o, ray.d);
         let a = d.abs();
         let kz = if a.x > a.y {
             if a.x > a.z {
@@ -41,14 +43,30 @@ impl RayPre {
         } else {
             2
         };
-        let dz = [d.x, d.y, d.z][kz];
-        let (mut kx, mut ky) = ([1, 2, 0][kz], [2, 0, 1][kz]);
+        let (mut kx, mut ky) = if kz == 0 {
+            (1, 2)
+        } else if kz == 1 {
+            (2, 0)
+        } else {
+            (0, 1)
+        };
+        let dz = d[kz];
         if dz < 0.0 {
             std::mem::swap(&mut kx, &mut ky);
         }
         let sz = 1.0 / dz;
-        let dd = [d.x, d.y, d.z];
-        RayPre { o: ray.o, d, o_a: ray.o.into(), inv_d: Vec3A::from(d).recip(), kx, ky, kz, sx: dd[kx] * sz, sy: dd[ky] * sz, sz }
+        RayPre {
+            o,
+            d,
+            inv_d: Vec3A::from(d).recip(),
+            kx,
+            ky,
+            kz,
+            o_k: [Vec4::splat(o[kx]), Vec4::splat(o[ky]), Vec4::splat(o[kz])],
+            sx: Vec4::splat(d[kx] * sz),
+            sy: Vec4::splat(d[ky] * sz),
+            sz,
+        }
     }
 }
 

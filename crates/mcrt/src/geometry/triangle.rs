@@ -8,13 +8,14 @@
 
 use super::prim::{PrimHit, RayPre};
 use crate::math::{Aabb, Vec3};
+use glam::{Vec4, Vec4Swizzles};
 
-/// A triangle of a mesh, with its vertices in world space.
+/// A triangle of a mesh, with its vertices in world space, stored by coordinate
+/// (`x0 x1 x2 y0 y1 y2 z0 z1 z2`) so that the intersection test handles the three vertices
+/// of one axis together.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Triangle {
-    pub p0: Vec3,
-    pub p1: Vec3,
-    pub p2: Vec3,
+    v: [f32; 9],
     /// Scene shape (mesh) index.
     pub shape: u32,
     /// Index of the triangle within its mesh.
@@ -22,54 +23,95 @@ pub struct Triangle {
 }
 
 impl Triangle {
+    pub fn new(p0: Vec3, p1: Vec3, p2: Vec3, shape: u32, index: u32) -> Self {
+        Triangle { v: [p0.x, p1.x, p2.x, p0.y, p1.y, p2.y, p0.z, p1.z, p2.z], shape, index }
+    }
+
+    #[inline]
+    fn vertex(&self, i: usize) -> Vec3 {
+        Vec3::new(self.v[i], self.v[3 + i], self.v[6 + i])
+    }
+
+    #[inline]
+    pub fn p0(&self) -> Vec3 {
+        self.vertex(0)
+    }
+
+    #[inline]
+    pub fn p1(&self) -> Vec3 {
+        self.vertex(1)
+    }
+
+    #[inline]
+    pub fn p2(&self) -> Vec3 {
+        self.vertex(2)
+    }
+
+    /// The same triangle seen from the other side (`p1` and `p2` swapped).
+    pub fn flipped(&self) -> Self {
+        Triangle::new(self.p0(), self.p2(), self.p1(), self.shape, self.index)
+    }
+
+    /// The point with barycentrics `(b1, b2)`: `(1 - b1 - b2) p0 + b1 p1 + b2 p2`.
+    #[inline]
+    pub fn point(&self, b1: f32, b2: f32) -> Vec3 {
+        self.p0() * (1.0 - b1 - b2) + self.p1() * b1 + self.p2() * b2
+    }
+
     #[inline]
     pub fn bounds(&self) -> Aabb {
-        let mut b = Aabb::from_point(self.p0);
-        b.grow(self.p1);
-        b.grow(self.p2);
+        let mut b = Aabb::from_point(self.p0());
+        b.grow(self.p1());
+        b.grow(self.p2());
         b
     }
 
     /// Unnormalised geometric normal `(p1 - p0) x (p2 - p0)` (counter-clockwise = front).
     #[inline]
     pub fn normal_unnormalized(&self) -> Vec3 {
-        (self.p1 - self.p0).cross(self.p2 - self.p0)
+        let p0 = self.p0();
+        (self.p1() - p0).cross(self.p2() - p0)
     }
 
     pub fn area(&self) -> f32 {
         0.5 * self.normal_unnormalized().length()
     }
 
+    /// Coordinate `k` (0..3) of the three vertices, in lanes 0..3 (lane 3 is zero).
+    #[inline(always)]
+    fn row(&self, k: usize) -> Vec4 {
+        let k = 3 * k.min(2);
+        Vec4::new(self.v[k], self.v[k + 1], self.v[k + 2], 0.0)
+    }
+
     #[inline(always)]
     pub fn intersect(&self, r: &RayPre, t_min: f32, t_max: f32) -> Option<PrimHit> {
-        let a = self.p0 - r.o;
-        let b = self.p1 - r.o;
-        let c = self.p2 - r.o;
-        // permute by the ray's axes (indices masked into a 4-array: no bounds checks)
-        let (kx, ky, kz) = (r.kx & 3, r.ky & 3, r.kz & 3);
-        let (a, b, c) = (a.extend(0.0).to_array(), b.extend(0.0).to_array(), c.extend(0.0).to_array());
-        let (az, bz, cz) = (a[kz], b[kz], c[kz]);
-        let ax = a[kx] - r.sx * az;
-        let ay = a[ky] - r.sy * az;
-        let bx = b[kx] - r.sx * bz;
-        let by = b[ky] - r.sy * bz;
-        let cx = c[kx] - r.sx * cz;
-        let cy = c[ky] - r.sy * cz;
-        let mut u = cx * by - cy * bx;
-        let mut v = ax * cy - ay * cx;
-        let mut w = bx * ay - by * ax;
-        if u == 0.0 || v == 0.0 || w == 0.0 {
-            u = (cx as f64 * by as f64 - cy as f64 * bx as f64) as f32;
-            v = (ax as f64 * cy as f64 - ay as f64 * cx as f64) as f32;
-            w = (bx as f64 * ay as f64 - by as f64 * ax as f64) as f32;
+        // the vertices relative to the origin, by the ray's permuted axes: lanes are the
+        // vertices (a, b, c) = (p0, p1, p2) - o
+        let z = self.row(r.kz) - r.o_k[2];
+        // shear so that the ray runs along +z
+        let x = (self.row(r.kx) - r.o_k[0]) - r.sx * z;
+        let y = (self.row(r.ky) - r.o_k[1]) - r.sy * z;
+        // edge functions (u, v, w) = (cx by - cy bx, ax cy - ay cx, bx ay - by ax)
+        let (x_c, x_b) = (x.zxyw(), x.yzxw());
+        let (y_c, y_b) = (y.zxyw(), y.yzxw());
+        let mut e = x_c * y_b - y_c * x_b;
+        if e.cmpeq(Vec4::ZERO).bitmask() & 7 != 0 {
+            // an edge function is zero: recompute all three exactly enough to decide its sign
+            let (x, y) = (x.to_array(), y.to_array());
+            let f = |i: usize, j: usize| (x[i] as f64 * y[j] as f64 - y[i] as f64 * x[j] as f64) as f32;
+            e = Vec4::new(f(2, 1), f(0, 2), f(1, 0), 0.0);
         }
-        if (u < 0.0 || v < 0.0 || w < 0.0) && (u > 0.0 || v > 0.0 || w > 0.0) {
+        let (neg, pos) = (e.cmplt(Vec4::ZERO).bitmask() & 7, e.cmpgt(Vec4::ZERO).bitmask() & 7);
+        if neg != 0 && pos != 0 {
             return None;
         }
+        let [u, v, w, _] = e.to_array();
         let det = u + v + w;
         if det == 0.0 {
             return None;
         }
+        let [az, bz, cz, _] = z.to_array();
         let t_scaled = (u * az + v * bz + w * cz) * r.sz;
         // compare t = t_scaled / det against [t_min, t_max] without dividing
         let (ts, dt) = if det < 0.0 { (-t_scaled, -det) } else { (t_scaled, det) };
@@ -91,7 +133,7 @@ mod tests {
     use crate::math::Ray;
 
     fn tri(p0: Vec3, p1: Vec3, p2: Vec3) -> Triangle {
-        Triangle { p0, p1, p2, shape: 0, index: 0 }
+        Triangle::new(p0, p1, p2, 0, 0)
     }
 
     #[test]

@@ -56,7 +56,7 @@ impl AreaShape {
                 let (i, _, ux) = by_area.sample(u.x);
                 let t = &triangles[i];
                 let b = warp::square_to_uniform_triangle(Vec2::new(ux, u.y));
-                let p = t.p0 * (1.0 - b.x - b.y) + t.p1 * b.x + t.p2 * b.y;
+                let p = t.point(b.x, b.y);
                 (p, t.normal_unnormalized().normalize())
             }
         }

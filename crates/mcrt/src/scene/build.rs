@@ -835,7 +835,7 @@ fn flip_built(shape: AreaShape, prims: &mut [Prim], meshes: &mut [Mesh]) -> Area
         }
         AreaShape::Mesh { mut triangles, by_area } => {
             for t in triangles.iter_mut() {
-                std::mem::swap(&mut t.p1, &mut t.p2);
+                *t = t.flipped();
             }
             let n = triangles.len();
             let start = prims.len() - n;

@@ -116,7 +116,7 @@ impl Scene {
             Prim::Triangle(t) => {
                 let (b1, b2) = (h.hit.u, h.hit.v);
                 let b0 = 1.0 - b1 - b2;
-                let p = t.p0 * b0 + t.p1 * b1 + t.p2 * b2;
+                let p = t.point(b1, b2);
                 let ng = t.normal_unnormalized().normalize();
                 let ns = self.shapes[t.shape as usize].mesh.and_then(|m| {
                     let mesh = &self.meshes[m as usize];

@@ -97,7 +97,7 @@ impl<P: Primitive> Bvh<P> {
             s.max_depth = s.max_depth.max(d);
             let n = &self.nodes[i];
             for k in 0..WIDTH {
-                if n.min_x[k].is_nan() {
+                if !n.used(k) {
                     continue;
                 }
                 if n.count[k] > 0 {
@@ -121,15 +121,26 @@ impl<P: Primitive> Bvh<P> {
         let (ox, oy, oz) = (Vec4::splat(r.o.x), Vec4::splat(r.o.y), Vec4::splat(r.o.z));
         let (ix, iy, iz) = (Vec4::splat(r.inv_d.x), Vec4::splat(r.inv_d.y), Vec4::splat(r.inv_d.z));
         let vt_min = Vec4::splat(t_min);
-        let neg = [r.inv_d.x < 0.0, r.inv_d.y < 0.0, r.inv_d.z < 0.0];
+        // rows of the slab the ray enters first on each axis, chosen by the sign of its
+        // direction, and of the slab it leaves by
+        let near = [(r.inv_d.x < 0.0) as usize * 3, 1 + (r.inv_d.y < 0.0) as usize * 3, 2 + (r.inv_d.z < 0.0) as usize * 3];
+        let far = [3 - near[0], 5 - near[1], 7 - near[2]];
         let mut best: Option<Hit> = None;
         // entries: (child or first primitive, primitive count (0 = node), entry distance)
         let mut stack = Stack::new();
-        stack.set(0, (0, 0, t_min));
-        let mut sp = 1usize;
-        while sp > 0 {
-            sp -= 1;
-            let (child, count, t_enter) = stack.get(sp);
+        let mut sp = 0usize;
+        // the entry to visit next when it need not go through the stack: the root, then a
+        // node's only entered child
+        let mut next = Some((0u32, 0u32, t_min));
+        loop {
+            let (child, count, t_enter) = match next.take() {
+                Some(e) => e,
+                None if sp > 0 => {
+                    sp -= 1;
+                    stack.get(sp)
+                }
+                None => break,
+            };
             if t_enter > t_max {
                 continue;
             }
@@ -152,27 +163,27 @@ impl<P: Primitive> Bvh<P> {
             debug_assert!((child as usize) < self.nodes.len());
             // SAFETY: child indices are written by the collapse and always name a node
             let n = unsafe { self.nodes.get_unchecked(child as usize) };
+            // SAFETY (all `row` reads): `near` and `far` hold row indices below 6
+            let row = |i: usize, h: usize| Vec4::from_slice(unsafe { &n.bounds.get_unchecked(i)[4 * h..4 * h + 4] });
             let mut mask = 0u32;
             let mut t_near = [0f32; WIDTH];
             let vt_max = Vec4::splat(t_max);
             for h in 0..WIDTH / 4 {
-                // lanes fill from the front: a NaN first lane means this half is unused
-                if h > 0 && n.min_x[4 * h].is_nan() {
+                // lanes fill from the front: an empty first lane means this half is unused
+                if h > 0 && !n.used(4 * h) {
                     break;
                 }
-                let lane = |a: &[f32; WIDTH]| Vec4::from_slice(&a[4 * h..4 * h + 4]);
-                // the slab the ray enters first is chosen by the sign of its direction
-                let (nx, fx) = if neg[0] { (&n.max_x, &n.min_x) } else { (&n.min_x, &n.max_x) };
-                let (ny, fy) = if neg[1] { (&n.max_y, &n.min_y) } else { (&n.min_y, &n.max_y) };
-                let (nz, fz) = if neg[2] { (&n.max_z, &n.min_z) } else { (&n.min_z, &n.max_z) };
-                let tn = ((lane(nx) - ox) * ix).max((lane(ny) - oy) * iy).max((lane(nz) - oz) * iz).max(vt_min);
-                let tf = ((lane(fx) - ox) * ix).min((lane(fy) - oy) * iy).min((lane(fz) - oz) * iz).min(vt_max);
-                // unused lanes have NaN corners: `min <= max` is false only there
-                let used = lane(&n.min_x).cmple(lane(&n.max_x));
-                mask |= (tn.cmple(tf * ROBUST_SCALE) & used).bitmask() << (4 * h);
+                let tn = ((row(near[0], h) - ox) * ix).max((row(near[1], h) - oy) * iy).max((row(near[2], h) - oz) * iz).max(vt_min);
+                let tf = ((row(far[0], h) - ox) * ix).min((row(far[1], h) - oy) * iy).min((row(far[2], h) - oz) * iz).min(vt_max);
+                mask |= tn.cmple(tf * ROBUST_SCALE).bitmask() << (4 * h);
                 t_near[4 * h..4 * h + 4].copy_from_slice(&tn.to_array());
             }
             if mask == 0 {
+                continue;
+            }
+            if mask & (mask - 1) == 0 {
+                let k = mask.trailing_zeros() as usize;
+                next = Some((n.child[k], n.count[k], t_near[k]));
                 continue;
             }
             let tn = t_near;

@@ -13,47 +13,53 @@ use crate::math::Aabb;
 pub const WIDTH: usize = 8;
 
 /// `WIDTH` child boxes (SoA) and, per child, either a node index (`count == 0`) or a leaf's
-/// first primitive and primitive count. Unused lanes have NaN boxes. 256 bytes, four cache
-/// lines.
+/// first primitive and primitive count. 256 bytes, four cache lines.
+///
+/// `bounds[a][k]` is the lower bound of child `k` on axis `a` (0..3) and `bounds[3 + a][k]`
+/// its upper bound, so a traversal can pick the near and far slab of each axis once per ray
+/// (by the sign of the direction) as a row index. Unused lanes hold the empty box
+/// `[+inf, -inf]`: its near distance is `+inf` and its far distance `-inf` for every finite
+/// origin and every direction, so no ray enters it and no lane mask is needed. Lanes fill
+/// from the front.
 #[derive(Clone, Copy, Debug)]
 #[repr(C, align(64))]
 pub struct WideNode {
-    pub min_x: [f32; WIDTH],
-    pub min_y: [f32; WIDTH],
-    pub min_z: [f32; WIDTH],
-    pub max_x: [f32; WIDTH],
-    pub max_y: [f32; WIDTH],
-    pub max_z: [f32; WIDTH],
+    pub bounds: [[f32; WIDTH]; 6],
     pub child: [u32; WIDTH],
     pub count: [u32; WIDTH],
 }
 
 impl WideNode {
     const EMPTY: WideNode = WideNode {
-        // an unused lane has a box no ray can enter: NaN corners fail every comparison
-        min_x: [f32::NAN; WIDTH],
-        min_y: [f32::NAN; WIDTH],
-        min_z: [f32::NAN; WIDTH],
-        max_x: [f32::NAN; WIDTH],
-        max_y: [f32::NAN; WIDTH],
-        max_z: [f32::NAN; WIDTH],
+        bounds: [
+            [f32::INFINITY; WIDTH],
+            [f32::INFINITY; WIDTH],
+            [f32::INFINITY; WIDTH],
+            [f32::NEG_INFINITY; WIDTH],
+            [f32::NEG_INFINITY; WIDTH],
+            [f32::NEG_INFINITY; WIDTH],
+        ],
         child: [0; WIDTH],
         count: [0; WIDTH],
     };
 
     fn set_box(&mut self, k: usize, b: &Aabb) {
-        self.min_x[k] = b.min.x;
-        self.min_y[k] = b.min.y;
-        self.min_z[k] = b.min.z;
-        self.max_x[k] = b.max.x;
-        self.max_y[k] = b.max.y;
-        self.max_z[k] = b.max.z;
+        for a in 0..3 {
+            self.bounds[a][k] = b.min[a];
+            self.bounds[3 + a][k] = b.max[a];
+        }
+    }
+
+    /// Whether lane `k` holds a child.
+    #[inline]
+    pub fn used(&self, k: usize) -> bool {
+        self.bounds[0][k] <= self.bounds[3][k]
     }
 }
 
-/// Collapses a depth-first binary tree into 4-wide nodes; node 0 is the root.
+/// Collapses a depth-first binary tree into wide nodes; node 0 is the root.
 pub fn collapse(bin: &[Node]) -> Vec<WideNode> {
-    // a binary tree of n nodes has (n - 1) / 2 interior nodes, an upper bound of the 4-wide
+    // a binary tree of n nodes has (n - 1) / 2 interior nodes, an upper bound of the wide
     // count, so `out` never reallocates after the advice
     let mut out = Vec::with_capacity(bin.len() / 2 + 1);
     super::advise_huge_pages(&out);
