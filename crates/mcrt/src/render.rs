@@ -197,8 +197,10 @@ pub fn render(
                                 }
                             }
                         }
-                        control.samples_done.fetch_add(this as u64, Ordering::Relaxed);
                     }
+                    // counted once per band: a shared counter written per pixel would bounce
+                    // its cache line between the cores
+                    control.samples_done.fetch_add(this as u64 * pixels.len() as u64, Ordering::Relaxed);
                     rays.fetch_add(ts.rays, Ordering::Relaxed);
                 },
             )

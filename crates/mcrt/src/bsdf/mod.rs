@@ -105,7 +105,7 @@ impl Bsdf {
 }
 
 impl BsdfModel for Bsdf {
-    #[inline]
+    #[inline(always)]
     fn eval(&self, wo: Vec3, wi: Vec3) -> Rgb {
         match self {
             Bsdf::Diffuse(b) => b.eval(wo, wi),
@@ -116,7 +116,7 @@ impl BsdfModel for Bsdf {
         }
     }
 
-    #[inline]
+    #[inline(always)]
     fn sample(&self, wo: Vec3, u_lobe: f32, u: Vec2) -> Option<BsdfSample> {
         match self {
             Bsdf::Diffuse(b) => b.sample(wo, u_lobe, u),
@@ -127,7 +127,7 @@ impl BsdfModel for Bsdf {
         }
     }
 
-    #[inline]
+    #[inline(always)]
     fn pdf(&self, wo: Vec3, wi: Vec3) -> f32 {
         match self {
             Bsdf::Diffuse(b) => b.pdf(wo, wi),

@@ -39,7 +39,7 @@
 
 use super::{BsdfModel, BsdfSample, Lobe};
 use crate::math::{Rgb, Vec2, Vec3};
-use std::f32::consts::{FRAC_1_PI, PI};
+use std::f32::consts::FRAC_1_PI;
 
 #[derive(Clone, Debug, PartialEq)]
 pub struct RoughConductor {
@@ -93,7 +93,7 @@ impl RoughConductor {
         let t2 = v.cross(t1);
         // a uniform point on the unit disk, its upper half squeezed to the visible part
         let r = u.x.sqrt();
-        let (s, c) = (2.0 * PI * u.y).sin_cos();
+        let (s, c) = crate::sampling::warp::sin_cos_2pi(u.y);
         let p1 = r * c;
         let mut p2 = r * s;
         let blend = 0.5 * (1.0 + v.z);
@@ -167,6 +167,7 @@ impl BsdfModel for RoughConductor {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use std::f32::consts::PI;
 
     #[test]
     fn distribution_and_masking_limits() {

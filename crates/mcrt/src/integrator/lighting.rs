@@ -23,7 +23,7 @@ pub struct DirectSample {
 
 /// Picks a light with `u_sel`, samples it with `u`, and traces the shadow ray.
 /// `None` when the light cannot contribute or is occluded.
-#[inline]
+#[inline(always)]
 pub fn sample_direct(
     scene: &Scene,
     si: &SurfaceInteraction,
@@ -78,7 +78,7 @@ pub fn light_pdf(scene: &Scene, how: LightSelection, from: Vec3, dir: Vec3, e: &
 }
 
 /// Traces `ray` and returns what it hits and the emission found there.
-#[inline]
+#[inline(always)]
 pub fn trace(scene: &Scene, ray: &Ray, stats: &mut TraceStats) -> (Option<SurfaceInteraction>, Option<Emission>) {
     stats.rays += 1;
     let hit = scene.intersect(ray);

@@ -136,14 +136,14 @@ impl AreaLight {
         }
     }
 
-    #[inline]
+    #[inline(always)]
     pub fn sample_li(&self, x: Vec3, u: Vec2) -> Option<LightSample> {
         if let Some((axis, dist_c, one_minus)) = self.cone(x) {
             let AreaShape::Sphere(s) = &self.shape else { return None };
             // uniform in the cone: cos θ = 1 − u (1 − cos θ_max)
             let cos_t = 1.0 - u.x * one_minus;
             let sin_t = (1.0 - cos_t * cos_t).max(0.0).sqrt();
-            let (sp, cp) = (2.0 * PI * u.y).sin_cos();
+            let (sp, cp) = crate::sampling::warp::sin_cos_2pi(u.y);
             let wi = crate::math::Frame::from_normal(axis).to_world(Vec3::new(sin_t * cp, sin_t * sp, cos_t));
             // nearest intersection with the sphere along wi
             let b = dist_c * cos_t;

@@ -65,7 +65,7 @@ pub enum Light {
 
 impl Light {
     /// Samples a direction towards the light from `p`; `None` if it cannot contribute.
-    #[inline]
+    #[inline(always)]
     pub fn sample_li(&self, p: Vec3, u: Vec2) -> Option<LightSample> {
         match self {
             Light::Area(l) => l.sample_li(p, u),

@@ -10,6 +10,39 @@ use std::f32::consts::{FRAC_1_PI, FRAC_PI_2, FRAC_PI_4, PI};
 const INV_2PI: f32 = 0.5 * FRAC_1_PI;
 const INV_4PI: f32 = 0.25 * FRAC_1_PI;
 
+/// `(sin t, cos t)` for `|t| <= π/4`, by their Taylor series to degree 9 and 10 (truncation
+/// error below 3e-9 there, so the result is within a few ulps). Warps call this instead of
+/// the C library's `sincosf`, whose range reduction costs several times as much.
+#[inline(always)]
+fn sin_cos_small(t: f32) -> (f32, f32) {
+    let t2 = t * t;
+    let s = t * (1.0 + t2 * (-1.0 / 6.0 + t2 * (1.0 / 120.0 + t2 * (-1.0 / 5040.0 + t2 * (1.0 / 362880.0)))));
+    let c = 1.0 + t2 * (-0.5 + t2 * (1.0 / 24.0 + t2 * (-1.0 / 720.0 + t2 * (1.0 / 40320.0 - t2 * (1.0 / 3628800.0)))));
+    (s, c)
+}
+
+/// `(sin 2πu, cos 2πu)` for `u` in `[0, 1]`: the angle is split into quarter turns `q` and a
+/// fraction `f`, the fraction's sine and cosine come from [`sin_cos_small`] (of `f π/2`, or of
+/// `(1 - f) π/2` with the two swapped), and the quarter turns are exact swaps and negations.
+#[inline]
+pub fn sin_cos_2pi(u: f32) -> (f32, f32) {
+    let x = 4.0 * u;
+    let q = x.floor();
+    let f = x - q;
+    let (s, c) = if f <= 0.5 {
+        sin_cos_small(FRAC_PI_2 * f)
+    } else {
+        let (s, c) = sin_cos_small(FRAC_PI_2 * (1.0 - f));
+        (c, s)
+    };
+    match (q as i32) & 3 {
+        0 => (s, c),
+        1 => (c, -s),
+        2 => (-s, -c),
+        _ => (-c, s),
+    }
+}
+
 /// Uniform point on the unit disk by the concentric map (Shirley & Chiu 1997), which keeps
 /// strata compact.
 #[inline]
@@ -19,8 +52,14 @@ pub fn square_to_uniform_disk_concentric(u: Vec2) -> Vec2 {
     if a == 0.0 && b == 0.0 {
         return Vec2::ZERO;
     }
-    let (r, phi) = if a * a > b * b { (a, FRAC_PI_4 * (b / a)) } else { (b, FRAC_PI_2 - FRAC_PI_4 * (a / b)) };
-    let (s, c) = phi.sin_cos();
+    // the angle is π/4 (b/a), or π/2 - π/4 (a/b), whose sine and cosine are the cosine and
+    // sine of π/4 (a/b)
+    let (r, (s, c)) = if a * a > b * b {
+        (a, sin_cos_small(FRAC_PI_4 * (b / a)))
+    } else {
+        let (s, c) = sin_cos_small(FRAC_PI_4 * (a / b));
+        (b, (c, s))
+    };
     Vec2::new(r * c, r * s)
 }
 
@@ -34,7 +73,7 @@ pub fn uniform_disk_pdf() -> f32 {
 pub fn square_to_uniform_hemisphere(u: Vec2) -> Vec3 {
     let z = u.x;
     let r = (1.0 - z * z).max(0.0).sqrt();
-    let (s, c) = (2.0 * PI * u.y).sin_cos();
+    let (s, c) = sin_cos_2pi(u.y);
     Vec3::new(r * c, r * s, z)
 }
 
@@ -69,7 +108,7 @@ pub fn cosine_hemisphere_pdf(w: Vec3) -> f32 {
 pub fn square_to_uniform_sphere(u: Vec2) -> Vec3 {
     let z = 1.0 - 2.0 * u.x;
     let r = (1.0 - z * z).max(0.0).sqrt();
-    let (s, c) = (2.0 * PI * u.y).sin_cos();
+    let (s, c) = sin_cos_2pi(u.y);
     Vec3::new(r * c, r * s, z)
 }
 
@@ -84,7 +123,7 @@ pub fn uniform_sphere_pdf() -> f32 {
 pub fn square_to_uniform_cone(u: Vec2, cos_max: f32) -> Vec3 {
     let z = 1.0 - u.x * (1.0 - cos_max);
     let r = (1.0 - z * z).max(0.0).sqrt();
-    let (s, c) = (2.0 * PI * u.y).sin_cos();
+    let (s, c) = sin_cos_2pi(u.y);
     Vec3::new(r * c, r * s, z)
 }
 
@@ -110,7 +149,7 @@ pub fn square_to_uniform_triangle(u: Vec2) -> Vec2 {
 pub fn square_to_cosine_power(u: Vec2, exponent: f32) -> Vec3 {
     let z = u.x.powf(1.0 / (exponent + 1.0));
     let r = (1.0 - z * z).max(0.0).sqrt();
-    let (s, c) = (2.0 * PI * u.y).sin_cos();
+    let (s, c) = sin_cos_2pi(u.y);
     Vec3::new(r * c, r * s, z)
 }
 
@@ -126,6 +165,20 @@ pub fn cosine_power_pdf(w: Vec3, exponent: f32) -> f32 {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn sin_cos_2pi_agrees_with_the_library() {
+        // every 1/4096 of a turn, and the quarter-turn boundaries exactly
+        for i in 0..=4096 {
+            let u = i as f32 / 4096.0;
+            let (s, c) = sin_cos_2pi(u);
+            let (se, ce) = (2.0 * std::f64::consts::PI * u as f64).sin_cos();
+            assert!((s as f64 - se).abs() < 4e-7 && (c as f64 - ce).abs() < 4e-7, "u = {u}: ({s}, {c}) vs ({se}, {ce})");
+        }
+        // the small-angle series at the end of its range
+        let (s, c) = sin_cos_small(FRAC_PI_4);
+        assert!((s - std::f32::consts::FRAC_1_SQRT_2).abs() < 2e-7 && (c - std::f32::consts::FRAC_1_SQRT_2).abs() < 2e-7);
+    }
 
     #[test]
     fn directions_are_unit_and_in_domain() {

@@ -91,7 +91,7 @@ impl Scene {
         }
     }
 
-    #[inline]
+    #[inline(always)]
     pub fn occluded(&self, ray: &Ray) -> bool {
         self.accel.occluded(ray)
     }
@@ -107,8 +107,9 @@ impl Scene {
         Ray::segment(o, target - o, 1.0 - SHADOW_EPS)
     }
 
-    /// The closest surface along `ray`.
-    #[inline]
+    /// The closest surface along `ray`. (Always inlined: the integrators' loops are the
+    /// only callers, and a call here measurably costs.)
+    #[inline(always)]
     pub fn intersect(&self, ray: &Ray) -> Option<SurfaceInteraction> {
         let h = self.accel.intersect(ray)?;
         let prim = &self.accel.prims()[h.prim as usize];

@@ -302,12 +302,12 @@ impl Stack {
 }
 
 impl<P: Primitive> Accel for Bvh<P> {
-    #[inline]
+    #[inline(always)]
     fn intersect(&self, ray: &Ray) -> Option<Hit> {
         self.traverse::<false>(ray)
     }
 
-    #[inline]
+    #[inline(always)]
     fn occluded(&self, ray: &Ray) -> bool {
         self.traverse::<true>(ray).is_some()
     }
