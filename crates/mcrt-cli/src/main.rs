@@ -3,7 +3,9 @@
 //! With no arguments it renders the built-in `cornell` scene to `cornell.exr` and
 //! `cornell.png`. Every error is one line, `error: …`, with exit code 2.
 
+mod compare;
 mod integrate;
+mod merge;
 mod progress;
 mod raybench;
 mod render;
@@ -28,6 +30,10 @@ enum Command {
     Raybench(raybench::RaybenchArgs),
     /// Monte Carlo integration on [0,1]: uniform, importance and MIS estimators side by side.
     Integrate(integrate::IntegrateArgs),
+    /// Error metrics of an image against a reference (MSE, relMSE, SMAPE, …), error maps.
+    Compare(compare::CompareArgs),
+    /// Pool independent renders of a scene (EXR with variance and count) into one.
+    Merge(merge::MergeArgs),
 }
 
 fn main() -> ExitCode {
@@ -64,13 +70,17 @@ fn main() -> ExitCode {
         None => render::run(render::RenderArgs::default_scene()),
         Some(Command::Render(a)) => render::run(a),
         Some(Command::Scenes) => {
-            for b in mcrt::scene::builtin::BUILTINS {
-                println!("{:<12} {}", b.name, b.summary);
+            let builtins = mcrt::scene::builtin::BUILTINS;
+            let width = builtins.iter().map(|b| b.name.len()).max().unwrap_or(0);
+            for b in builtins {
+                println!("{:<width$}  {}", b.name, b.summary);
             }
             Ok(())
         }
         Some(Command::Raybench(a)) => raybench::run(a),
         Some(Command::Integrate(a)) => integrate::run(a),
+        Some(Command::Compare(a)) => compare::run(a),
+        Some(Command::Merge(a)) => merge::run(a),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -149,8 +149,17 @@ pub fn run(a: RenderArgs) -> Result<()> {
 
     let rgb = film.mean_rgb();
     let var = film.variance_rgb();
+    // samples per pixel, exact in f32 up to 2^24 = MAX_SPP; `mcrt merge` pools by it
+    let count: Vec<f32> = film.pixels.iter().map(|p| p.count as f32).collect();
     for o in &outputs {
-        let img = ImageLayers { width: film.width, height: film.height, rgb: &rgb, extra: vec![("variance", &var)], exposure: a.exposure };
+        let img = ImageLayers {
+            width: film.width,
+            height: film.height,
+            rgb: &rgb,
+            extra: vec![("variance", &var)],
+            mono: vec![("count", &count)],
+            exposure: a.exposure,
+        };
         write_image(o, &img)?;
     }
     if !a.quiet {

@@ -29,8 +29,10 @@ pub struct ImageLayers<'a> {
     pub height: u32,
     /// Interleaved linear RGB.
     pub rgb: &'a [f32],
-    /// Extra named layers: (layer name, interleaved RGB).
+    /// Extra named layers: (layer name, interleaved RGB), written as `NAME.R, NAME.G, NAME.B`.
     pub extra: Vec<(&'a str, &'a [f32])>,
+    /// Extra single channels: (channel name, one value per pixel), e.g. `count`.
+    pub mono: Vec<(&'a str, &'a [f32])>,
     /// Exposure in stops applied before sRGB encoding (PNG only).
     pub exposure: f32,
 }
@@ -47,12 +49,27 @@ fn io_err(path: &Path, e: impl std::fmt::Display) -> Error {
 /// Writes `img` to `path` (format by extension) through a temporary file and a rename.
 pub fn write_image(path: &Path, img: &ImageLayers) -> Result<(), Error> {
     let fmt = ImageFormat::from_path(path)?;
+    write_through_temp(path, |tmp| match fmt {
+        ImageFormat::Exr => write_exr(tmp, img),
+        ImageFormat::Png => write_png(tmp, img),
+        ImageFormat::Pfm => write_pfm(tmp, img),
+    })
+}
+
+/// Writes an 8-bit RGB picture (display values, no transfer function applied) to a PNG file
+/// through a temporary file and a rename; used for false-colour error maps.
+pub fn write_png_rgb8(path: &Path, width: u32, height: u32, rgb8: Vec<u8>) -> Result<(), Error> {
+    write_through_temp(path, |tmp| {
+        let buf = image::RgbImage::from_raw(width, height, rgb8).ok_or("image size mismatch")?;
+        buf.save_with_format(tmp, image::ImageFormat::Png).map_err(|e| e.to_string())
+    })
+}
+
+/// Runs `write` on a temporary path beside `path`, then renames the result into place; on
+/// any failure the temporary file is removed and `path` is left untouched.
+fn write_through_temp(path: &Path, write: impl FnOnce(&Path) -> Result<(), String>) -> Result<(), Error> {
     let tmp = temp_path(path);
-    let res = match fmt {
-        ImageFormat::Exr => write_exr(&tmp, img),
-        ImageFormat::Png => write_png(&tmp, img),
-        ImageFormat::Pfm => write_pfm(&tmp, img),
-    };
+    let res = write(&tmp);
     if let Err(e) = res {
         let _ = std::fs::remove_file(&tmp);
         return Err(io_err(path, e));
@@ -63,7 +80,8 @@ pub fn write_image(path: &Path, img: &ImageLayers) -> Result<(), Error> {
     })
 }
 
-/// One EXR part: channels `R, G, B` and, for each extra layer, `NAME.R, NAME.G, NAME.B`.
+/// One EXR part: channels `R, G, B`, for each extra layer `NAME.R, NAME.G, NAME.B`, and each
+/// single channel under its own name.
 fn write_exr(path: &Path, img: &ImageLayers) -> Result<(), String> {
     use exr::prelude::*;
     let (w, h) = (img.width as usize, img.height as usize);
@@ -76,6 +94,9 @@ fn write_exr(path: &Path, img: &ImageLayers) -> Result<(), String> {
         for (layer, data) in &img.extra {
             channels.push(chan(format!("{layer}.{n}"), data, c));
         }
+    }
+    for (name, data) in &img.mono {
+        channels.push(AnyChannel::new(*name, FlatSamples::F32(data.to_vec())));
     }
     let layer = Layer::new((w, h), LayerAttributes::default(), Encoding::FAST_LOSSLESS, AnyChannels::sort(channels.into()));
     Image::from_layer(layer).write().to_file(path).map_err(|e| e.to_string())
@@ -129,4 +150,201 @@ pub fn read_exr(path: &Path) -> Result<(u32, u32, Vec<f32>), Error> {
     .map_err(|e| io_err(path, e))?;
     let (w, h, data) = img.layer_data.channel_data.pixels;
     Ok((w as u32, h as u32, data))
+}
+
+/// Every channel of the first layer of an EXR file, converted to `f32`, one value per pixel
+/// in row-major order (top row first).
+#[derive(Clone, Debug)]
+pub struct ExrChannels {
+    pub width: u32,
+    pub height: u32,
+    /// (channel name, values), in the file's (alphabetical) channel order.
+    pub channels: Vec<(String, Vec<f32>)>,
+}
+
+impl ExrChannels {
+    /// The values of channel `name`, if the file has it.
+    pub fn get(&self, name: &str) -> Option<&[f32]> {
+        self.channels.iter().find(|(n, _)| n == name).map(|(_, v)| v.as_slice())
+    }
+
+    /// The channel names, comma-separated, for error messages.
+    pub fn names(&self) -> String {
+        let names: Vec<&str> = self.channels.iter().map(|(n, _)| n.as_str()).collect();
+        if names.is_empty() {
+            "none".into()
+        } else {
+            names.join(", ")
+        }
+    }
+
+    /// Channel `name`, or an error naming the file, the channel and what the file has.
+    pub fn require(&self, path: &Path, name: &str) -> Result<&[f32], Error> {
+        self.get(name).ok_or_else(|| io_err(path, format!("channel `{name}`: missing (the file has: {})", self.names())))
+    }
+
+    /// The three channels `PREFIXR, PREFIXG, PREFIXB` interleaved (`prefix` is `""` for the
+    /// colour itself, `"variance."` for its variance layer).
+    pub fn interleaved_rgb(&self, path: &Path, prefix: &str) -> Result<Vec<f32>, Error> {
+        let r = self.require(path, &format!("{prefix}R"))?;
+        let g = self.require(path, &format!("{prefix}G"))?;
+        let b = self.require(path, &format!("{prefix}B"))?;
+        Ok(r.iter().zip(g).zip(b).flat_map(|((&r, &g), &b)| [r, g, b]).collect())
+    }
+}
+
+/// Reads every channel of the first layer of an EXR file (any sample type, as `f32`).
+pub fn read_exr_channels(path: &Path) -> Result<ExrChannels, Error> {
+    use exr::prelude::*;
+    let img = read_first_flat_layer_from_file(path).map_err(|e| match e {
+        exr::error::Error::Io(e) => io_err(path, e),
+        other => io_err(path, format!("not a readable EXR file ({other})")),
+    })?;
+    let layer = img.layer_data;
+    let (w, h) = (layer.size.width(), layer.size.height());
+    let mut channels = Vec::new();
+    for ch in layer.channel_data.list.iter() {
+        let values: Vec<f32> = ch.sample_data.values_as_f32().collect();
+        if values.len() != w * h {
+            // subsampled channels (chroma) are not something a renderer writes
+            return Err(io_err(path, format!("channel `{}`: subsampled channels are not supported", ch.name)));
+        }
+        channels.push((ch.name.to_string(), values));
+    }
+    Ok(ExrChannels { width: w as u32, height: h as u32, channels })
+}
+
+/// Reads a PFM file (`PF` colour or `Pf` grey, either byte order) as interleaved RGB with the
+/// top row first; a grey image is copied into all three channels.
+pub fn read_pfm(path: &Path) -> Result<(u32, u32, Vec<f32>), Error> {
+    let bytes = std::fs::read(path).map_err(|e| io_err(path, e))?;
+    parse_pfm(&bytes).map_err(|e| io_err(path, e))
+}
+
+/// The header is three whitespace-separated tokens (`PF`/`Pf`, `W H`, scale) followed by a
+/// single whitespace byte, then `W·H·channels` floats, bottom row first.
+fn parse_pfm(bytes: &[u8]) -> Result<(u32, u32, Vec<f32>), String> {
+    let mut pos = 0;
+    let mut token = || -> Result<String, String> {
+        while pos < bytes.len() && bytes[pos].is_ascii_whitespace() {
+            pos += 1;
+        }
+        let start = pos;
+        while pos < bytes.len() && !bytes[pos].is_ascii_whitespace() {
+            pos += 1;
+        }
+        if start == pos {
+            return Err("PFM header: ended early".into());
+        }
+        let t = String::from_utf8_lossy(&bytes[start..pos]).into_owned();
+        // the single whitespace byte that ends this token
+        pos += 1;
+        Ok(t)
+    };
+    let channels = match token()?.as_str() {
+        "PF" => 3,
+        "Pf" => 1,
+        other => return Err(format!("PFM header: expected `PF` or `Pf`, got `{}`", other.escape_debug())),
+    };
+    let dim = |t: String, what: &str| -> Result<usize, String> {
+        t.parse::<usize>().ok().filter(|&v| v > 0).ok_or_else(|| format!("PFM header: {what}: expected a positive whole number, got `{t}`"))
+    };
+    let w = dim(token()?, "width")?;
+    let h = dim(token()?, "height")?;
+    let scale_text = token()?;
+    let scale: f32 = scale_text
+        .parse()
+        .ok()
+        .filter(|s: &f32| s.is_finite() && *s != 0.0)
+        .ok_or_else(|| format!("PFM header: scale: expected a non-zero number, got `{scale_text}`"))?;
+    let little = scale < 0.0;
+    let data = &bytes[pos.min(bytes.len())..];
+    let need = w.checked_mul(h).and_then(|n| n.checked_mul(4 * channels)).ok_or("PFM header: image too large")?;
+    if data.len() < need {
+        return Err(format!("PFM data: {w}x{h} needs {need} bytes, the file has {}", data.len()));
+    }
+    let mut rgb = vec![0f32; 3 * w * h];
+    for (k, chunk) in data[..need].chunks_exact(4).enumerate() {
+        let b = [chunk[0], chunk[1], chunk[2], chunk[3]];
+        let v = if little { f32::from_le_bytes(b) } else { f32::from_be_bytes(b) };
+        let (pixel, c) = (k / channels, k % channels);
+        let (x, y_up) = (pixel % w, pixel / w);
+        let i = 3 * ((h - 1 - y_up) * w + x);
+        if channels == 3 {
+            rgb[i + c] = v;
+        } else {
+            rgb[i..i + 3].fill(v);
+        }
+    }
+    Ok((w as u32, h as u32, rgb))
+}
+
+/// Reads the colour of an image for comparison: `R, G, B` of an EXR file (other channels are
+/// ignored) or a PFM file. `(width, height, interleaved RGB)`.
+pub fn read_rgb(path: &Path) -> Result<(u32, u32, Vec<f32>), Error> {
+    match path.extension().and_then(|e| e.to_str()).map(|e| e.to_ascii_lowercase()).as_deref() {
+        Some("exr") => {
+            let ch = read_exr_channels(path)?;
+            let rgb = ch.interleaved_rgb(path, "")?;
+            Ok((ch.width, ch.height, rgb))
+        }
+        Some("pfm") => read_pfm(path),
+        _ => Err(io_err(path, "unknown image extension; can read .exr and .pfm")),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn layers<'a>(w: u32, h: u32, rgb: &'a [f32], var: &'a [f32], count: &'a [f32]) -> ImageLayers<'a> {
+        ImageLayers { width: w, height: h, rgb, extra: vec![("variance", var)], mono: vec![("count", count)], exposure: 0.0 }
+    }
+
+    #[test]
+    fn exr_round_trip_keeps_every_layer() {
+        let dir = tempfile::tempdir().unwrap();
+        let p = dir.path().join("a.exr");
+        // 3x2, distinct values everywhere so a transposition or channel swap shows
+        let rgb: Vec<f32> = (0..18).map(|i| i as f32 * 0.5).collect();
+        let var: Vec<f32> = (0..18).map(|i| i as f32 * 0.01).collect();
+        let count: Vec<f32> = (0..6).map(|i| (i * 10) as f32).collect();
+        write_image(&p, &layers(3, 2, &rgb, &var, &count)).unwrap();
+        let ch = read_exr_channels(&p).unwrap();
+        assert_eq!((ch.width, ch.height), (3, 2));
+        assert_eq!(ch.interleaved_rgb(&p, "").unwrap(), rgb);
+        assert_eq!(ch.interleaved_rgb(&p, "variance.").unwrap(), var);
+        assert_eq!(ch.get("count").unwrap(), count.as_slice());
+        let names: Vec<&str> = ch.channels.iter().map(|(n, _)| n.as_str()).collect();
+        assert_eq!(names, ["B", "G", "R", "count", "variance.B", "variance.G", "variance.R"]);
+        // the older reader sees the same colour
+        assert_eq!(read_exr(&p).unwrap().2, rgb);
+        let err = ch.require(&p, "alpha").unwrap_err().to_string();
+        assert!(err.contains("a.exr: channel `alpha`: missing"), "{err}");
+    }
+
+    #[test]
+    fn pfm_round_trip_and_grey_and_big_endian() {
+        let dir = tempfile::tempdir().unwrap();
+        let p = dir.path().join("a.pfm");
+        let rgb: Vec<f32> = (0..18).map(|i| i as f32 - 4.25).collect();
+        write_image(&p, &ImageLayers { width: 3, height: 2, rgb: &rgb, extra: vec![], mono: vec![], exposure: 0.0 }).unwrap();
+        assert_eq!(read_rgb(&p).unwrap(), (3, 2, rgb));
+
+        // a 2x1 grey image, big-endian (positive scale); rows are bottom-up but there is one
+        let mut bytes = b"Pf\n2 1\n1.0\n".to_vec();
+        bytes.extend_from_slice(&1.5f32.to_be_bytes());
+        bytes.extend_from_slice(&(-2.0f32).to_be_bytes());
+        assert_eq!(parse_pfm(&bytes).unwrap(), (2, 1, vec![1.5, 1.5, 1.5, -2.0, -2.0, -2.0]));
+
+        // a 1x2 grey image: the first value in the file is the bottom row
+        let mut bytes = b"Pf 1 2 -1\n".to_vec();
+        bytes.extend_from_slice(&1.0f32.to_le_bytes());
+        bytes.extend_from_slice(&2.0f32.to_le_bytes());
+        assert_eq!(parse_pfm(&bytes).unwrap(), (1, 2, vec![2.0, 2.0, 2.0, 1.0, 1.0, 1.0]));
+
+        assert!(parse_pfm(b"P6\n1 1\n255\n").unwrap_err().contains("expected `PF` or `Pf`"));
+        assert!(parse_pfm(b"PF\n2 2\n-1\n\0\0\0\0").unwrap_err().contains("needs 48 bytes"));
+        assert!(parse_pfm(b"PF\n0 2\n-1\n").unwrap_err().contains("width"));
+    }
 }

@@ -1,7 +1,15 @@
 //! Images on disk: EXR (linear `f32`), PNG (8-bit sRGB after exposure), PFM.
 //! Every write goes to a temporary file beside the target and is renamed into place, so a
 //! failed or interrupted write never leaves a partial image.
+//!
+//! Besides reading and writing ([`io`]), this module holds the study tools behind
+//! `mcrt compare` and `mcrt merge`: error metrics against a reference ([`metrics`]),
+//! false-colour error maps ([`diff`]) and the exact pooling of independent renders ([`merge`]).
+//! `docs/study-tools.md` gives the formulas.
 
+pub mod diff;
 mod io;
+pub mod merge;
+pub mod metrics;
 
-pub use io::{read_exr, write_image, ImageFormat, ImageLayers};
+pub use io::{read_exr, read_exr_channels, read_pfm, read_rgb, write_image, write_png_rgb8, ExrChannels, ImageFormat, ImageLayers};
