@@ -97,10 +97,7 @@ impl Triangle {
         let (y_c, y_b) = (y.zxyw(), y.yzxw());
         let mut e = x_c * y_b - y_c * x_b;
         if e.cmpeq(Vec4::ZERO).bitmask() & 7 != 0 {
-            // an edge function is zero: recompute all three exactly enough to decide its sign
-            let (x, y) = (x.to_array(), y.to_array());
-            let f = |i: usize, j: usize| (x[i] as f64 * y[j] as f64 - y[i] as f64 * x[j] as f64) as f32;
-            e = Vec4::new(f(2, 1), f(0, 2), f(1, 0), 0.0);
+            e = edges_f64(x, y);
         }
         let (neg, pos) = (e.cmplt(Vec4::ZERO).bitmask() & 7, e.cmpgt(Vec4::ZERO).bitmask() & 7);
         if neg != 0 && pos != 0 {
@@ -125,6 +122,16 @@ impl Triangle {
         }
         Some(PrimHit { t, u: v * inv, v: w * inv })
     }
+}
+
+/// The edge functions recomputed in `f64`, for when one of them is zero in `f32` (a ray
+/// through an edge or a vertex): exact enough to decide its sign. Rare, so out of line.
+#[cold]
+#[inline(never)]
+fn edges_f64(x: Vec4, y: Vec4) -> Vec4 {
+    let (x, y) = (x.to_array(), y.to_array());
+    let f = |i: usize, j: usize| (x[i] as f64 * y[j] as f64 - y[i] as f64 * x[j] as f64) as f32;
+    Vec4::new(f(2, 1), f(0, 2), f(1, 0), 0.0)
 }
 
 #[cfg(test)]

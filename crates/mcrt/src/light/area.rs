@@ -139,20 +139,7 @@ impl AreaLight {
     #[inline(always)]
     pub fn sample_li(&self, x: Vec3, u: Vec2) -> Option<LightSample> {
         if let Some((axis, dist_c, one_minus)) = self.cone(x) {
-            let AreaShape::Sphere(s) = &self.shape else { return None };
-            // uniform in the cone: cos θ = 1 − u (1 − cos θ_max)
-            let cos_t = 1.0 - u.x * one_minus;
-            let sin_t = (1.0 - cos_t * cos_t).max(0.0).sqrt();
-            let (sp, cp) = crate::sampling::warp::sin_cos_2pi(u.y);
-            let wi = crate::math::Frame::from_normal(axis).to_world(Vec3::new(sin_t * cp, sin_t * sp, cos_t));
-            // nearest intersection with the sphere along wi
-            let b = dist_c * cos_t;
-            let disc = (s.radius * s.radius - (dist_c * dist_c - b * b)).max(0.0);
-            let t = b - disc.sqrt();
-            let y = x + wi * t;
-            let n = (y - s.center).normalize();
-            let pdf = 1.0 / (2.0 * PI * one_minus);
-            return Some(LightSample { wi, dist: t, p: y, n, li: self.radiance, pdf, is_delta: false });
+            return self.sample_cone(x, u, axis, dist_c, one_minus);
         }
         let (y, n) = self.shape.sample_area(u);
         let n = if self.flip { -n } else { n };
@@ -169,6 +156,26 @@ impl AreaLight {
         }
         let pdf = dist2 / (cos_y * self.area);
         Some(LightSample { wi, dist, p: y, n, li: self.radiance, pdf, is_delta: false })
+    }
+
+    /// Solid-angle sampling of a sphere seen from `x` (outside it): uniform in the cone of
+    /// directions it subtends. Kept out of line, so the common area-sampling path stays short.
+    #[inline(never)]
+    fn sample_cone(&self, x: Vec3, u: Vec2, axis: Vec3, dist_c: f32, one_minus: f32) -> Option<LightSample> {
+        let AreaShape::Sphere(s) = &self.shape else { return None };
+        // uniform in the cone: cos θ = 1 − u (1 − cos θ_max)
+        let cos_t = 1.0 - u.x * one_minus;
+        let sin_t = (1.0 - cos_t * cos_t).max(0.0).sqrt();
+        let (sp, cp) = crate::sampling::warp::sin_cos_2pi(u.y);
+        let wi = crate::math::Frame::from_normal(axis).to_world(Vec3::new(sin_t * cp, sin_t * sp, cos_t));
+        // nearest intersection with the sphere along wi
+        let b = dist_c * cos_t;
+        let disc = (s.radius * s.radius - (dist_c * dist_c - b * b)).max(0.0);
+        let t = b - disc.sqrt();
+        let y = x + wi * t;
+        let n = (y - s.center).normalize();
+        let pdf = 1.0 / (2.0 * PI * one_minus);
+        Some(LightSample { wi, dist: t, p: y, n, li: self.radiance, pdf, is_delta: false })
     }
 
     #[inline]

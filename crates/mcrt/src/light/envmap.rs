@@ -69,7 +69,7 @@ impl EnvMap {
         self.texels[y * self.width + x]
     }
 
-    #[inline]
+    #[inline(never)]
     pub fn sample_li(&self, u: Vec2) -> Option<LightSample> {
         let dist = self.dist.as_ref()?;
         let ((x, y), p, ur) = dist.sample(u);
