@@ -1,5 +1,5 @@
 //! Every unbiased estimator converges to the same Cornell box. Each estimator's image is
-//! reduced to 16 region means (4 x 4 blocks of 64 x 64 pixels, red channel) with standard
+//! reduced to 16 region means per channel (4 x 4 blocks of 64 x 64 pixels) with standard
 //! errors from the per-pixel variances, and compared with a reference estimator of the same
 //! path length by `z = (a − b) / √(se_a² + se_b²)`. Each region mean averages 4096 pixels × spp
 //! independent samples, so z is close to normal; the threshold is Šidák-corrected over all
@@ -12,22 +12,25 @@ use mcrt::scene::{load_scene, SceneSource};
 
 const BLOCKS: usize = 4;
 
+/// Block means and standard errors, block by block, each block's three channels in turn.
 fn regions(film: &Film) -> Vec<(f64, f64)> {
     let (w, h) = (film.width as usize, film.height as usize);
     let (bw, bh) = (w / BLOCKS, h / BLOCKS);
     let mut out = Vec::new();
     for by in 0..BLOCKS {
         for bx in 0..BLOCKS {
-            let (mut m, mut v) = (0.0, 0.0);
-            for y in by * bh..(by + 1) * bh {
-                for x in bx * bw..(bx + 1) * bw {
-                    let p = &film.pixels[y * w + x];
-                    m += p.mean()[0];
-                    v += p.variance_of_mean()[0];
+            for c in 0..3 {
+                let (mut m, mut v) = (0.0, 0.0);
+                for y in by * bh..(by + 1) * bh {
+                    for x in bx * bw..(bx + 1) * bw {
+                        let p = &film.pixels[y * w + x];
+                        m += p.mean()[c];
+                        v += p.variance_of_mean()[c];
+                    }
                 }
+                let n = (bw * bh) as f64;
+                out.push((m / n, v.sqrt() / n));
             }
-            let n = (bw * bh) as f64;
-            out.push((m / n, v.sqrt() / n));
         }
     }
     out
@@ -59,7 +62,7 @@ fn unbiased_estimators_agree_on_the_cornell_box() {
             ],
         ),
     ];
-    let comparisons: usize = groups.iter().map(|g| g.1.len()).sum::<usize>() * BLOCKS * BLOCKS;
+    let comparisons: usize = groups.iter().map(|g| g.1.len()).sum::<usize>() * BLOCKS * BLOCKS * 3;
     let z_max = z_sidak(1e-4, comparisons);
     for (gi, (reference, others)) in groups.iter().enumerate() {
         let r = regions(&render_film(&s, reference, 16, 500 + gi as u64));
@@ -68,7 +71,7 @@ fn unbiased_estimators_agree_on_the_cornell_box() {
             let e = regions(&render_film(&s, spec, spp, 900 + (10 * gi + k) as u64));
             for (i, ((a, sa), (b, sb))) in e.iter().zip(&r).enumerate() {
                 let z = (a - b) / (sa * sa + sb * sb).sqrt();
-                assert!(z.abs() < z_max, "{spec} vs {reference}, region {i}: {a} vs {b}, z = {z:.2} (limit {z_max:.2})");
+                assert!(z.abs() < z_max, "{spec} vs {reference}, block {}, channel {}: {a} vs {b}, z = {z:.2} (limit {z_max:.2})", i / 3, i % 3);
             }
         }
     }
