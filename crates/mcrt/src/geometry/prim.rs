@@ -32,29 +32,21 @@ impl RayPre {
     pub fn new(ray: &Ray) -> Self {
         let (o, d) = (ray.o, ray.d);
         let a = d.abs();
-        let kz = if a.x > a.y {
-            if a.x > a.z {
-                0
-            } else {
-                2
-            }
+        // the dominant axis kz and the other two in cyclic order, with d and o permuted alike
+        let (mut kx, mut ky, kz, mut p_d, mut p_o) = if a.x > a.y && a.x > a.z {
+            (1, 2, 0, [d.y, d.z, d.x], [o.y, o.z, o.x])
         } else if a.y > a.z {
-            1
+            (2, 0, 1, [d.z, d.x, d.y], [o.z, o.x, o.y])
         } else {
-            2
+            (0, 1, 2, [d.x, d.y, d.z], [o.x, o.y, o.z])
         };
-        let (mut kx, mut ky) = if kz == 0 {
-            (1, 2)
-        } else if kz == 1 {
-            (2, 0)
-        } else {
-            (0, 1)
-        };
-        let dz = d[kz];
-        if dz < 0.0 {
+        // keep the winding: swap x and y when the ray runs along -z
+        if p_d[2] < 0.0 {
             std::mem::swap(&mut kx, &mut ky);
+            p_d.swap(0, 1);
+            p_o.swap(0, 1);
         }
-        let sz = 1.0 / dz;
+        let sz = 1.0 / p_d[2];
         RayPre {
             o,
             d,
@@ -62,9 +54,9 @@ impl RayPre {
             kx,
             ky,
             kz,
-            o_k: [Vec4::splat(o[kx]), Vec4::splat(o[ky]), Vec4::splat(o[kz])],
-            sx: Vec4::splat(d[kx] * sz),
-            sy: Vec4::splat(d[ky] * sz),
+            o_k: [Vec4::splat(p_o[0]), Vec4::splat(p_o[1]), Vec4::splat(p_o[2])],
+            sx: Vec4::splat(p_d[0] * sz),
+            sy: Vec4::splat(p_d[1] * sz),
             sz,
         }
     }

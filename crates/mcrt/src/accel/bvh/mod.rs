@@ -164,7 +164,7 @@ impl<P: Primitive> Bvh<P> {
             // SAFETY: child indices are written by the collapse and always name a node
             let n = unsafe { self.nodes.get_unchecked(child as usize) };
             // SAFETY (all `row` reads): `near` and `far` hold row indices below 6
-            let row = |i: usize, h: usize| Vec4::from_slice(unsafe { &n.bounds.get_unchecked(i)[4 * h..4 * h + 4] });
+            let row = |i: usize, h: usize| unsafe { *n.bounds.get_unchecked(i).get_unchecked(h) };
             let mut mask = 0u32;
             let mut t_near = [0f32; WIDTH];
             let vt_max = Vec4::splat(t_max);

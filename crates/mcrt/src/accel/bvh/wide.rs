@@ -8,6 +8,7 @@
 
 use super::build::Node;
 use crate::math::Aabb;
+use glam::Vec4;
 
 /// Children per node.
 pub const WIDTH: usize = 8;
@@ -15,8 +16,8 @@ pub const WIDTH: usize = 8;
 /// `WIDTH` child boxes (SoA) and, per child, either a node index (`count == 0`) or a leaf's
 /// first primitive and primitive count. 256 bytes, four cache lines.
 ///
-/// `bounds[a][k]` is the lower bound of child `k` on axis `a` (0..3) and `bounds[3 + a][k]`
-/// its upper bound, so a traversal can pick the near and far slab of each axis once per ray
+/// Lane `k` of `bounds[a]` (four lanes per `Vec4`) is the lower bound of child `k` on axis
+/// `a` (0..3) and lane `k` of `bounds[3 + a]` its upper bound, so a traversal can pick the near and far slab of each axis once per ray
 /// (by the sign of the direction) as a row index. Unused lanes hold the empty box
 /// `[+inf, -inf]`: its near distance is `+inf` and its far distance `-inf` for every finite
 /// origin and every direction, so no ray enters it and no lane mask is needed. Lanes fill
@@ -24,36 +25,29 @@ pub const WIDTH: usize = 8;
 #[derive(Clone, Copy, Debug)]
 #[repr(C, align(64))]
 pub struct WideNode {
-    pub bounds: [[f32; WIDTH]; 6],
+    pub bounds: [[Vec4; WIDTH / 4]; 6],
     pub child: [u32; WIDTH],
     pub count: [u32; WIDTH],
 }
 
 impl WideNode {
     const EMPTY: WideNode = WideNode {
-        bounds: [
-            [f32::INFINITY; WIDTH],
-            [f32::INFINITY; WIDTH],
-            [f32::INFINITY; WIDTH],
-            [f32::NEG_INFINITY; WIDTH],
-            [f32::NEG_INFINITY; WIDTH],
-            [f32::NEG_INFINITY; WIDTH],
-        ],
+        bounds: [[Vec4::INFINITY; WIDTH / 4], [Vec4::INFINITY; WIDTH / 4], [Vec4::INFINITY; WIDTH / 4], [Vec4::NEG_INFINITY; WIDTH / 4], [Vec4::NEG_INFINITY; WIDTH / 4], [Vec4::NEG_INFINITY; WIDTH / 4]],
         child: [0; WIDTH],
         count: [0; WIDTH],
     };
 
     fn set_box(&mut self, k: usize, b: &Aabb) {
         for a in 0..3 {
-            self.bounds[a][k] = b.min[a];
-            self.bounds[3 + a][k] = b.max[a];
+            self.bounds[a][k / 4][k % 4] = b.min[a];
+            self.bounds[3 + a][k / 4][k % 4] = b.max[a];
         }
     }
 
     /// Whether lane `k` holds a child.
     #[inline]
     pub fn used(&self, k: usize) -> bool {
-        self.bounds[0][k] <= self.bounds[3][k]
+        self.bounds[0][k / 4][k % 4] <= self.bounds[3][k / 4][k % 4]
     }
 }
 
