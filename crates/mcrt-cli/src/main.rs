@@ -4,11 +4,14 @@
 //! `cornell.png`. Every error is one line, `error: …`, with exit code 2.
 
 mod compare;
+mod converge;
 mod integrate;
 mod merge;
+mod plot;
 mod progress;
 mod raybench;
 mod render;
+mod study;
 
 use clap::{Parser, Subcommand};
 use std::process::ExitCode;
@@ -34,6 +37,10 @@ enum Command {
     Compare(compare::CompareArgs),
     /// Pool independent renders of a scene (EXR with variance and count) into one.
     Merge(merge::MergeArgs),
+    /// Error against a reference as one estimator renders progressively: CSV, SVG, slope.
+    Converge(converge::ConvergeArgs),
+    /// Several estimators at equal time or spp, side by side on a self-contained HTML page.
+    Study(study::StudyArgs),
 }
 
 fn main() -> ExitCode {
@@ -81,6 +88,8 @@ fn main() -> ExitCode {
         Some(Command::Integrate(a)) => integrate::run(a),
         Some(Command::Compare(a)) => compare::run(a),
         Some(Command::Merge(a)) => merge::run(a),
+        Some(Command::Converge(a)) => converge::run(a),
+        Some(Command::Study(a)) => study::run(a),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

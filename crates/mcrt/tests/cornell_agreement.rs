@@ -71,7 +71,12 @@ fn unbiased_estimators_agree_on_the_cornell_box() {
             let e = regions(&render_film(&s, spec, spp, 900 + (10 * gi + k) as u64));
             for (i, ((a, sa), (b, sb))) in e.iter().zip(&r).enumerate() {
                 let z = (a - b) / (sa * sa + sb * sb).sqrt();
-                assert!(z.abs() < z_max, "{spec} vs {reference}, block {}, channel {}: {a} vs {b}, z = {z:.2} (limit {z_max:.2})", i / 3, i % 3);
+                assert!(
+                    z.abs() < z_max,
+                    "{spec} vs {reference}, block {}, channel {}: {a} vs {b}, z = {z:.2} (limit {z_max:.2})",
+                    i / 3,
+                    i % 3
+                );
             }
         }
     }

@@ -32,7 +32,14 @@ pub struct WideNode {
 
 impl WideNode {
     const EMPTY: WideNode = WideNode {
-        bounds: [[Vec4::INFINITY; WIDTH / 4], [Vec4::INFINITY; WIDTH / 4], [Vec4::INFINITY; WIDTH / 4], [Vec4::NEG_INFINITY; WIDTH / 4], [Vec4::NEG_INFINITY; WIDTH / 4], [Vec4::NEG_INFINITY; WIDTH / 4]],
+        bounds: [
+            [Vec4::INFINITY; WIDTH / 4],
+            [Vec4::INFINITY; WIDTH / 4],
+            [Vec4::INFINITY; WIDTH / 4],
+            [Vec4::NEG_INFINITY; WIDTH / 4],
+            [Vec4::NEG_INFINITY; WIDTH / 4],
+            [Vec4::NEG_INFINITY; WIDTH / 4],
+        ],
         child: [0; WIDTH],
         count: [0; WIDTH],
     };
