@@ -48,9 +48,22 @@ fn io_err(path: &Path, e: impl std::fmt::Display) -> Error {
 
 /// Writes `img` to `path` (format by extension) through a temporary file and a rename.
 pub fn write_image(path: &Path, img: &ImageLayers) -> Result<(), Error> {
+    write_image_tagged(path, img, &[])
+}
+
+/// A value of an EXR header attribute.
+#[derive(Clone, Debug, PartialEq)]
+pub enum ExrTag {
+    Int(i32),
+    Text(String),
+}
+
+/// [`write_image`], with extra header attributes in an EXR file (`(name, value)`; other
+/// formats have no place for them and ignore them).
+pub fn write_image_tagged(path: &Path, img: &ImageLayers, tags: &[(&str, ExrTag)]) -> Result<(), Error> {
     let fmt = ImageFormat::from_path(path)?;
     write_through_temp(path, |tmp| match fmt {
-        ImageFormat::Exr => write_exr(tmp, img),
+        ImageFormat::Exr => write_exr(tmp, img, tags),
         ImageFormat::Png => write_png(tmp, img),
         ImageFormat::Pfm => write_pfm(tmp, img),
     })
@@ -82,7 +95,7 @@ fn write_through_temp(path: &Path, write: impl FnOnce(&Path) -> Result<(), Strin
 
 /// One EXR part: channels `R, G, B`, for each extra layer `NAME.R, NAME.G, NAME.B`, and each
 /// single channel under its own name.
-fn write_exr(path: &Path, img: &ImageLayers) -> Result<(), String> {
+fn write_exr(path: &Path, img: &ImageLayers, tags: &[(&str, ExrTag)]) -> Result<(), String> {
     use exr::prelude::*;
     let (w, h) = (img.width as usize, img.height as usize);
     let chan = |name: String, data: &[f32], c: usize| {
@@ -98,7 +111,15 @@ fn write_exr(path: &Path, img: &ImageLayers) -> Result<(), String> {
     for (name, data) in &img.mono {
         channels.push(AnyChannel::new(*name, FlatSamples::F32(data.to_vec())));
     }
-    let layer = Layer::new((w, h), LayerAttributes::default(), Encoding::FAST_LOSSLESS, AnyChannels::sort(channels.into()));
+    let mut attributes = LayerAttributes::default();
+    for (name, value) in tags {
+        let value = match value {
+            ExrTag::Int(i) => AttributeValue::I32(*i),
+            ExrTag::Text(t) => AttributeValue::Text(Text::new_or_none(t).ok_or_else(|| format!("attribute `{name}`: not EXR text"))?),
+        };
+        attributes.other.insert(Text::new_or_none(name).ok_or_else(|| format!("attribute `{name}`: not an EXR name"))?, value);
+    }
+    let layer = Layer::new((w, h), attributes, Encoding::FAST_LOSSLESS, AnyChannels::sort(channels.into()));
     Image::from_layer(layer).write().to_file(path).map_err(|e| e.to_string())
 }
 
@@ -131,25 +152,139 @@ fn write_pfm(path: &Path, img: &ImageLayers) -> Result<(), String> {
     std::fs::write(path, out).map_err(|e| e.to_string())
 }
 
-/// Reads the first RGB layer of an EXR file: `(width, height, interleaved RGB)`.
-pub fn read_exr(path: &Path) -> Result<(u32, u32, Vec<f32>), Error> {
+/// Largest EXR file read (environment maps, images to compare or merge).
+pub const MAX_EXR_INPUT_BYTES: u64 = 4 << 30;
+/// Largest side of an EXR image read.
+pub const MAX_EXR_INPUT_SIDE: usize = 16384;
+/// Largest decoded size of an EXR image read (every channel as `f32`).
+pub const MAX_EXR_DECODED_BYTES: u64 = 4 << 30;
+
+/// An EXR file holds at most this many samples per byte of file. Lossless compression of
+/// a constant image comes closest (deflate packs about 500 half-float samples into a byte),
+/// so no real file is near the bound; a header announcing more is refused before anything
+/// is allocated for its pixels.
+pub const MAX_EXR_SAMPLES_PER_BYTE: u64 = 1024;
+
+/// Samples of one block that the header check accepts whatever the file's size (64 MiB of
+/// `f32`): a block may be larger than the image (a tile, or rows compressed together in a
+/// short image), so small files with large blocks are real.
+const EXR_BLOCK_SAMPLES_ALWAYS_ALLOWED: u64 = 16 << 20;
+
+fn shown_err(shown: &str, e: impl std::fmt::Display) -> Error {
+    Error::Io { path: shown.to_string(), reason: e.to_string() }
+}
+
+/// An `exr` error: input/output problems as they are, anything else as an unreadable file.
+fn exr_err(shown: &str, e: exr::error::Error) -> Error {
+    match e {
+        exr::error::Error::Io(e) => shown_err(shown, e),
+        other => shown_err(shown, format!("not a readable EXR file ({other})")),
+    }
+}
+
+/// Checks an EXR file's size (`len` bytes) and its header's image sizes against the limits
+/// above before anything is decoded, so that a file announcing a huge image is refused
+/// instead of exhausting memory. `read` is at the start of the file.
+fn check_exr_header(read: impl std::io::Read, len: u64, shown: &str) -> Result<(), Error> {
+    if len > MAX_EXR_INPUT_BYTES {
+        return Err(shown_err(shown, format!("EXR file of {len} bytes; the limit is {MAX_EXR_INPUT_BYTES}")));
+    }
+    let meta = exr::meta::MetaData::read_from_buffered(read, false).map_err(|e| exr_err(shown, e))?;
+    for h in meta.headers.iter() {
+        let (w, ht) = (h.layer_size.width(), h.layer_size.height());
+        if w > MAX_EXR_INPUT_SIDE || ht > MAX_EXR_INPUT_SIDE {
+            return Err(shown_err(shown, format!("EXR image of {w}x{ht} pixels; each side must be at most {MAX_EXR_INPUT_SIDE}")));
+        }
+        let n = h.channels.list.len() as u64;
+        let samples = (w as u64) * (ht as u64) * n;
+        let decoded = samples * 4;
+        if decoded > MAX_EXR_DECODED_BYTES {
+            return Err(shown_err(
+                shown,
+                format!("EXR image of {w}x{ht} pixels in {n} channels is {decoded} bytes decoded; the limit is {MAX_EXR_DECODED_BYTES}"),
+            ));
+        }
+        if samples > len.saturating_mul(MAX_EXR_SAMPLES_PER_BYTE) {
+            return Err(shown_err(
+                shown,
+                format!("EXR header announces {w}x{ht} pixels in {n} channels, more than a file of {len} bytes can hold"),
+            ));
+        }
+        if h.deep {
+            return Err(shown_err(shown, "deep EXR data is not supported"));
+        }
+        // the decoder sets aside a whole block (a tile, or the rows compressed together)
+        // for each block it reads, as large as the header says, whatever the file holds
+        let block_pixels = match h.blocks {
+            exr::meta::BlockDescription::Tiles(t) => {
+                let (tw, th) = (t.tile_size.width(), t.tile_size.height());
+                if tw > MAX_EXR_INPUT_SIDE || th > MAX_EXR_INPUT_SIDE {
+                    return Err(shown_err(shown, format!("EXR tiles of {tw}x{th} pixels; each side must be at most {MAX_EXR_INPUT_SIDE}")));
+                }
+                (tw as u64) * (th as u64)
+            }
+            exr::meta::BlockDescription::ScanLines => h.compression.scan_lines_per_block() as u64 * w as u64,
+        };
+        let block_samples = block_pixels * n;
+        if block_samples > len.saturating_mul(MAX_EXR_SAMPLES_PER_BYTE).max(EXR_BLOCK_SAMPLES_ALWAYS_ALLOWED) {
+            return Err(shown_err(
+                shown,
+                format!("EXR header announces blocks of {block_pixels} pixels in {n} channels, more than a file of {len} bytes can hold"),
+            ));
+        }
+    }
+    Ok(())
+}
+
+/// Opens an EXR file and checks its header ([`check_exr_header`]); returns the file,
+/// buffered and back at its start.
+fn open_checked_exr(path: &Path) -> Result<std::io::BufReader<std::fs::File>, Error> {
+    use std::io::{Seek, SeekFrom};
+    let shown = path.display().to_string();
+    let file = std::fs::File::open(path).map_err(|e| io_err(path, e))?;
+    let len = file.metadata().map_err(|e| io_err(path, e))?.len();
+    let mut read = std::io::BufReader::new(file);
+    check_exr_header(&mut read, len, &shown)?;
+    read.seek(SeekFrom::Start(0)).map_err(|e| io_err(path, e))?;
+    Ok(read)
+}
+
+/// Decodes the first RGB layer of a checked EXR file.
+fn decode_exr_rgb(input: impl std::io::Read + std::io::Seek, shown: &str) -> Result<(u32, u32, Vec<f32>), Error> {
     use exr::prelude::*;
-    let img = read_first_rgba_layer_from_file(
-        path,
-        |res, _| {
-            let (w, h) = (res.width(), res.height());
-            (w, h, vec![0f32; 3 * w * h])
-        },
-        |(w, _h, data), pos, (r, g, b, _a): (f32, f32, f32, f32)| {
-            let i = 3 * (pos.y() * *w + pos.x());
-            data[i] = r;
-            data[i + 1] = g;
-            data[i + 2] = b;
-        },
-    )
-    .map_err(|e| io_err(path, e))?;
+    let img = read()
+        .no_deep_data()
+        .largest_resolution_level()
+        .rgba_channels(
+            |res, _| {
+                let (w, h) = (res.width(), res.height());
+                (w, h, vec![0f32; 3 * w * h])
+            },
+            |(w, _h, data): &mut (usize, usize, Vec<f32>), pos, (r, g, b, _a): (f32, f32, f32, f32)| {
+                let i = 3 * (pos.y() * *w + pos.x());
+                data[i] = r;
+                data[i + 1] = g;
+                data[i + 2] = b;
+            },
+        )
+        .first_valid_layer()
+        .all_attributes()
+        .from_buffered(input)
+        .map_err(|e| shown_err(shown, e))?;
     let (w, h, data) = img.layer_data.channel_data.pixels;
     Ok((w as u32, h as u32, data))
+}
+
+/// Reads the first RGB layer of an EXR file: `(width, height, interleaved RGB)`.
+pub fn read_exr(path: &Path) -> Result<(u32, u32, Vec<f32>), Error> {
+    let read = open_checked_exr(path)?;
+    decode_exr_rgb(read, &path.display().to_string())
+}
+
+/// [`read_exr`] of a whole EXR file held in memory; `shown` names it in messages.
+pub fn read_exr_bytes(bytes: &[u8], shown: &str) -> Result<(u32, u32, Vec<f32>), Error> {
+    check_exr_header(bytes, bytes.len() as u64, shown)?;
+    decode_exr_rgb(std::io::Cursor::new(bytes), shown)
 }
 
 /// Every channel of the first layer of an EXR file, converted to `f32`, one value per pixel
@@ -193,13 +328,17 @@ impl ExrChannels {
     }
 }
 
-/// Reads every channel of the first layer of an EXR file (any sample type, as `f32`).
-pub fn read_exr_channels(path: &Path) -> Result<ExrChannels, Error> {
+/// Decodes every channel of the first layer of a checked EXR file.
+fn decode_exr_channels(input: impl std::io::Read + std::io::Seek, shown: &str) -> Result<ExrChannels, Error> {
     use exr::prelude::*;
-    let img = read_first_flat_layer_from_file(path).map_err(|e| match e {
-        exr::error::Error::Io(e) => io_err(path, e),
-        other => io_err(path, format!("not a readable EXR file ({other})")),
-    })?;
+    let img = read()
+        .no_deep_data()
+        .largest_resolution_level()
+        .all_channels()
+        .first_valid_layer()
+        .all_attributes()
+        .from_buffered(input)
+        .map_err(|e| exr_err(shown, e))?;
     let layer = img.layer_data;
     let (w, h) = (layer.size.width(), layer.size.height());
     let mut channels = Vec::new();
@@ -207,11 +346,23 @@ pub fn read_exr_channels(path: &Path) -> Result<ExrChannels, Error> {
         let values: Vec<f32> = ch.sample_data.values_as_f32().collect();
         if values.len() != w * h {
             // subsampled channels (chroma) are not something a renderer writes
-            return Err(io_err(path, format!("channel `{}`: subsampled channels are not supported", ch.name)));
+            return Err(shown_err(shown, format!("channel `{}`: subsampled channels are not supported", ch.name)));
         }
         channels.push((ch.name.to_string(), values));
     }
     Ok(ExrChannels { width: w as u32, height: h as u32, channels })
+}
+
+/// Reads every channel of the first layer of an EXR file (any sample type, as `f32`).
+pub fn read_exr_channels(path: &Path) -> Result<ExrChannels, Error> {
+    let read = open_checked_exr(path)?;
+    decode_exr_channels(read, &path.display().to_string())
+}
+
+/// [`read_exr_channels`] of a whole EXR file held in memory; `shown` names it in messages.
+pub fn read_exr_channels_bytes(bytes: &[u8], shown: &str) -> Result<ExrChannels, Error> {
+    check_exr_header(bytes, bytes.len() as u64, shown)?;
+    decode_exr_channels(std::io::Cursor::new(bytes), shown)
 }
 
 /// Reads a PFM file (`PF` colour or `Pf` grey, either byte order) as interleaved RGB with the

@@ -7,15 +7,28 @@ use crate::geometry::Mesh;
 use crate::math::Vec3;
 use std::path::Path;
 
+/// Largest OBJ file read.
+pub const MAX_OBJ_BYTES: u64 = 4 << 30;
+
 /// Loads an OBJ file; `shown` is how the path appears in messages.
 pub fn load_obj(path: &Path, shown: &str) -> Result<Mesh, Error> {
+    let io = |e: std::io::Error| Error::Io { path: shown.to_string(), reason: e.to_string() };
+    let len = std::fs::metadata(path).map_err(io)?.len();
+    if len > MAX_OBJ_BYTES {
+        return Err(Error::scene(shown, 1, "obj", format!("OBJ file of {len} bytes; the limit is {MAX_OBJ_BYTES}")));
+    }
+    let text = std::fs::read(path).map_err(io)?;
+    load_obj_bytes(&text, shown)
+}
+
+/// [`load_obj`] of the text of an OBJ file held in memory; `shown` names it in messages.
+pub fn load_obj_bytes(text: &[u8], shown: &str) -> Result<Mesh, Error> {
     let opts = tobj::LoadOptions { triangulate: true, single_index: true, ignore_points: true, ignore_lines: true };
-    let text = std::fs::read(path).map_err(|e| Error::Io { path: shown.to_string(), reason: e.to_string() })?;
     // check first: tobj's errors carry no line numbers, and some malformed input it accepts
-    if let Some((line, field, reason)) = first_bad_line(&text) {
+    if let Some((line, field, reason)) = first_bad_line(text) {
         return Err(Error::scene(shown, line, field, reason));
     }
-    let mut reader = std::io::BufReader::new(&text[..]);
+    let mut reader = std::io::BufReader::new(text);
     let (models, _) = tobj::load_obj_buf(&mut reader, &opts, |_| Err(tobj::LoadError::OpenFileFailed))
         .map_err(|e| Error::scene(shown, 1, "obj", format!("cannot parse OBJ: {e}")))?;
     let mut mesh = Mesh::default();

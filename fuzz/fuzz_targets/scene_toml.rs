@@ -1,0 +1,23 @@
+//! Arbitrary bytes, read as scene text (invalid UTF-8 replaced), through the parse and build
+//! of a scene file. OBJ and EXR paths resolve against [`mcrt_fuzz::assets`].
+
+#![no_main]
+
+use libfuzzer_sys::fuzz_target;
+use mcrt::scene::build::build_scene;
+use mcrt::scene::load::Source;
+
+fuzz_target!(|data: &[u8]| {
+    let src = Source { name: "fuzz.toml".into(), text: String::from_utf8_lossy(data).into_owned(), dir: mcrt_fuzz::assets().to_path_buf() };
+    match build_scene(&src) {
+        Ok(scene) => {
+            // what the builder promises of a scene it accepts
+            assert!((1..=16384).contains(&scene.width) && (1..=16384).contains(&scene.height));
+            assert!(scene.spp >= 1);
+            assert!(scene.shapes.iter().all(|s| (s.material as usize) < scene.materials.len()));
+            assert!(scene.shapes.iter().filter_map(|s| s.light).all(|l| (l as usize) < scene.lights.len()));
+            assert!(scene.background.is_none_or(|b| b < scene.lights.len()));
+        }
+        Err(e) => mcrt_fuzz::check_error(&e),
+    }
+});

@@ -1,0 +1,34 @@
+//! Shared pieces of the fuzz targets: the folder of small valid files that scene text may
+//! refer to, and the checks every error must pass.
+
+use mcrt::image::{write_image, ImageLayers};
+use std::path::Path;
+use std::sync::OnceLock;
+
+/// A temporary folder, created once per process, holding files a fuzzed scene may name:
+/// `mesh.obj` (the icosahedron of `scenes/meshes`), `quad.obj` (two triangles with
+/// normals) and `sky.exr` (a 4x2 lat-long map). Any other name fails to read.
+pub fn assets() -> &'static Path {
+    static DIR: OnceLock<tempfile::TempDir> = OnceLock::new();
+    DIR.get_or_init(|| {
+        let dir = tempfile::tempdir().expect("temp dir");
+        let p = dir.path();
+        std::fs::write(p.join("mesh.obj"), include_bytes!("../../scenes/meshes/icosahedron.obj")).expect("write mesh.obj");
+        std::fs::write(p.join("quad.obj"), QUAD_OBJ).expect("write quad.obj");
+        let rgb: Vec<f32> = (0..24).map(|i| 0.1 * (i % 7) as f32).collect();
+        let img = ImageLayers { width: 4, height: 2, rgb: &rgb, extra: vec![], mono: vec![], exposure: 0.0 };
+        write_image(&p.join("sky.exr"), &img).expect("write sky.exr");
+        dir
+    })
+    .path()
+}
+
+const QUAD_OBJ: &str = "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nvn 0 0 1\nvn 0 0 1\nvn 0 0 1\nvn 0 0 1\nf 1//1 2//2 3//3 4//4\n";
+
+/// Every error of the library is one line (the command line prints it after `error: `):
+/// a message that spans lines is a bug, reported as a crash.
+pub fn check_error(e: &mcrt::Error) {
+    let msg = e.to_string();
+    assert!(!msg.is_empty(), "empty error message");
+    assert!(!msg.contains('\n') && !msg.contains('\r'), "error message spans lines: {msg:?}");
+}
