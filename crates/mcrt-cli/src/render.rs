@@ -1,17 +1,26 @@
 //! `mcrt render`: load a scene, render it, write the images, print one summary line.
+//!
+//! With `--checkpoint FILE` the render's state is saved every `--checkpoint-every` seconds,
+//! when a signal stops it and at the end; `--resume FILE` goes on from such a file. SIGINT
+//! and SIGTERM stop a render within a second: the last whole pass is kept, saved and written
+//! as images, and the exit code is 130 (SIGINT) or 143 (SIGTERM). `--debug-sample X,Y,I`
+//! prints the path of one sample instead of rendering. docs/robustness.md tells more.
 
-use crate::progress;
+use crate::progress::{self, stop};
 use anyhow::Result;
 use clap::Args;
+use mcrt::checkpoint::{self, RenderIdentity};
 use mcrt::film::Film;
-use mcrt::image::{write_image, ImageFormat, ImageLayers};
+use mcrt::image::{write_image_tagged, ExrTag, ImageFormat, ImageLayers};
 use mcrt::integrator::{Integrator, IntegratorSpec};
-use mcrt::render::{render, Budget, RenderControl, RenderSettings};
+use mcrt::render::{film_memory_bytes, human_bytes, render_with, Budget, RenderControl, RenderSettings, RenderStats, Resume};
 use mcrt::sampling::SamplerKind;
 use mcrt::scene::{load_scene, SceneSource};
 use mcrt::Error;
+use std::io::Write;
 use std::path::{Path, PathBuf};
-use std::sync::atomic::AtomicBool;
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::time::Instant;
 
 #[derive(Args, Debug)]
 pub struct RenderArgs {
@@ -49,6 +58,26 @@ pub struct RenderArgs {
     /// No summary line.
     #[arg(long, short = 'q')]
     pub quiet: bool,
+    /// Save the render's state to FILE every --checkpoint-every seconds, when SIGINT or
+    /// SIGTERM stops it, and at the end; go on later with --resume FILE.
+    #[arg(long, value_name = "FILE")]
+    pub checkpoint: Option<PathBuf>,
+    /// Seconds between checkpoints [default: 60].
+    #[arg(long, value_name = "SECONDS")]
+    pub checkpoint_every: Option<f64>,
+    /// Go on with the render saved in FILE: same scene, seed, sampler and integrator; --spp is
+    /// the total to reach, --time the time to add. Saves to FILE again unless --checkpoint
+    /// names another file. The result is bit-identical to a render that never stopped.
+    #[arg(long, value_name = "FILE")]
+    pub resume: Option<PathBuf>,
+    /// Compute sample I of pixel (X, Y) as the render would, print its path (vertices, light
+    /// and BSDF samples, weights, contributions) and the value, and render nothing.
+    #[arg(long, value_name = "X,Y,I", conflicts_with_all = ["checkpoint", "resume", "checkpoint_every"])]
+    pub debug_sample: Option<String>,
+    /// Memory the film and images may take, in bytes with an optional K, M, G or T suffix
+    /// (powers of 1024) [default: the memory available].
+    #[arg(long, value_name = "BYTES")]
+    pub max_memory: Option<String>,
 }
 
 impl RenderArgs {
@@ -65,6 +94,11 @@ impl RenderArgs {
             integrator: None,
             sampler: None,
             quiet: false,
+            checkpoint: None,
+            checkpoint_every: None,
+            resume: None,
+            debug_sample: None,
+            max_memory: None,
         }
     }
 }
@@ -101,7 +135,127 @@ pub fn check_outputs_raw(o: &Path) -> Result<(), Error> {
     Ok(())
 }
 
+/// `--debug-sample X,Y,I`.
+fn parse_debug_sample(s: &str) -> Result<(u32, u32, u32), Error> {
+    let parts: Vec<Option<u32>> = s.split(',').map(|p| p.trim().parse().ok()).collect();
+    match parts[..] {
+        [Some(x), Some(y), Some(i)] => Ok((x, y, i)),
+        _ => Err(Error::Invalid(format!(
+            "--debug-sample: expected X,Y,I (pixel column, pixel row, sample index; whole numbers from 0), got `{s}`"
+        ))),
+    }
+}
+
+/// `--max-memory BYTES`: a whole or decimal number with an optional K, M, G or T (powers of
+/// 1024), optionally followed by `B` or `iB`.
+fn parse_bytes(s: &str) -> Result<u64, Error> {
+    let bad =
+        || Error::Invalid(format!("--max-memory: expected a size in bytes such as 512M or 8G (K, M, G, T = powers of 1024), got `{s}`"));
+    let t = s.trim();
+    let t = t.strip_suffix("iB").or_else(|| t.strip_suffix('B')).unwrap_or(t);
+    let (num, scale) = match t.chars().last().map(|c| c.to_ascii_uppercase()) {
+        Some('K') => (&t[..t.len() - 1], 1u64 << 10),
+        Some('M') => (&t[..t.len() - 1], 1 << 20),
+        Some('G') => (&t[..t.len() - 1], 1 << 30),
+        Some('T') => (&t[..t.len() - 1], 1 << 40),
+        _ => (t, 1),
+    };
+    let v: f64 = num.trim().parse().map_err(|_| bad())?;
+    if !(v.is_finite() && v >= 1.0) {
+        return Err(bad());
+    }
+    Ok((v * scale as f64).min(u64::MAX as f64) as u64)
+}
+
+/// 1-based line of the `[film]` table in the scene's text (1 when it has none), for the
+/// message of a film that does not fit in memory.
+fn film_line(src: &SceneSource) -> (String, usize) {
+    match src.source() {
+        Ok(s) => {
+            let line = s.text.lines().position(|l| l.split('#').next().unwrap_or("").trim() == "[film]").map_or(1, |i| i + 1);
+            (s.name, line)
+        }
+        Err(_) => (format!("{src:?}"), 1),
+    }
+}
+
+/// Refuses a film whose memory (see [`film_memory_bytes`]) exceeds `--max-memory` or the
+/// memory available.
+fn check_memory(src: &SceneSource, width: u32, height: u32, max_memory: Option<u64>) -> Result<(), Error> {
+    let need = film_memory_bytes(width, height);
+    let per_pixel = film_memory_bytes(1, 1);
+    match max_memory {
+        Some(limit) if need > limit => Err(Error::Invalid(format!(
+            "--max-memory: a {width}x{height} film needs about {} ({per_pixel} bytes per pixel), more than the {} allowed",
+            human_bytes(need),
+            human_bytes(limit)
+        ))),
+        Some(_) => Ok(()),
+        None => match mcrt::render::available_memory() {
+            Some(avail) if need > avail => {
+                let (file, line) = film_line(src);
+                Err(Error::scene(
+                    &file,
+                    line,
+                    "film",
+                    format!(
+                        "{width}x{height} pixels need about {} of memory ({per_pixel} bytes per pixel), more than the {} available \
+                         (--max-memory sets the limit)",
+                        human_bytes(need),
+                        human_bytes(avail)
+                    ),
+                ))
+            }
+            _ => Ok(()),
+        },
+    }
+}
+
+/// What the end of a render writes, and how it went.
+struct Written {
+    outputs: Vec<String>,
+    checkpoint: Option<String>,
+    first_error: Option<Error>,
+}
+
+fn write_images(outputs: &[PathBuf], film: &Film, exposure: f32, spp: u32, done: &mut Written) {
+    let rgb = film.mean_rgb();
+    let var = film.variance_rgb();
+    // samples per pixel, exact in f32 up to 2^24 = MAX_SPP; `mcrt merge` pools by it
+    let count: Vec<f32> = film.pixels.iter().map(|p| p.count as f32).collect();
+    // one attribute only: the EXR writer orders several by a hash map, which would make the
+    // bytes of the file differ from run to run
+    let tags = [("spp", ExrTag::Int(spp as i32))];
+    for o in outputs {
+        let img = ImageLayers {
+            width: film.width,
+            height: film.height,
+            rgb: &rgb,
+            extra: vec![("variance", &var)],
+            mono: vec![("count", &count)],
+            exposure,
+        };
+        match write_image_tagged(o, &img, &tags) {
+            Ok(()) => done.outputs.push(o.display().to_string()),
+            Err(e) => {
+                done.first_error.get_or_insert(e);
+            }
+        }
+    }
+}
+
 pub fn run(a: RenderArgs) -> Result<()> {
+    let debug = a.debug_sample.as_deref().map(parse_debug_sample).transpose()?;
+    let max_memory = a.max_memory.as_deref().map(parse_bytes).transpose()?;
+    if let Some(t) = a.checkpoint_every {
+        if !(t.is_finite() && t > 0.0) {
+            return Err(Error::Invalid(format!("--checkpoint-every: must be a positive number of seconds, got {t}")).into());
+        }
+        if a.checkpoint.is_none() && a.resume.is_none() {
+            return Err(Error::Invalid("--checkpoint-every: needs --checkpoint FILE (or --resume FILE)".into()).into());
+        }
+    }
+    let every = a.checkpoint_every.unwrap_or(60.0);
     let src = SceneSource::resolve(&a.scene)?;
     let mut outputs = a.outputs.clone();
     if outputs.is_empty() {
@@ -111,7 +265,34 @@ pub fn run(a: RenderArgs) -> Result<()> {
         };
         outputs.push(PathBuf::from(format!("{stem}.exr")));
     }
-    check_outputs(&outputs)?;
+    // where the state is saved: --checkpoint, else the file resumed from
+    let ckpt = a.checkpoint.clone().or_else(|| a.resume.clone());
+    if debug.is_none() {
+        if let Some(r) = &a.resume {
+            match std::fs::metadata(r) {
+                Ok(m) if m.is_file() => {}
+                Ok(_) => return Err(Error::Invalid(format!("--resume: {}: not a file", r.display())).into()),
+                Err(e) => return Err(Error::Invalid(format!("--resume: {}: {e}", r.display())).into()),
+            }
+        }
+        check_outputs(&outputs)?;
+        if let Some(c) = &ckpt {
+            check_outputs_raw(c).map_err(|e| Error::Invalid(format!("--checkpoint: {e}")))?;
+            if outputs.iter().any(|o| o == c) {
+                return Err(Error::Invalid(format!("--checkpoint: {}: the same file as an output image", c.display())).into());
+            }
+            // a new render must not replace the saved state of another one
+            if a.resume.as_ref() != Some(c) && c.exists() {
+                return Err(Error::Invalid(format!(
+                    "--checkpoint: {0}: already exists; go on with it with --resume {0}, or remove it first",
+                    c.display()
+                ))
+                .into());
+            }
+        }
+        // from here on a first SIGINT / SIGTERM stops the render cleanly
+        stop::install();
+    }
     let scene = load_scene(&src)?;
     let spec = match (&scene.integrator, &a.integrator) {
         (Some(s), Some(cli)) => s.overridden_by(&IntegratorSpec::parse_cli(cli)?),
@@ -136,38 +317,90 @@ pub fn run(a: RenderArgs) -> Result<()> {
     let settings = RenderSettings { budget, threads: a.threads, seed: a.seed, sampler };
     mcrt::render::validate(&settings)?;
 
-    let mut film = Film::new(scene.width, scene.height);
-    let control = RenderControl::default();
+    if let Some((x, y, i)) = debug {
+        let (text, _) = mcrt::debug::debug_sample(&scene, &integrator, &settings, x, y, i)?;
+        print!("{text}");
+        return Ok(());
+    }
+    check_memory(&src, scene.width, scene.height, max_memory)?;
+
+    let identity = match &ckpt {
+        Some(_) => Some(RenderIdentity::new(&scene, checkpoint::scene_fingerprint(&src, &scene)?, &spec, &integrator, &settings)),
+        None => None,
+    };
+    let (mut film, from) = match (&a.resume, &identity) {
+        (Some(r), Some(id)) => {
+            let shown = r.display();
+            let info = checkpoint::verify(r).map_err(|e| Error::Invalid(format!("--resume: {e}")))?;
+            if let Some(diff) = info.identity.difference(id) {
+                return Err(Error::Invalid(format!("--resume: {shown}: {diff}")).into());
+            }
+            if let Budget::Spp(n) = budget {
+                if n < info.state.spp {
+                    let flag = if a.spp.is_some() { "--spp" } else { "--spp (the scene's sampler.spp)" };
+                    return Err(Error::Invalid(format!(
+                        "{flag}: the checkpoint {shown} already holds {} samples per pixel, more than the {n} asked for",
+                        info.state.spp
+                    ))
+                    .into());
+                }
+            }
+            let film = checkpoint::read_film(r, &info).map_err(|e| Error::Invalid(format!("--resume: {e}")))?;
+            (film, info.state)
+        }
+        _ => (Film::new(scene.width, scene.height), Resume::default()),
+    };
+    // temporary files of an earlier run that was killed while it wrote them
+    for p in outputs.iter().chain(&ckpt) {
+        checkpoint::remove_stale_temps(p);
+    }
+
+    // 'static, so that the signal handler can never see it freed
+    let control: &'static RenderControl = Box::leak(Box::default());
+    stop::cancels(&control.cancel);
     let done = AtomicBool::new(false);
     let pixels = film.pixels.len() as u64;
+    let mut last_save = Instant::now();
+    let mut save = |film: &Film, stats: &RenderStats| {
+        let (Some(path), Some(id)) = (&ckpt, &identity) else { return };
+        if last_save.elapsed().as_secs_f64() < every {
+            return;
+        }
+        if let Err(e) = checkpoint::write(path, id, &stats.resume(), film) {
+            eprintln!("warning: {e} (the render goes on; the last checkpoint written is kept)");
+        }
+        last_save = Instant::now();
+    };
     let stats = std::thread::scope(|s| {
-        s.spawn(|| progress::watch(&control, &done, budget, pixels, 0));
-        let r = render(&scene, &integrator, &settings, &mut film, 0, &control);
-        done.store(true, std::sync::atomic::Ordering::Relaxed);
+        s.spawn(|| progress::watch(control, &done, budget, pixels, from.spp));
+        let r = render_with(&scene, &integrator, &settings, &mut film, &from, control, &mut save);
+        done.store(true, Ordering::Relaxed);
         r
     })?;
 
-    let rgb = film.mean_rgb();
-    let var = film.variance_rgb();
-    // samples per pixel, exact in f32 up to 2^24 = MAX_SPP; `mcrt merge` pools by it
-    let count: Vec<f32> = film.pixels.iter().map(|p| p.count as f32).collect();
-    for o in &outputs {
-        let img = ImageLayers {
-            width: film.width,
-            height: film.height,
-            rgb: &rgb,
-            extra: vec![("variance", &var)],
-            mono: vec![("count", &count)],
-            exposure: a.exposure,
-        };
-        write_image(o, &img)?;
+    // the checkpoint first: it is what lets a render go on
+    let mut written = Written { outputs: Vec::new(), checkpoint: None, first_error: None };
+    if let (Some(path), Some(id)) = (&ckpt, &identity) {
+        match checkpoint::write(path, id, &stats.resume(), &film) {
+            Ok(_) => written.checkpoint = Some(path.display().to_string()),
+            Err(e) => written.first_error = Some(e),
+        }
     }
+    if stats.spp > 0 {
+        write_images(&outputs, &film, a.exposure, stats.spp, &mut written);
+    }
+    let signal = stop::received().filter(|_| stats.cancelled);
     if !a.quiet {
-        let names: Vec<String> = outputs.iter().map(|o| o.display().to_string()).collect();
-        let mut line = format!(
-            "{}: {} spp, {}x{}, {:.2} s, {:.2} Msamples/s, {:.2} Mrays/s, {:.1} rays/sample, integrator {}",
-            scene.name,
-            stats.spp,
+        let mut line = format!("{}: {} spp", scene.name, stats.spp);
+        if let Some(sig) = signal {
+            let asked = match budget {
+                Budget::Spp(n) => format!("{n} spp"),
+                Budget::Time(t) => format!("{t} s"),
+            };
+            line += &format!(" (stopped by {} before the {asked} asked for)", stop::name(sig));
+        }
+        line += &format!(
+            ", {}x{}, {:.2} s, {:.2} Msamples/s, {:.2} Mrays/s, {:.1} rays/sample, integrator {}",
             film.width,
             film.height,
             stats.seconds,
@@ -176,11 +409,35 @@ pub fn run(a: RenderArgs) -> Result<()> {
             stats.rays as f64 / stats.samples.max(1) as f64,
             spec.name
         );
+        if from.spp > 0 {
+            line += &format!(", resumed at {} spp", from.spp);
+        }
         if stats.bad_samples > 0 {
             let first: Vec<String> = stats.first_bad.iter().map(|b| format!("({},{}) #{}", b.x, b.y, b.index)).collect();
-            line += &format!(", {} bad samples (NaN/inf/negative, set to 0; first: {})", stats.bad_samples, first.join(" "));
+            line += &format!(
+                ", {} bad samples (NaN/inf/negative, set to 0; first by sample index: {}; see --debug-sample X,Y,I)",
+                stats.bad_samples,
+                first.join(" ")
+            );
         }
-        println!("{line} -> {}", names.join(", "));
+        let mut to = written.outputs.clone();
+        if stats.spp == 0 {
+            to.push("no image (no whole pass)".into());
+        }
+        if let Some(c) = &written.checkpoint {
+            to.push(format!("checkpoint {c}"));
+        }
+        if to.is_empty() {
+            to.push("nothing written".into());
+        }
+        println!("{line} -> {}", to.join(", "));
+    }
+    if let Some(e) = written.first_error {
+        return Err(e.into());
+    }
+    if let Some(sig) = signal {
+        let _ = std::io::stdout().flush();
+        std::process::exit(stop::exit_code(sig));
     }
     Ok(())
 }

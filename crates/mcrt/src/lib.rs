@@ -23,6 +23,8 @@
 pub mod accel;
 pub mod bsdf;
 pub mod camera;
+pub mod checkpoint;
+pub mod debug;
 pub mod error;
 pub mod film;
 pub mod geometry;

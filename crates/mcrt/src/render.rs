@@ -7,13 +7,20 @@
 //! samples in index order, so the image does not depend on the number of threads, the band
 //! order or how the samples were split into passes.
 //!
+//! A pass reads the film and writes its result to a second buffer of the same size, which
+//! becomes the film when the pass is complete. The cancel flag is checked before every pixel,
+//! so a cancelled render stops within one pixel's samples; the unfinished pass is dropped and
+//! the film keeps the last whole pass (the copy costs no more than adding in place: every
+//! pixel is read and written once per pass either way).
+//!
 //! A sample whose value is NaN, infinite or negative never reaches the film: it is counted
-//! (its pixel gets a zero sample in its place) and the first few are reported.
+//! (its pixel gets a zero sample in its place) and the first few are reported, ordered by
+//! (sample index, row, column), so the list is the same for any thread count and pass split.
 
 use crate::error::Error;
-use crate::film::Film;
+use crate::film::{Film, PixelSums};
 use crate::integrator::{Integrator, TraceStats};
-use crate::math::{Rgb, Vec2};
+use crate::math::{Ray, Rgb, Vec2};
 use crate::sampling::{Sampler, SamplerKind};
 use crate::scene::Scene;
 use rayon::prelude::*;
@@ -28,7 +35,7 @@ const ROWS_PER_TASK: usize = 4;
 /// Target duration of one pass (bounds the latency of progress and cancellation).
 const PASS_SECONDS: f64 = 0.25;
 /// How many bad samples are remembered by position.
-const BAD_SAMPLES_KEPT: usize = 8;
+pub const BAD_SAMPLES_KEPT: usize = 8;
 
 /// How long to render.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -66,16 +73,45 @@ pub struct BadSample {
     pub index: u32,
 }
 
+impl BadSample {
+    /// The order of [`RenderStats::first_bad`]: sample index, then row, then column.
+    fn key(&self) -> (u32, u32, u32) {
+        (self.index, self.y, self.x)
+    }
+}
+
+/// Adds `b` to the sorted list `list`, keeping only the first [`BAD_SAMPLES_KEPT`].
+fn keep_first_bad(list: &mut Vec<BadSample>, b: BadSample) {
+    let at = list.partition_point(|o| o.key() < b.key());
+    if at < BAD_SAMPLES_KEPT {
+        list.insert(at, b);
+        list.truncate(BAD_SAMPLES_KEPT);
+    }
+}
+
+/// What a film already holds when a render starts: its samples per pixel and the bad samples
+/// found while taking them (`Default` for a new film).
+#[derive(Clone, Debug, Default, PartialEq, Eq)]
+pub struct Resume {
+    pub spp: u32,
+    pub bad_samples: u64,
+    /// At most [`BAD_SAMPLES_KEPT`], in [`BadSample`] order.
+    pub first_bad: Vec<BadSample>,
+}
+
 /// What a render did.
 #[derive(Clone, Debug, Default)]
 pub struct RenderStats {
     /// Samples per pixel in the film at the end.
     pub spp: u32,
     pub seconds: f64,
-    /// Pixel samples taken in this run.
+    /// Pixel samples taken in this run (whole passes only).
     pub samples: u64,
+    /// Rays traced in this run (whole passes only).
     pub rays: u64,
+    /// Bad samples in the film (those of the film it started from included).
     pub bad_samples: u64,
+    /// The first bad samples in the film, by (sample index, row, column).
     pub first_bad: Vec<BadSample>,
     pub cancelled: bool,
 }
@@ -86,6 +122,10 @@ impl RenderStats {
     }
     pub fn mrays_per_s(&self) -> f64 {
         self.rays as f64 / self.seconds.max(1e-9) / 1e6
+    }
+    /// The state to resume from after this render.
+    pub fn resume(&self) -> Resume {
+        Resume { spp: self.spp, bad_samples: self.bad_samples, first_bad: self.first_bad.clone() }
     }
 }
 
@@ -131,6 +171,74 @@ pub fn validate(settings: &RenderSettings) -> Result<(), Error> {
     Ok(())
 }
 
+/// The number of samples per pixel the sampler plans for (a time budget plans for the most
+/// accepted). The stratified sampler's strata depend on it.
+pub fn planned_spp(budget: Budget) -> u32 {
+    match budget {
+        Budget::Spp(n) => n,
+        Budget::Time(_) => MAX_SPP,
+    }
+}
+
+/// The sampler of a render with these settings, as every pixel sample starts from it.
+pub fn sampler_for(settings: &RenderSettings) -> Sampler {
+    Sampler::new(settings.sampler, settings.seed, planned_spp(settings.budget))
+}
+
+/// Starts sample `s` of pixel `(x, y)` and returns its camera ray (with the film position it
+/// goes through). The render loop and `--debug-sample` both start a sample here.
+#[inline(always)]
+pub fn camera_sample(scene: &Scene, smp: &mut Sampler, x: u32, y: u32, s: u32) -> (Vec2, Ray) {
+    smp.start_pixel_sample(x, y, s);
+    let u = smp.pixel_2d();
+    let film = Vec2::new(x as f32 + u.x, y as f32 + u.y);
+    (film, scene.camera.generate_ray(film))
+}
+
+/// Memory a render of a `width × height` film needs beyond the scene, in bytes: the film and
+/// the buffer a pass writes into, then the images made from the film (colour, variance and
+/// count in `f32`) and the copy of them an image writer makes.
+pub fn film_memory_bytes(width: u32, height: u32) -> u64 {
+    let pixels = width as u64 * height as u64;
+    let film = 2 * std::mem::size_of::<PixelSums>() as u64;
+    let images = 2 * (3 + 3 + 1) * 4;
+    pixels * (film + images)
+}
+
+/// Memory this process may still use, in bytes: the kernel's estimate of available memory,
+/// lowered to the control group's limit when there is one. `None` where neither is known.
+pub fn available_memory() -> Option<u64> {
+    let meminfo = std::fs::read_to_string("/proc/meminfo").ok();
+    let avail = meminfo.as_deref().and_then(|m| {
+        let line = m.lines().find(|l| l.starts_with("MemAvailable:"))?;
+        let kb: u64 = line.split_whitespace().nth(1)?.parse().ok()?;
+        Some(kb.saturating_mul(1024))
+    });
+    let cgroup = (|| {
+        let max: u64 = std::fs::read_to_string("/sys/fs/cgroup/memory.max").ok()?.trim().parse().ok()?;
+        let cur: u64 = std::fs::read_to_string("/sys/fs/cgroup/memory.current").ok()?.trim().parse().ok()?;
+        Some(max.saturating_sub(cur))
+    })();
+    match (avail, cgroup) {
+        (Some(a), Some(c)) => Some(a.min(c)),
+        (a, c) => a.or(c),
+    }
+}
+
+/// `bytes` for messages: `512 bytes`, `3.4 MB`, `21.0 GB` (powers of 1000).
+pub fn human_bytes(bytes: u64) -> String {
+    let b = bytes as f64;
+    if b < 1e3 {
+        format!("{bytes} bytes")
+    } else if b < 1e6 {
+        format!("{:.1} kB", b / 1e3)
+    } else if b < 1e9 {
+        format!("{:.1} MB", b / 1e6)
+    } else {
+        format!("{:.1} GB", b / 1e9)
+    }
+}
+
 /// Renders into `film`, which already holds `start_spp` samples per pixel (0 for a new render).
 pub fn render(
     scene: &Scene,
@@ -140,27 +248,39 @@ pub fn render(
     start_spp: u32,
     control: &RenderControl,
 ) -> Result<RenderStats, Error> {
+    let from = Resume { spp: start_spp, ..Default::default() };
+    render_with(scene, integrator, settings, film, &from, control, &mut |_, _| {})
+}
+
+/// Renders into `film`, which holds what `from` says, calling `after_pass` after every whole
+/// pass with the film (uniform, `stats.spp` samples in every pixel) and the totals so far.
+/// The time spent in `after_pass` counts against a time budget.
+pub fn render_with(
+    scene: &Scene,
+    integrator: &Integrator,
+    settings: &RenderSettings,
+    film: &mut Film,
+    from: &Resume,
+    control: &RenderControl,
+    after_pass: &mut dyn FnMut(&Film, &RenderStats),
+) -> Result<RenderStats, Error> {
     validate(settings)?;
+    let width = film.width as usize;
+    if film.pixels.len() != width * film.height as usize {
+        return Err(Error::Invalid(format!("film: {} pixels for {}x{}", film.pixels.len(), film.width, film.height)));
+    }
     let pool =
         rayon::ThreadPoolBuilder::new().num_threads(settings.threads).build().map_err(|e| Error::Invalid(format!("--threads: {e}")))?;
-    let planned = match settings.budget {
-        Budget::Spp(n) => n,
-        Budget::Time(_) => MAX_SPP,
-    };
-    let sampler = Sampler::new(settings.sampler, settings.seed, planned);
+    let planned = planned_spp(settings.budget);
+    let sampler = sampler_for(settings);
     let t0 = Instant::now();
-    let mut stats = RenderStats { spp: start_spp, ..Default::default() };
-    let rays = AtomicU64::new(0);
-    let bad = AtomicU64::new(0);
-    let first_bad = Mutex::new(Vec::new());
+    let mut stats = RenderStats { spp: from.spp, bad_samples: from.bad_samples, first_bad: from.first_bad.clone(), ..Default::default() };
     let mut pass_spp = 1u32;
-    let width = film.width as usize;
-    control.spp_done.store(start_spp as u64, Ordering::Relaxed);
+    // the buffer a pass writes into; it becomes the film when the pass is whole
+    let mut next_film: Vec<PixelSums> = Vec::new();
+    control.spp_done.store(from.spp as u64, Ordering::Relaxed);
     loop {
-        if control.cancel.load(Ordering::Relaxed) {
-            stats.cancelled = true;
-            break;
-        }
+        // a render that is done is not cancelled, whenever the flag was set
         let remaining = planned.saturating_sub(stats.spp);
         if remaining == 0 {
             break;
@@ -170,46 +290,85 @@ pub fn render(
                 break;
             }
         }
+        if control.cancel.load(Ordering::Relaxed) {
+            stats.cancelled = true;
+            break;
+        }
+        if next_film.len() != film.pixels.len() {
+            next_film = vec![PixelSums::default(); film.pixels.len()];
+        }
         let this = pass_spp.min(remaining);
         let first = stats.spp;
         let tp = Instant::now();
+        let rays = AtomicU64::new(0);
+        let bad = AtomicU64::new(0);
+        let first_bad = Mutex::new(Vec::new());
+        let stopped = AtomicBool::new(false);
+        let band_len = ROWS_PER_TASK * width;
         pool.install(|| {
-            film.pixels.par_chunks_mut(ROWS_PER_TASK * width).enumerate().for_each_init(
+            film.pixels.par_chunks(band_len).zip(next_film.par_chunks_mut(band_len)).enumerate().for_each_init(
                 || sampler.clone(),
-                |smp, (band, pixels)| {
+                |smp, (band, (old, new))| {
                     let mut ts = TraceStats::default();
-                    let base = band * ROWS_PER_TASK * width;
-                    for (k, px) in pixels.iter_mut().enumerate() {
+                    let mut band_bad = 0u64;
+                    let mut band_first = Vec::new();
+                    let mut done = 0u64;
+                    let base = band * band_len;
+                    for (k, (src, dst)) in old.iter().zip(new.iter_mut()).enumerate() {
+                        if control.cancel.load(Ordering::Relaxed) {
+                            stopped.store(true, Ordering::Relaxed);
+                            break;
+                        }
                         let (x, y) = (((base + k) % width) as u32, ((base + k) / width) as u32);
+                        let mut px = *src;
                         for s in first..first + this {
-                            smp.start_pixel_sample(x, y, s);
-                            let u = smp.pixel_2d();
-                            let ray = scene.camera.generate_ray(Vec2::new(x as f32 + u.x, y as f32 + u.y));
+                            let (_, ray) = camera_sample(scene, smp, x, y, s);
                             let l = integrator.li(scene, ray, smp, &mut ts);
                             if l.is_valid_sample() {
                                 px.add(l);
                             } else {
                                 px.add(Rgb::BLACK);
-                                if bad.fetch_add(1, Ordering::Relaxed) < BAD_SAMPLES_KEPT as u64 {
-                                    if let Ok(mut v) = first_bad.lock() {
-                                        v.push(BadSample { x, y, index: s });
-                                    }
-                                }
+                                band_bad += 1;
+                                keep_first_bad(&mut band_first, BadSample { x, y, index: s });
                             }
                         }
+                        *dst = px;
+                        done += 1;
                     }
                     // counted once per band: a shared counter written per pixel would bounce
                     // its cache line between the cores
-                    control.samples_done.fetch_add(this as u64 * pixels.len() as u64, Ordering::Relaxed);
+                    control.samples_done.fetch_add(this as u64 * done, Ordering::Relaxed);
                     rays.fetch_add(ts.rays, Ordering::Relaxed);
+                    if band_bad > 0 {
+                        bad.fetch_add(band_bad, Ordering::Relaxed);
+                        if let Ok(mut v) = first_bad.lock() {
+                            for b in band_first {
+                                keep_first_bad(&mut v, b);
+                            }
+                        }
+                    }
                 },
             )
         });
+        if stopped.into_inner() {
+            // some pixels did not get this pass: drop it, the film keeps the last whole pass
+            stats.cancelled = true;
+            break;
+        }
+        std::mem::swap(&mut film.pixels, &mut next_film);
+        let pass_seconds = tp.elapsed().as_secs_f64();
         stats.spp += this;
         stats.samples += this as u64 * film.pixels.len() as u64;
+        stats.rays += rays.into_inner();
+        stats.bad_samples += bad.into_inner();
+        for b in first_bad.into_inner().unwrap_or_default() {
+            keep_first_bad(&mut stats.first_bad, b);
+        }
         control.spp_done.store(stats.spp as u64, Ordering::Relaxed);
+        stats.seconds = t0.elapsed().as_secs_f64();
+        after_pass(film, &stats);
         // size the next pass to take about PASS_SECONDS (and to fit a time budget)
-        let per_spp = tp.elapsed().as_secs_f64() / this as f64;
+        let per_spp = pass_seconds / this as f64;
         let mut next = (PASS_SECONDS / per_spp.max(1e-9)).floor();
         if let Budget::Time(limit) = settings.budget {
             next = next.min(((limit - t0.elapsed().as_secs_f64()) / per_spp.max(1e-9)).floor());
@@ -217,10 +376,29 @@ pub fn render(
         pass_spp = next.clamp(1.0, 1024.0) as u32;
     }
     stats.seconds = t0.elapsed().as_secs_f64();
-    stats.rays = rays.into_inner();
-    stats.bad_samples = bad.into_inner();
-    let mut fb = first_bad.into_inner().unwrap_or_default();
-    fb.sort_by_key(|b| (b.index, b.y, b.x));
-    stats.first_bad = fb;
     Ok(stats)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn first_bad_keeps_the_smallest_in_order() {
+        let mut v = Vec::new();
+        for i in (0..20u32).rev() {
+            keep_first_bad(&mut v, BadSample { x: i % 3, y: i % 5, index: i / 4 });
+        }
+        assert_eq!(v.len(), BAD_SAMPLES_KEPT);
+        assert!(v.windows(2).all(|w| w[0].key() < w[1].key()), "{v:?}");
+        assert_eq!(v[0], BadSample { x: 0, y: 0, index: 0 });
+    }
+
+    #[test]
+    fn film_memory_counts_both_buffers() {
+        assert_eq!(film_memory_bytes(1, 1), 2 * 56 + 56);
+        assert!(film_memory_bytes(16384, 16384) > 40_000_000_000);
+        assert_eq!(human_bytes(999), "999 bytes");
+        assert_eq!(human_bytes(21_000_000_000), "21.0 GB");
+    }
 }

@@ -37,6 +37,7 @@
 
 use super::{lighting, IntegratorSpec, TraceStats};
 use crate::bsdf::{Bsdf, BsdfModel};
+use crate::debug::{NoObserver, PathObserver};
 use crate::error::Error;
 use crate::geometry::SurfaceInteraction;
 use crate::light::LightSelection;
@@ -161,7 +162,8 @@ impl PathIntegrator {
 
     /// One light sample at `si`: `f Le |cos| w / (P(k) p_ω)`.
     #[inline]
-    fn sample_light(
+    #[allow(clippy::too_many_arguments)]
+    fn sample_light<O: PathObserver>(
         &self,
         scene: &Scene,
         si: &SurfaceInteraction,
@@ -169,13 +171,18 @@ impl PathIntegrator {
         wo: Vec3,
         sampler: &mut Sampler,
         stats: &mut TraceStats,
+        obs: &mut O,
     ) -> Rgb {
         let u_sel = sampler.next_1d();
         let u = sampler.next_2d();
-        let Some(ds) = lighting::sample_direct(scene, si, self.opt.light_selection, u_sel, u, stats) else { return Rgb::BLACK };
+        let Some(ds) = lighting::sample_direct(scene, si, self.opt.light_selection, u_sel, u, stats) else {
+            obs.no_light_sample();
+            return Rgb::BLACK;
+        };
         let wi = si.frame.to_local(ds.wi);
         let f = bsdf.eval(wo, wi);
         if f.is_black() {
+            obs.light_sample(&ds, 0.0, Rgb::BLACK);
             return Rgb::BLACK;
         }
         let w = if ds.is_delta || self.opt.lighting == Lighting::Nee {
@@ -183,10 +190,25 @@ impl PathIntegrator {
         } else {
             self.opt.heuristic.weight2(ds.pdf, bsdf.pdf(wo, wi), self.opt.beta)
         };
-        f * ds.li * (wi.z.abs() * w / ds.pdf)
+        let c = f * ds.li * (wi.z.abs() * w / ds.pdf);
+        obs.light_sample(&ds, w, c);
+        c
     }
 
-    pub fn li(&self, scene: &Scene, mut ray: Ray, sampler: &mut Sampler, stats: &mut TraceStats) -> Rgb {
+    #[inline(always)]
+    pub fn li(&self, scene: &Scene, ray: Ray, sampler: &mut Sampler, stats: &mut TraceStats) -> Rgb {
+        self.li_observed(scene, ray, sampler, stats, &mut NoObserver)
+    }
+
+    /// [`Self::li`], telling `obs` about every step of the path (`--debug-sample`).
+    pub fn li_observed<O: PathObserver>(
+        &self,
+        scene: &Scene,
+        mut ray: Ray,
+        sampler: &mut Sampler,
+        stats: &mut TraceStats,
+        obs: &mut O,
+    ) -> Rgb {
         let o = &self.opt;
         let mut l = Rgb::BLACK;
         let mut beta = Rgb::WHITE;
@@ -198,28 +220,38 @@ impl PathIntegrator {
             if let Some(e) = emitted {
                 let w = self.emission_weight(prev, |p| lighting::light_pdf(scene, o.light_selection, p.p, ray.d, &e));
                 l += beta * e.le * w;
+                obs.emission(&e, w, beta);
             }
-            let Some(si) = hit else { break };
+            let Some(si) = hit else {
+                obs.end("the ray leaves the scene");
+                break;
+            };
             vertex += 1;
+            obs.vertex(vertex, &si);
             let wo_world = -ray.d;
             if o.max_depth >= 0 && vertex >= o.max_depth {
+                obs.end("max_depth reached");
                 break;
             }
             let bsdf = scene.bsdf(si.shape);
             let wo = si.frame.to_local(wo_world);
             if o.lighting != Lighting::Implicit && !bsdf.is_delta() {
-                l += beta * self.sample_light(scene, &si, bsdf, wo, sampler, stats);
+                l += beta * self.sample_light(scene, &si, bsdf, wo, sampler, stats, obs);
             }
             let roulette = o.rr != RrMode::Off && vertex >= o.rr_depth;
             let mut q = 1.0f32;
             if roulette && o.rr == RrMode::Reflectance {
                 q = bsdf.albedo(wo).max_component().min(1.0);
                 if sampler.next_1d() >= q {
+                    obs.end("Russian roulette");
                     break;
                 }
             }
             let u_lobe = sampler.next_1d();
-            let Some(bs) = bsdf.sample(wo, u_lobe, sampler.next_2d()) else { break };
+            let Some(bs) = bsdf.sample(wo, u_lobe, sampler.next_2d()) else {
+                obs.end("the BSDF gave no sample");
+                break;
+            };
             eta_scale *= bs.eta;
             if roulette {
                 match o.rr {
@@ -228,11 +260,14 @@ impl PathIntegrator {
                     _ => {}
                 }
                 if o.rr != RrMode::Reflectance && sampler.next_1d() >= q {
+                    obs.end("Russian roulette");
                     break;
                 }
             }
             beta *= bs.weight * (1.0 / q);
+            obs.bsdf_sample(&bs, q, beta);
             if beta.is_black() {
+                obs.end("zero throughput");
                 break;
             }
             let wi = si.frame.to_world(bs.wi);

@@ -56,6 +56,14 @@ impl Source {
 
     /// Parses the text into a scene description.
     pub fn parse(&self) -> Result<SceneDesc, Error> {
+        if let Some((line, depth)) = too_deep(&self.text) {
+            return Err(Error::scene(
+                &self.name,
+                line,
+                "toml",
+                format!("arrays and inline tables nested {depth} deep; the limit is {MAX_NESTING}"),
+            ));
+        }
         toml::from_str::<SceneDesc>(&self.text).map_err(|e| {
             let line = e.span().map(|s| self.line_of(s.start)).unwrap_or(1);
             let msg = e.message().trim().replace('\n', " ");
@@ -97,6 +105,53 @@ impl Source {
 /// Largest scene file accepted (meshes are separate files).
 pub const MAX_SCENE_BYTES: u64 = 64 << 20;
 
+/// Deepest nesting of arrays and inline tables accepted (the format itself needs 4:
+/// `to_world = [{ rotate = { axis = [x, y, z] } }]`).
+pub const MAX_NESTING: usize = 32;
+
+/// The first place where `[ ]` and `{ }` outside strings and comments nest deeper than
+/// [`MAX_NESTING`]: `(line, depth)`. Table headers count like arrays (they close on their
+/// line). Checked before parsing, so that the limit is this format's, stated in the message.
+fn too_deep(text: &str) -> Option<(usize, usize)> {
+    let b = text.as_bytes();
+    let (mut i, mut line, mut depth) = (0, 1, 0usize);
+    while i < b.len() {
+        match b[i] {
+            b'\n' => line += 1,
+            b'#' => {
+                while i < b.len() && b[i] != b'\n' {
+                    i += 1;
+                }
+                continue;
+            }
+            q @ (b'"' | b'\'') => {
+                let multi = b[i..].starts_with(if q == b'"' { b"\"\"\"" } else { b"'''" });
+                let fence: &[u8] = if multi { &b[i..i + 3] } else { &b[i..i + 1] };
+                i += fence.len();
+                while i < b.len() && !b[i..].starts_with(fence) {
+                    if b[i] == b'\n' {
+                        line += 1;
+                    }
+                    // an escape in a basic string skips the next byte (a quote or a backslash)
+                    i += if q == b'"' && b[i] == b'\\' { 2 } else { 1 };
+                }
+                i += fence.len();
+                continue;
+            }
+            b'[' | b'{' => {
+                depth += 1;
+                if depth > MAX_NESTING {
+                    return Some((line, depth));
+                }
+            }
+            b']' | b'}' => depth = depth.saturating_sub(1),
+            _ => {}
+        }
+        i += 1;
+    }
+    None
+}
+
 /// `unknown field `x`` and `missing field `x`` messages name the field themselves.
 fn field_from_message(msg: &str) -> Option<String> {
     for pat in ["unknown field `", "missing field `", "duplicate key `"] {
@@ -106,4 +161,23 @@ fn field_from_message(msg: &str) -> Option<String> {
         }
     }
     None
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn nesting_is_counted_outside_strings_and_comments() {
+        assert_eq!(too_deep("a = [[1, 2], [3]]\n[t]\nb = { c = [1] }\n"), None);
+        let deep = format!("a = 1\nb = {}{}\n", "[".repeat(MAX_NESTING + 1), "]".repeat(MAX_NESTING + 1));
+        assert_eq!(too_deep(&deep), Some((2, MAX_NESTING + 1)));
+        assert_eq!(too_deep(&format!("b = {}{}\n", "[".repeat(MAX_NESTING), "]".repeat(MAX_NESTING))), None);
+        let hidden = "[".repeat(100);
+        assert_eq!(
+            too_deep(&format!("a = \"{hidden}\"\nb = '{hidden}'\n# {hidden}\nc = \"\"\"\n{hidden}\n\"\"\"\nd = \"\\\"{hidden}\"\n")),
+            None
+        );
+        assert_eq!(too_deep(&format!("a = '''\n{hidden}'''\nb = [1]\n")), None);
+    }
 }

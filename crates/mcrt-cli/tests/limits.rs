@@ -1,0 +1,231 @@
+//! Limits are checked before any work is done, and a run over one fails like any bad input:
+//! exit code 2, one line `error: FILE:LINE: field: reason` or `error: FLAG: reason` that
+//! states the limit, nothing written. Files "over the size limit" are sparse: they take no
+//! disk space.
+
+use std::collections::BTreeSet;
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+struct Dir {
+    tmp: tempfile::TempDir,
+}
+
+/// A tiny valid scene, 8x8 at 1 spp.
+const BASE: &str = "[camera]\norigin = [0, 0, 4]\ntarget = [0, 0, 0]\nup = [0, 1, 0]\nfov = 40\n\n\
+[film]\nwidth = 8\nheight = 8\n\n[sampler]\nspp = 1\n\n[materials.white]\ntype = \"diffuse\"\nreflectance = 0.8\n\n\
+[[shapes]]\ntype = \"sphere\"\nradius = 1\nmaterial = \"white\"\n";
+
+impl Dir {
+    fn new() -> Self {
+        let d = Dir { tmp: tempfile::tempdir().expect("temp dir") };
+        d.write("s.toml", BASE);
+        d
+    }
+
+    fn file(&self, name: &str) -> PathBuf {
+        self.tmp.path().join(name)
+    }
+
+    fn write(&self, name: &str, text: impl AsRef<[u8]>) {
+        std::fs::write(self.file(name), text).expect("write");
+    }
+
+    /// A file of `len` bytes that holds none: its size is all there is to it.
+    fn sparse(&self, name: &str, len: u64) {
+        std::fs::File::create(self.file(name)).and_then(|f| f.set_len(len)).expect("sparse file");
+    }
+
+    fn listing(&self) -> BTreeSet<String> {
+        std::fs::read_dir(self.tmp.path()).unwrap().flatten().map(|e| e.file_name().to_string_lossy().into_owned()).collect()
+    }
+
+    /// Runs `mcrt` expecting a clean failure with a message that contains `needles`.
+    fn fails(&self, args: &[&str], needles: &[&str]) -> String {
+        let before = self.listing();
+        let out = Command::new(env!("CARGO_BIN_EXE_mcrt"))
+            .args(args)
+            .current_dir(self.tmp.path())
+            .env_remove("RUST_BACKTRACE")
+            .output()
+            .expect("run mcrt");
+        let stderr = String::from_utf8_lossy(&out.stderr).into_owned();
+        let ctx = format!("mcrt {}\nstderr: {stderr:?}", args.join(" "));
+        assert_eq!(out.status.code(), Some(2), "{ctx}");
+        assert!(out.stdout.is_empty(), "{ctx}");
+        assert!(!stderr.contains("panicked") && !stderr.contains("internal error") && !stderr.contains("memory allocation"), "{ctx}");
+        let lines: Vec<&str> = stderr.lines().collect();
+        assert_eq!(lines.len(), 1, "one line: {ctx}");
+        let msg = lines[0].strip_prefix("error: ").unwrap_or_else(|| panic!("`error: `: {ctx}"));
+        for n in needles {
+            assert!(msg.contains(n), "expected `{n}`: {ctx}");
+        }
+        assert_eq!(before, self.listing(), "files created or removed: {ctx}");
+        msg.to_string()
+    }
+
+    fn ok(&self, args: &[&str]) {
+        let out = Command::new(env!("CARGO_BIN_EXE_mcrt")).args(args).current_dir(self.tmp.path()).output().unwrap();
+        assert!(out.status.success(), "mcrt {}: {}", args.join(" "), String::from_utf8_lossy(&out.stderr));
+    }
+}
+
+fn line_of(text: &str, needle: &str) -> usize {
+    text.lines().position(|l| l.contains(needle)).expect("needle") + 1
+}
+
+#[test]
+fn film_memory_is_estimated_before_rendering() {
+    let d = Dir::new();
+    // 256x256 at 168 bytes per pixel (two films of 56 bytes, the images and their copies)
+    d.fails(
+        &["render", "cornell", "-o", "out.exr", "--max-memory", "1M"],
+        &["--max-memory: a 256x256 film needs about 11.0 MB (168 bytes per pixel), more than the 1.0 MB allowed"],
+    );
+    for bad in ["0", "abc", "-5", "1X", "", "nanG"] {
+        let flag = format!("--max-memory={bad}");
+        d.fails(&["render", "s.toml", "-o", "out.exr", &flag], &["--max-memory: expected a size in bytes"]);
+    }
+    d.ok(&["render", "s.toml", "-o", "out.exr", "--max-memory", "16K"]);
+    // the largest film allowed needs about 45 GB: refused where that much is not available
+    let big = BASE.replace("width = 8", "width = 16384").replace("height = 8", "height = 16384");
+    d.write("big.toml", &big);
+    match mcrt::render::available_memory() {
+        Some(avail) if avail < mcrt::render::film_memory_bytes(16384, 16384) => {
+            let line = line_of(&big, "[film]");
+            d.fails(
+                &["render", "big.toml", "-o", "big.exr"],
+                &[&format!("big.toml:{line}: film: 16384x16384 pixels need about 45.1 GB of memory"), "available"],
+            );
+        }
+        other => println!("skipped the 16384x16384 case: {other:?} bytes of memory are available"),
+    }
+}
+
+#[test]
+fn counts_are_limited() {
+    let d = Dir::new();
+    d.fails(&["render", "s.toml", "--spp", "16777217"], &["--spp: must be in 1..=16777216, got 16777217"]);
+    let text = BASE.replace("spp = 1", "spp = 16777217");
+    d.write("spp.toml", &text);
+    d.fails(&["render", "spp.toml"], &[&format!("spp.toml:{}: sampler.spp: must be in 1..=16777216", line_of(&text, "spp ="))]);
+    let text = BASE.replace("width = 8", "width = 16385");
+    d.write("wide.toml", &text);
+    d.fails(&["render", "wide.toml"], &[&format!("wide.toml:{}: film.width: must be in 1..=16384", line_of(&text, "width"))]);
+    d.fails(&["render", "s.toml", "--threads", "1025"], &["--threads: must be in 0..=1024"]);
+}
+
+#[test]
+fn input_files_are_limited_by_size() {
+    let d = Dir::new();
+    // a scene file one byte over 64 MiB
+    d.sparse("huge.toml", (64 << 20) + 1);
+    d.fails(&["render", "huge.toml"], &["huge.toml:1: file: scene file is 67108865 bytes; the limit is 67108864"]);
+    // a mesh one byte over 4 GiB
+    d.sparse("huge.obj", (4 << 30) + 1);
+    let text = format!("{BASE}\n[[shapes]]\ntype = \"obj\"\nfile = \"huge.obj\"\n");
+    d.write("mesh.toml", &text);
+    d.fails(&["render", "mesh.toml"], &["huge.obj", "4294967297 bytes", "limit is 4294967296"]);
+    // an environment map one byte over 4 GiB
+    d.sparse("huge.exr", (4 << 30) + 1);
+    let text = BASE.replace("[camera]", "background = { type = \"envmap\", file = \"huge.exr\" }\n\n[camera]");
+    d.write("env.toml", &text);
+    d.fails(&["render", "env.toml"], &["huge.exr", "4294967297 bytes", "limit is 4294967296"]);
+}
+
+/// The header of an uncompressed scan-line EXR file of `w × h` pixels in `channels` half
+/// channels, followed by `extra` zero bytes (no pixels: the header alone must be refused).
+fn exr_header(w: i32, h: i32, channels: usize, extra: usize) -> Vec<u8> {
+    fn attr(out: &mut Vec<u8>, name: &str, kind: &str, data: &[u8]) {
+        out.extend_from_slice(name.as_bytes());
+        out.push(0);
+        out.extend_from_slice(kind.as_bytes());
+        out.push(0);
+        out.extend_from_slice(&(data.len() as i32).to_le_bytes());
+        out.extend_from_slice(data);
+    }
+    let mut list = Vec::new();
+    for c in 0..channels {
+        list.extend_from_slice(format!("C{c:02}").as_bytes());
+        list.push(0);
+        // half, linear 0, reserved, sampling 1 x 1
+        for v in [1i32, 0, 1, 1] {
+            list.extend_from_slice(&v.to_le_bytes());
+        }
+    }
+    list.push(0);
+    let window: Vec<u8> = [0i32, 0, w - 1, h - 1].iter().flat_map(|v| v.to_le_bytes()).collect();
+    let mut out = Vec::new();
+    out.extend_from_slice(&20000630i32.to_le_bytes());
+    out.extend_from_slice(&2i32.to_le_bytes());
+    attr(&mut out, "channels", "chlist", &list);
+    attr(&mut out, "compression", "compression", &[0]);
+    attr(&mut out, "dataWindow", "box2i", &window);
+    attr(&mut out, "displayWindow", "box2i", &window);
+    attr(&mut out, "lineOrder", "lineOrder", &[0]);
+    attr(&mut out, "pixelAspectRatio", "float", &1f32.to_le_bytes());
+    attr(&mut out, "screenWindowCenter", "v2f", &[0; 8]);
+    attr(&mut out, "screenWindowWidth", "float", &1f32.to_le_bytes());
+    out.push(0);
+    out.resize(out.len() + extra, 0);
+    out
+}
+
+#[test]
+fn exr_headers_announcing_huge_images_are_refused_before_decoding() {
+    let d = Dir::new();
+    let text = BASE.replace("[camera]", "background = { type = \"envmap\", file = \"map.exr\" }\n\n[camera]");
+    d.write("env.toml", &text);
+    // a million pixels a side: decoding would ask for terabytes
+    d.write("map.exr", exr_header(1_000_000, 1_000_000, 3, 64));
+    d.fails(&["render", "env.toml"], &["map.exr", "1000000x1000000", "16384"]);
+    d.write("map.exr", exr_header(20_000, 10, 3, 64));
+    d.fails(&["render", "env.toml"], &["map.exr", "20000x10", "16384"]);
+    // the same through `mcrt compare`, which reads EXR files too
+    d.fails(&["compare", "map.exr", "map.exr"], &["map.exr", "20000x10", "16384"]);
+}
+
+#[test]
+fn deep_nesting_is_refused() {
+    let d = Dir::new();
+    let text = format!("{BASE}x = {}{}\n", "[".repeat(10_000), "]".repeat(10_000));
+    d.write("deep.toml", &text);
+    let line = text.lines().count();
+    d.fails(&["render", "deep.toml"], &[&format!("deep.toml:{line}: toml: arrays and inline tables nested 33 deep; the limit is 32")]);
+    let text = format!("{BASE}x = {}1{}\n", "{ a = ".repeat(5_000), " }".repeat(5_000));
+    d.write("deep2.toml", &text);
+    d.fails(&["render", "deep2.toml"], &["deep2.toml:", "the limit is 32"]);
+    // 32 levels pass the check (and fail later, as an unknown field)
+    let text = format!("{BASE}x = {}{}\n", "[".repeat(32), "]".repeat(32));
+    d.write("ok.toml", &text);
+    d.fails(&["render", "ok.toml"], &["ok.toml:", "x"]);
+}
+
+#[test]
+fn outputs_that_cannot_be_written_are_found_first() {
+    let d = Dir::new();
+    d.fails(&["render", "s.toml", "-o", "missing/out.exr"], &["missing/out.exr", "does not exist"]);
+    d.write("file", "a file, not a folder");
+    d.fails(&["render", "s.toml", "-o", "file/out.exr"], &["file/out.exr", "is not a folder"]);
+    std::fs::create_dir(d.file("dir.exr")).unwrap();
+    d.fails(&["render", "s.toml", "-o", "dir.exr"], &["dir.exr: is a folder"]);
+    d.fails(&["render", "s.toml", "-o", "ok.exr", "--checkpoint", "file/c.ckpt"], &["--checkpoint: file/c.ckpt", "is not a folder"]);
+    // a folder without write permission: root writes there all the same, so the case only
+    // means something for other users
+    let ro = d.file("ro");
+    std::fs::create_dir(&ro).unwrap();
+    set_mode(&ro, 0o555);
+    if std::fs::write(ro.join("probe"), b"x").is_ok() {
+        std::fs::remove_file(ro.join("probe")).unwrap();
+        println!("skipped the read-only folder case: this user writes in read-only folders (root)");
+    } else {
+        d.fails(&["render", "s.toml", "-o", "ro/out.exr"], &["ro/out.exr", "cannot write in"]);
+        d.fails(&["render", "s.toml", "-o", "ok.exr", "--checkpoint", "ro/c.ckpt"], &["--checkpoint: ro/c.ckpt", "cannot write in"]);
+    }
+    set_mode(&ro, 0o755);
+}
+
+fn set_mode(p: &Path, mode: u32) {
+    use std::os::unix::fs::PermissionsExt;
+    std::fs::set_permissions(p, std::fs::Permissions::from_mode(mode)).unwrap();
+}
