@@ -11,47 +11,23 @@ pub struct Builtin {
     pub toml: &'static str,
 }
 
+/// A built-in whose text is `scenes/NAME.toml`: the file name is derived from the name, so the
+/// two cannot drift apart.
+macro_rules! builtin {
+    ($name:literal, $summary:literal) => {
+        Builtin { name: $name, summary: $summary, toml: include_str!(concat!("../../../../scenes/", $name, ".toml")) }
+    };
+}
+
 pub const BUILTINS: &[Builtin] = &[
-    Builtin {
-        name: "cornell",
-        summary: "Mitsuba 3's cornell_box(): diffuse box, rectangular area light, path tracer with max_depth 8",
-        toml: include_str!("../../../../scenes/cornell.toml"),
-    },
-    Builtin {
-        name: "cornell-point",
-        summary: "cornell lit by a point light below the ceiling: only light sampling finds it (implicit is black)",
-        toml: include_str!("../../../../scenes/cornell-point.toml"),
-    },
-    Builtin {
-        name: "cornell-small-light",
-        summary: "cornell with a light 1/10 as wide and deep, same power: BSDF sampling rarely hits it",
-        toml: include_str!("../../../../scenes/cornell-small-light.toml"),
-    },
-    Builtin {
-        name: "cornell-large-light",
-        summary: "cornell with a light over 70% of the ceiling, same power: BSDF sampling hits it often",
-        toml: include_str!("../../../../scenes/cornell-large-light.toml"),
-    },
-    Builtin {
-        name: "cornell-background",
-        summary: "cornell without light or ceiling, lit by a constant sky: BSDF sampling beats light sampling",
-        toml: include_str!("../../../../scenes/cornell-background.toml"),
-    },
-    Builtin {
-        name: "cornell-spheres",
-        summary: "cornell with a mirror sphere and a glass sphere instead of the boxes: specular paths, a caustic",
-        toml: include_str!("../../../../scenes/cornell-spheres.toml"),
-    },
-    Builtin {
-        name: "cornell-glossy",
-        summary: "cornell with a glossy floor and back wall under the large light: light sampling is noisy in the highlight",
-        toml: include_str!("../../../../scenes/cornell-glossy.toml"),
-    },
-    Builtin {
-        name: "veach-mis",
-        summary: "Veach's MIS scene: four glossy plates, four sphere lights of equal power, direct lighting with MIS",
-        toml: include_str!("../../../../scenes/veach-mis.toml"),
-    },
+    builtin!("cornell", "Mitsuba 3's cornell_box(): diffuse box, rectangular area light, path tracer with max_depth 8"),
+    builtin!("cornell-point", "cornell lit by a point light below the ceiling: only light sampling finds it (implicit is black)"),
+    builtin!("cornell-small-light", "cornell with a light 1/10 as wide and deep, same power: BSDF sampling rarely hits it"),
+    builtin!("cornell-large-light", "cornell with a light over 70% of the ceiling, same power: BSDF sampling hits it often"),
+    builtin!("cornell-background", "cornell without light or ceiling, lit by a constant sky: BSDF sampling beats light sampling"),
+    builtin!("cornell-spheres", "cornell with a mirror sphere and a glass sphere instead of the boxes: specular paths, a caustic"),
+    builtin!("cornell-glossy", "cornell with a glossy floor and back wall under the large light: light sampling is noisy in the highlight"),
+    builtin!("veach-mis", "Veach's MIS scene: four glossy plates, four sphere lights of equal power, direct lighting with MIS"),
 ];
 
 pub fn find(name: &str) -> Option<&'static Builtin> {
