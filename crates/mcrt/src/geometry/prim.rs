@@ -3,7 +3,7 @@
 
 use super::{Planar, Sphere, Triangle};
 use crate::math::{Aabb, Ray, Vec3};
-use glam::{Vec3A, Vec4};
+use glam::Vec4;
 
 /// A ray with the quantities every box and triangle test needs, computed once per ray.
 #[derive(Clone, Copy, Debug)]
@@ -11,7 +11,7 @@ pub struct RayPre {
     pub o: Vec3,
     pub d: Vec3,
     /// Reciprocal direction, for the box tests.
-    pub inv_d: Vec3A,
+    pub inv_d: Vec3,
     /// Axis permutation of the watertight triangle test (Woop et al. 2013): `kz` is the
     /// dominant axis of `d`, `(kx, ky)` the other two (swapped when `d[kz] < 0`, to keep the
     /// winding).
@@ -50,7 +50,7 @@ impl RayPre {
         RayPre {
             o,
             d,
-            inv_d: Vec3A::from(d).recip(),
+            inv_d: d.recip(),
             kx,
             ky,
             kz,

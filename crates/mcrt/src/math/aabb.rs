@@ -1,6 +1,6 @@
 //! Axis-aligned bounding boxes.
 
-use glam::Vec3;
+use super::Vec3;
 
 /// An axis-aligned box `[min, max]`; the empty box has `min > max`.
 #[derive(Clone, Copy, Debug, PartialEq)]

@@ -1,6 +1,6 @@
 //! Orthonormal frames: the local shading coordinate system (z = normal).
 
-use glam::Vec3;
+use super::Vec3;
 
 /// An orthonormal basis `(s, t, n)`; `to_local` maps world directions into it (z = `n`).
 #[derive(Clone, Copy, Debug, PartialEq)]

@@ -1,6 +1,6 @@
 //! A ray `o + t d` with a parametric interval `[t_min, t_max]`.
 
-use glam::Vec3;
+use super::Vec3;
 
 /// A ray with origin, direction and the interval of `t` in which hits count.
 /// The direction need not be normalised; `t` is measured in units of `|d|`.

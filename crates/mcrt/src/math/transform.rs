@@ -1,6 +1,7 @@
 //! Affine transforms (`to_world`) with their inverse, for points, vectors and normals.
 
-use glam::{Mat3, Mat4, Vec3, Vec4};
+use super::Vec3;
+use glam::{Mat3, Mat4, Vec4};
 
 /// An affine transform and its inverse. Built from a row-major 4x4 matrix acting on column
 /// vectors, or from translate / rotate / scale steps (see `scene::desc`).
@@ -40,14 +41,14 @@ impl Transform {
     }
 
     pub fn translate(t: Vec3) -> Self {
-        Transform { m: Mat4::from_translation(t), inv: Mat4::from_translation(-t) }
+        Transform { m: Mat4::from_translation(t.into()), inv: Mat4::from_translation((-t).into()) }
     }
 
     /// Right-handed rotation by `angle_deg` degrees about `axis` (need not be unit length).
     /// `None` for a zero axis.
     pub fn rotate(axis: Vec3, angle_deg: f32) -> Option<Self> {
         let a = axis.try_normalize()?;
-        let m = Mat4::from_axis_angle(a, angle_deg.to_radians());
+        let m = Mat4::from_axis_angle(a.into(), angle_deg.to_radians());
         Some(Transform { m, inv: m.transpose() })
     }
 
@@ -56,7 +57,7 @@ impl Transform {
         if s.x == 0.0 || s.y == 0.0 || s.z == 0.0 || !s.is_finite() {
             return None;
         }
-        Some(Transform { m: Mat4::from_scale(s), inv: Mat4::from_scale(s.recip()) })
+        Some(Transform { m: Mat4::from_scale(s.into()), inv: Mat4::from_scale(s.recip().into()) })
     }
 
     /// `self * o`: `o` is applied first.
@@ -66,18 +67,18 @@ impl Transform {
 
     #[inline]
     pub fn point(&self, p: Vec3) -> Vec3 {
-        self.m.transform_point3(p)
+        self.m.transform_point3a(p)
     }
 
     #[inline]
     pub fn vector(&self, v: Vec3) -> Vec3 {
-        self.m.transform_vector3(v)
+        self.m.transform_vector3a(v)
     }
 
     /// Transforms a normal by the inverse transpose (not normalised).
     #[inline]
     pub fn normal(&self, n: Vec3) -> Vec3 {
-        Mat3::from_mat4(self.inv).transpose() * n
+        glam::Mat3A::from_mat4(self.inv).transpose() * n
     }
 
     /// Determinant of the linear part (negative for a mirroring transform).
@@ -90,7 +91,7 @@ impl Transform {
     pub fn uniform_scale(&self, tol: f32) -> Option<f32> {
         let l = Mat3::from_mat4(self.m);
         let s = l.x_axis.length();
-        let ok = |v: Vec3| (v.length() - s).abs() <= tol * s;
+        let ok = |v: glam::Vec3| (v.length() - s).abs() <= tol * s;
         let orth = l.x_axis.dot(l.y_axis).abs() <= tol * s * s
             && l.y_axis.dot(l.z_axis).abs() <= tol * s * s
             && l.z_axis.dot(l.x_axis).abs() <= tol * s * s;
@@ -126,6 +127,6 @@ mod tests {
         let c0 = m.point(Vec3::new(-1.0, -1.0, 0.0));
         assert!((c0 - Vec3::new(-0.23, 0.99, -0.18)).length() < 1e-6, "{c0}");
         let p = m.point(Vec3::new(0.3, 0.2, 0.1));
-        assert!((m.inv.transform_point3(p) - Vec3::new(0.3, 0.2, 0.1)).length() < 1e-5);
+        assert!((m.inv.transform_point3a(p) - Vec3::new(0.3, 0.2, 0.1)).length() < 1e-5);
     }
 }

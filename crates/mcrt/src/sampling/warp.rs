@@ -4,7 +4,8 @@
 //! are in a local frame with z up (the normal). Each `square_to_*` has a `*_pdf` beside it; the
 //! chi-square tests in `tests/warps.rs` check that the two agree.
 
-use glam::{Vec2, Vec3};
+use crate::math::Vec3;
+use glam::Vec2;
 use std::f32::consts::{FRAC_1_PI, FRAC_PI_2, FRAC_PI_4, PI};
 
 const INV_2PI: f32 = 0.5 * FRAC_1_PI;
