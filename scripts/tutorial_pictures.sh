@@ -65,6 +65,10 @@ pic veach-light "$work/veach-mis.toml" -i direct:strategy=light --spp 32 --seed 
 pic veach-bsdf "$work/veach-mis.toml" -i direct:strategy=bsdf --spp 32 --seed 1
 pic veach-balance "$work/veach-mis.toml" -i direct:strategy=mis,heuristic=balance --spp 32 --seed 1
 pic veach-power "$work/veach-mis.toml" -i direct:strategy=mis,heuristic=power --spp 32 --seed 1
+# the MIS share image of the balance heuristic: --aov mis writes NAME.mis.png beside NAME.png
+"$m" render "$work/veach-mis.toml" --threads "$threads" -q -i direct:strategy=mis,heuristic=balance --spp 32 --seed 1 --aov mis -o "$work/share.png"
+mv "$work/share.mis.png" "$out/veach-share.png"
+shrink veach-share
 
 # 5. distribution ray tracing against the converged path-traced reference
 pic reference cornell -i path:max_depth=-1 --spp 1024 --seed 100 -o "$work/ref.exr"

@@ -5,13 +5,19 @@
 //! and SIGTERM stop a render within a second: the last whole pass is kept, saved and written
 //! as images, and the exit code is 130 (SIGINT) or 143 (SIGTERM). `--debug-sample X,Y,I`
 //! prints the path of one sample instead of rendering. docs/robustness.md tells more.
+//!
+//! `--aov albedo,normal,depth,mis` adds images beside the colour (`mcrt::aov` defines them):
+//! layers of every EXR output, and `X.KIND.png` next to every PNG output `X.png`. They are
+//! rendered in a second pass after the colour, skipped when a signal stopped the colour
+//! render; a signal during that pass drops them (the colour is still written).
 
 use crate::progress::{self, stop};
 use anyhow::Result;
 use clap::Args;
+use mcrt::aov::{self, AovKind, AovSet, Aovs};
 use mcrt::checkpoint::{self, RenderIdentity};
 use mcrt::film::Film;
-use mcrt::image::{write_image_tagged, ExrTag, ImageFormat, ImageLayers};
+use mcrt::image::{write_image, write_image_tagged, write_png_rgb8, ExrTag, ImageFormat, ImageLayers};
 use mcrt::integrator::{Integrator, IntegratorSpec};
 use mcrt::render::{film_memory_bytes, human_bytes, render_with, Budget, RenderControl, RenderSettings, RenderStats, Resume};
 use mcrt::sampling::SamplerKind;
@@ -72,12 +78,24 @@ pub struct RenderArgs {
     pub resume: Option<PathBuf>,
     /// Compute sample I of pixel (X, Y) as the render would, print its path (vertices, light
     /// and BSDF samples, weights, contributions) and the value, and render nothing.
-    #[arg(long, value_name = "X,Y,I", conflicts_with_all = ["checkpoint", "resume", "checkpoint_every"])]
+    #[arg(long, value_name = "X,Y,I", conflicts_with_all = ["checkpoint", "resume", "checkpoint_every", "aov"])]
     pub debug_sample: Option<String>,
     /// Memory the film and images may take, in bytes with an optional K, M, G or T suffix
     /// (powers of 1024) [default: the memory available].
     #[arg(long, value_name = "BYTES")]
     pub max_memory: Option<String>,
+    /// Also render arbitrary output values, a comma list (repeatable) of: albedo (the
+    /// material's reflectance at the first hit), normal (its world-space shading normal),
+    /// depth (distance to the first hit; these three are 0 where the camera ray escapes), mis
+    /// (the direct-MIS colour split into its light- and BSDF-sampling parts, which add up to
+    /// the colour; needs -i direct:strategy=mis). EXR outputs get the layers albedo.R/G/B,
+    /// normal.X/Y/Z, depth.Z, mis_light.R/G/B, mis_bsdf.R/G/B and mis_share.Y (the light share
+    /// of the luminance); each PNG output X.png gets X.albedo.png, X.normal.png (n/2 + 1/2),
+    /// X.depth.png (depth / max depth) and X.mis.png (red = light share, green = BSDF share,
+    /// black = no radiance). The AOVs are a second pass over the same samples after the
+    /// colour, skipped if a signal stops the render (docs/study-tools.md).
+    #[arg(long = "aov", value_name = "LIST")]
+    pub aov: Vec<String>,
 }
 
 impl RenderArgs {
@@ -99,6 +117,7 @@ impl RenderArgs {
             resume: None,
             debug_sample: None,
             max_memory: None,
+            aov: Vec::new(),
         }
     }
 }
@@ -181,9 +200,9 @@ fn film_line(src: &SceneSource) -> (String, usize) {
 
 /// Refuses a film whose memory (see [`film_memory_bytes`]) exceeds `--max-memory` or the
 /// memory available.
-fn check_memory(src: &SceneSource, width: u32, height: u32, max_memory: Option<u64>) -> Result<(), Error> {
-    let need = film_memory_bytes(width, height);
-    let per_pixel = film_memory_bytes(1, 1);
+fn check_memory(src: &SceneSource, width: u32, height: u32, aovs: AovSet, max_memory: Option<u64>) -> Result<(), Error> {
+    let need = film_memory_bytes(width, height) + aovs.memory_bytes(width, height);
+    let per_pixel = film_memory_bytes(1, 1) + aovs.memory_bytes(1, 1);
     match max_memory {
         Some(limit) if need > limit => Err(Error::Invalid(format!(
             "--max-memory: a {width}x{height} film needs about {} ({per_pixel} bytes per pixel), more than the {} allowed",
@@ -218,16 +237,23 @@ struct Written {
     first_error: Option<Error>,
 }
 
-fn write_images(outputs: &[PathBuf], film: &Film, exposure: f32, spp: u32, done: &mut Written) {
+fn write_images(outputs: &[PathBuf], film: &Film, aovs: Option<&Aovs>, exposure: f32, spp: u32, done: &mut Written) {
     let rgb = film.mean_rgb();
     let var = film.variance_rgb();
     // samples per pixel, exact in f32 up to 2^24 = MAX_SPP; `mcrt merge` pools by it
     let count: Vec<f32> = film.pixels.iter().map(|p| p.count as f32).collect();
+    let aov_channels = aovs.map(Aovs::exr_channels).unwrap_or_default();
     // one attribute only: the EXR writer orders several by a hash map, which would make the
     // bytes of the file differ from run to run
     let tags = [("spp", ExrTag::Int(spp as i32))];
+    let mut record = |path: &Path, r: Result<(), Error>| match r {
+        Ok(()) => done.outputs.push(path.display().to_string()),
+        Err(e) => {
+            done.first_error.get_or_insert(e);
+        }
+    };
     for o in outputs {
-        let img = ImageLayers {
+        let mut img = ImageLayers {
             width: film.width,
             height: film.height,
             rgb: &rgb,
@@ -235,12 +261,34 @@ fn write_images(outputs: &[PathBuf], film: &Film, exposure: f32, spp: u32, done:
             mono: vec![("count", &count)],
             exposure,
         };
-        match write_image_tagged(o, &img, &tags) {
-            Ok(()) => done.outputs.push(o.display().to_string()),
-            Err(e) => {
-                done.first_error.get_or_insert(e);
-            }
+        let format = ImageFormat::from_path(o).ok();
+        if format == Some(ImageFormat::Exr) {
+            img.extra.extend(aov_channels.rgb.iter().map(|(n, v)| (*n, v.as_slice())));
+            img.mono.extend(aov_channels.mono.iter().map(|(n, v)| (*n, v.as_slice())));
         }
+        record(o, write_image_tagged(o, &img, &tags));
+        if let (Some(a), Some(ImageFormat::Png)) = (aovs, format) {
+            write_aov_pngs(o, a, &mut record);
+        }
+    }
+}
+
+/// `X.KIND.png` for every AOV rendered, beside the PNG output `X.png`.
+fn write_aov_pngs(png: &Path, a: &Aovs, record: &mut impl FnMut(&Path, Result<(), Error>)) {
+    for kind in AovKind::ALL {
+        let path = aov::png_path(png, kind);
+        let r = match (kind, &a.albedo) {
+            // a colour: sRGB-encoded like the colour image (without exposure)
+            (AovKind::Albedo, Some(albedo)) => write_image(
+                &path,
+                &ImageLayers { width: a.width, height: a.height, rgb: albedo, extra: vec![], mono: vec![], exposure: 0.0 },
+            ),
+            _ => match a.png_rgb8(kind) {
+                Some(bytes) => write_png_rgb8(&path, a.width, a.height, bytes),
+                None => continue,
+            },
+        };
+        record(&path, r);
     }
 }
 
@@ -316,13 +364,15 @@ pub fn run(a: RenderArgs) -> Result<()> {
     };
     let settings = RenderSettings { budget, threads: a.threads, seed: a.seed, sampler };
     mcrt::render::validate(&settings)?;
+    let aov_set = AovSet::parse(&a.aov)?;
+    aov_set.check(&integrator)?;
 
     if let Some((x, y, i)) = debug {
         let (text, _) = mcrt::debug::debug_sample(&scene, &integrator, &settings, x, y, i)?;
         print!("{text}");
         return Ok(());
     }
-    check_memory(&src, scene.width, scene.height, max_memory)?;
+    check_memory(&src, scene.width, scene.height, aov_set, max_memory)?;
 
     let identity = match &ckpt {
         Some(_) => Some(RenderIdentity::new(&scene, checkpoint::scene_fingerprint(&src, &scene)?, &spec, &integrator, &settings)),
@@ -351,7 +401,12 @@ pub fn run(a: RenderArgs) -> Result<()> {
         _ => (Film::new(scene.width, scene.height), Resume::default()),
     };
     // temporary files of an earlier run that was killed while it wrote them
-    for p in outputs.iter().chain(&ckpt) {
+    let aov_pngs: Vec<PathBuf> = outputs
+        .iter()
+        .filter(|o| ImageFormat::from_path(o).ok() == Some(ImageFormat::Png))
+        .flat_map(|o| aov_set.kinds().into_iter().map(|k| aov::png_path(o, k)))
+        .collect();
+    for p in outputs.iter().chain(&aov_pngs).chain(&ckpt) {
         checkpoint::remove_stale_temps(p);
     }
 
@@ -386,13 +441,24 @@ pub fn run(a: RenderArgs) -> Result<()> {
             Err(e) => written.first_error = Some(e),
         }
     }
+    // the AOVs only for a render that ran to its end: a stopped one should exit promptly
+    let mut aov_dropped = false;
+    let t_aov = Instant::now();
+    let aovs = if aov_set.is_empty() || stats.cancelled || stats.spp == 0 {
+        None
+    } else {
+        let r = aov::render_aovs(&scene, &integrator, &settings, aov_set, stats.spp, control)?;
+        aov_dropped = r.is_none();
+        r
+    };
+    let aov_seconds = t_aov.elapsed().as_secs_f64();
     if stats.spp > 0 {
-        write_images(&outputs, &film, a.exposure, stats.spp, &mut written);
+        write_images(&outputs, &film, aovs.as_ref(), a.exposure, stats.spp, &mut written);
     }
-    let signal = stop::received().filter(|_| stats.cancelled);
+    let signal = stop::received().filter(|_| stats.cancelled || aov_dropped);
     if !a.quiet {
         let mut line = format!("{}: {} spp", scene.name, stats.spp);
-        if let Some(sig) = signal {
+        if let Some(sig) = signal.filter(|_| stats.cancelled) {
             let asked = match budget {
                 Budget::Spp(n) => format!("{n} spp"),
                 Budget::Time(t) => format!("{t} s"),
@@ -411,6 +477,14 @@ pub fn run(a: RenderArgs) -> Result<()> {
         );
         if from.spp > 0 {
             line += &format!(", resumed at {} spp", from.spp);
+        }
+        if !aov_set.is_empty() {
+            let names: Vec<&str> = aov_set.kinds().iter().map(|k| k.name()).collect();
+            match (&aovs, signal) {
+                (Some(_), _) => line += &format!(", AOVs {} in {aov_seconds:.2} s more", names.join(",")),
+                (None, Some(sig)) => line += &format!(", AOVs skipped (stopped by {})", stop::name(sig)),
+                (None, None) => line += ", AOVs skipped (no whole pass)",
+            }
         }
         if stats.bad_samples > 0 {
             let first: Vec<String> = stats.first_bad.iter().map(|b| format!("({},{}) #{}", b.x, b.y, b.index)).collect();

@@ -18,9 +18,11 @@
 //! # Map
 //! [`math`], [`sampling`], [`geometry`], [`accel`] (the BVH), [`bsdf`], [`light`],
 //! [`camera`], [`integrator`], [`film`], [`scene`] (format, loading, built-ins), [`image`],
-//! and [`render`] (the one render loop).
+//! [`render`] (the one render loop) and [`aov`] (albedo, normal, depth and the direct-MIS
+//! split, in a second pass over the same samples).
 
 pub mod accel;
+pub mod aov;
 pub mod bsdf;
 pub mod camera;
 pub mod checkpoint;

@@ -102,6 +102,26 @@ pub enum Bsdf {
 
 impl Bsdf {
     pub const NAMES: &'static [&'static str] = &["diffuse", "phong", "mirror", "dielectric", "roughconductor"];
+
+    /// The material's reflectance colour, independent of direction: what the `albedo` AOV
+    /// shows (and what a denoiser expects as albedo).
+    ///
+    /// | model | value |
+    /// |---|---|
+    /// | `diffuse` | `reflectance` |
+    /// | `phong` | `k_d + k_s` (the bound its `albedo` uses) |
+    /// | `mirror` | `reflectance` (1 for a perfect mirror) |
+    /// | `dielectric` | `specular_transmittance` (1 for clear glass) |
+    /// | `roughconductor` | `specular_reflectance`, its `F0` (the model has `F = 1`) |
+    pub fn reflectance(&self) -> Rgb {
+        match self {
+            Bsdf::Diffuse(b) => b.reflectance,
+            Bsdf::Phong(b) => b.kd + b.ks,
+            Bsdf::Mirror(b) => b.reflectance,
+            Bsdf::Dielectric(b) => b.specular_transmittance,
+            Bsdf::RoughConductor(b) => b.specular_reflectance,
+        }
+    }
 }
 
 impl BsdfModel for Bsdf {

@@ -107,6 +107,68 @@ enum Technique {
     Bsdf,
 }
 
+/// What the estimator accumulates into: a plain sum ([`Rgb`]) or the split
+/// `(light, bsdf)` of [`DirectIntegrator::li_split`].
+trait Parts: Copy {
+    const ZERO: Self;
+    /// Emission seen directly along the camera ray.
+    fn emitted(le: Rgb) -> Self;
+    /// A contribution of light sampling.
+    fn light(c: Rgb) -> Self;
+    /// A contribution of directional (BSDF, uniform, cosine) sampling.
+    fn bsdf(c: Rgb) -> Self;
+    fn add(self, o: Self) -> Self;
+    fn scale(self, s: f32) -> Self;
+}
+
+impl Parts for Rgb {
+    const ZERO: Self = Rgb::BLACK;
+    #[inline(always)]
+    fn emitted(le: Rgb) -> Self {
+        le
+    }
+    #[inline(always)]
+    fn light(c: Rgb) -> Self {
+        c
+    }
+    #[inline(always)]
+    fn bsdf(c: Rgb) -> Self {
+        c
+    }
+    #[inline(always)]
+    fn add(self, o: Self) -> Self {
+        self + o
+    }
+    #[inline(always)]
+    fn scale(self, s: f32) -> Self {
+        self * s
+    }
+}
+
+impl Parts for (Rgb, Rgb) {
+    const ZERO: Self = (Rgb::BLACK, Rgb::BLACK);
+    #[inline(always)]
+    fn emitted(le: Rgb) -> Self {
+        (Rgb::BLACK, le)
+    }
+    #[inline(always)]
+    fn light(c: Rgb) -> Self {
+        (c, Rgb::BLACK)
+    }
+    #[inline(always)]
+    fn bsdf(c: Rgb) -> Self {
+        (Rgb::BLACK, c)
+    }
+    #[inline(always)]
+    fn add(self, o: Self) -> Self {
+        (self.0 + o.0, self.1 + o.1)
+    }
+    #[inline(always)]
+    fn scale(self, s: f32) -> Self {
+        (self.0 * s, self.1 * s)
+    }
+}
+
 impl DirectIntegrator {
     pub fn new(opt: DirectOptions, spec: &IntegratorSpec) -> Result<Self, Error> {
         let (n, m) = (opt.light_samples, opt.bsdf_samples);
@@ -206,12 +268,36 @@ impl DirectIntegrator {
         Some((weight * e.le, p_light, pdf, delta))
     }
 
+    /// One sample of the estimator of the module docs.
     pub fn li(&self, scene: &Scene, ray: Ray, sampler: &mut Sampler, stats: &mut TraceStats) -> Rgb {
+        self.estimate::<Rgb>(scene, ray, sampler, stats)
+    }
+
+    /// The sample [`DirectIntegrator::li`] takes from the same sampler state, split into
+    /// `(light, bsdf)` by the technique that produced each part. Each part already carries
+    /// its MIS weight and the `1/n`, `1/m` or `1/(n+m)` of its average:
+    /// - `light`: the contributions of the light samples;
+    /// - `bsdf`: the contributions of the directional samples (BSDF, uniform or cosine), plus
+    ///   the emission `L_e` the camera ray sees directly. That term is found the way a BSDF
+    ///   sample finds an emitter, by tracing a ray, with weight 1; counting it here keeps
+    ///   `light + bsdf` the whole sample.
+    ///
+    /// The random numbers are drawn in the same order as in `li` (both run one generic
+    /// estimator), so this is the same sample: `light + bsdf` equals what `li` returns up
+    /// to the rounding of the order of the additions.
+    pub fn li_split(&self, scene: &Scene, ray: Ray, sampler: &mut Sampler, stats: &mut TraceStats) -> (Rgb, Rgb) {
+        self.estimate::<(Rgb, Rgb)>(scene, ray, sampler, stats)
+    }
+
+    /// The estimator, accumulating into `P`: a plain sum for `li` (the same floating-point
+    /// operations in the same order as a hand-written sum) or the split by technique.
+    #[inline(always)]
+    fn estimate<P: Parts>(&self, scene: &Scene, ray: Ray, sampler: &mut Sampler, stats: &mut TraceStats) -> P {
         let o = &self.opt;
         let (hit, emitted) = lighting::trace(scene, &ray, stats);
         let mut l = match emitted {
-            Some(e) if !o.hide_emitters => e.le,
-            _ => Rgb::BLACK,
+            Some(e) if !o.hide_emitters => P::emitted(e.le),
+            _ => P::ZERO,
         };
         let Some(si) = hit else { return l };
         let bsdf = scene.bsdf(si.shape);
@@ -225,7 +311,7 @@ impl DirectIntegrator {
                         acc += c;
                     }
                 }
-                l += acc * (1.0 / n as f32);
+                l = l.add(P::light(acc * (1.0 / n as f32)));
             }
             DirectStrategy::Uniform | DirectStrategy::Cosine | DirectStrategy::Bsdf => {
                 let mut acc = Rgb::BLACK;
@@ -234,11 +320,11 @@ impl DirectIntegrator {
                         acc += c;
                     }
                 }
-                l += acc * (1.0 / m as f32);
+                l = l.add(P::bsdf(acc * (1.0 / m as f32)));
             }
             DirectStrategy::Mis => match o.mis {
                 MisModel::Multi => {
-                    let mut acc = Rgb::BLACK;
+                    let mut acc = P::ZERO;
                     if n > 0 && !bsdf.is_delta() {
                         let mut s = Rgb::BLACK;
                         for _ in 0..n {
@@ -246,7 +332,7 @@ impl DirectIntegrator {
                                 s += if delta { c } else { c * self.mis_weight(Technique::Light, pl, pb) };
                             }
                         }
-                        acc += s * (1.0 / n as f32);
+                        acc = acc.add(P::light(s * (1.0 / n as f32)));
                     }
                     if m > 0 {
                         let mut s = Rgb::BLACK;
@@ -256,35 +342,40 @@ impl DirectIntegrator {
                                 s += if delta || n == 0 || pl == 0.0 { c } else { c * self.mis_weight(Technique::Bsdf, pl, pb) };
                             }
                         }
-                        acc += s * (1.0 / m as f32);
+                        acc = acc.add(P::bsdf(s * (1.0 / m as f32)));
                     }
-                    l += acc;
+                    l = l.add(acc);
                 }
                 MisModel::One => {
                     let total = n + m;
                     let c_light = n as f32 / total as f32;
-                    let mut acc = Rgb::BLACK;
+                    let mut acc = P::ZERO;
                     for _ in 0..total {
                         let pick_light = sampler.next_1d() < c_light;
-                        let s = if pick_light {
-                            self.light_sample(scene, &si, bsdf, wo, sampler, stats).map(|(c, pl, pb, delta)| {
-                                if delta {
-                                    c * (1.0 / c_light)
-                                } else {
-                                    c * (self.mis_weight(Technique::Light, pl, pb) / c_light)
-                                }
-                            })
-                        } else {
-                            self.direction_sample(scene, &si, bsdf, wo, sampler, stats).map(|(c, pl, pb, delta)| {
-                                let w = if delta || n == 0 || pl == 0.0 { 1.0 } else { self.mis_weight(Technique::Bsdf, pl, pb) };
-                                c * (w / (1.0 - c_light))
-                            })
-                        };
+                        let s =
+                            if pick_light {
+                                self.light_sample(scene, &si, bsdf, wo, sampler, stats)
+                                    .map(|(c, pl, pb, delta)| {
+                                        if delta {
+                                            c * (1.0 / c_light)
+                                        } else {
+                                            c * (self.mis_weight(Technique::Light, pl, pb) / c_light)
+                                        }
+                                    })
+                                    .map(P::light)
+                            } else {
+                                self.direction_sample(scene, &si, bsdf, wo, sampler, stats)
+                                    .map(|(c, pl, pb, delta)| {
+                                        let w = if delta || n == 0 || pl == 0.0 { 1.0 } else { self.mis_weight(Technique::Bsdf, pl, pb) };
+                                        c * (w / (1.0 - c_light))
+                                    })
+                                    .map(P::bsdf)
+                            };
                         if let Some(s) = s {
-                            acc += s;
+                            acc = acc.add(s);
                         }
                     }
-                    l += acc * (1.0 / total as f32);
+                    l = l.add(acc.scale(1.0 / total as f32));
                 }
             },
         }

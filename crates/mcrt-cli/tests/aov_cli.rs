@@ -1,0 +1,211 @@
+//! `mcrt render --aov` through the binary: the EXR layers and PNG files it writes, the colour
+//! it leaves bit-identical, the refusals (one line, exit code 2, nothing written) and a
+//! render stopped by a signal, which skips the AOV pass.
+
+use mcrt::image::{read_exr_channels, ExrChannels};
+use std::collections::BTreeSet;
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output, Stdio};
+use std::time::Duration;
+
+fn mcrt() -> Command {
+    let mut c = Command::new(env!("CARGO_BIN_EXE_mcrt"));
+    c.env_remove("RUST_BACKTRACE");
+    c
+}
+
+/// The Cornell box at `size`² pixels, as a scene file.
+fn cornell(size: u32) -> String {
+    let text = include_str!("../../../scenes/cornell.toml");
+    text.replace("width = 256", &format!("width = {size}")).replace("height = 256", &format!("height = {size}"))
+}
+
+const SIDE: u32 = 48;
+
+struct Dir {
+    tmp: tempfile::TempDir,
+}
+
+impl Dir {
+    fn new() -> Self {
+        let d = Dir { tmp: tempfile::tempdir().expect("temp dir") };
+        std::fs::write(d.file("s.toml"), cornell(SIDE)).expect("write");
+        d
+    }
+
+    fn file(&self, name: &str) -> PathBuf {
+        self.tmp.path().join(name)
+    }
+
+    fn run(&self, args: &[&str]) -> Output {
+        mcrt().args(args).current_dir(self.tmp.path()).output().expect("run mcrt")
+    }
+
+    fn ok(&self, args: &[&str]) -> String {
+        let out = self.run(args);
+        let stderr = String::from_utf8_lossy(&out.stderr);
+        assert!(out.status.success(), "mcrt {}: {:?}\n{stderr}", args.join(" "), out.status);
+        String::from_utf8_lossy(&out.stdout).into_owned()
+    }
+
+    fn names(&self) -> BTreeSet<String> {
+        std::fs::read_dir(self.tmp.path()).unwrap().flatten().map(|e| e.file_name().to_string_lossy().into_owned()).collect()
+    }
+
+    /// Runs `mcrt` expecting a clean refusal: exit code 2, one line `error: …` containing each
+    /// of `needles`, nothing on stdout, and no file created or removed.
+    fn fails(&self, args: &[&str], needles: &[&str]) -> String {
+        let before = self.names();
+        let out = self.run(args);
+        let after = self.names();
+        let stderr = String::from_utf8_lossy(&out.stderr).into_owned();
+        let ctx = format!("mcrt {}\nstderr: {stderr:?}", args.join(" "));
+        assert_eq!(out.status.code(), Some(2), "{ctx}");
+        assert!(out.stdout.is_empty(), "{ctx}");
+        assert!(!stderr.contains("panicked") && !stderr.contains("internal error"), "{ctx}");
+        let lines: Vec<&str> = stderr.lines().collect();
+        assert_eq!(lines.len(), 1, "one line: {ctx}");
+        let msg = lines[0].strip_prefix("error: ").unwrap_or_else(|| panic!("`error: `: {ctx}"));
+        for n in needles {
+            assert!(msg.contains(n), "expected `{n}`: {ctx}");
+        }
+        assert_eq!(before, after, "nothing written: {ctx}");
+        msg.to_string()
+    }
+}
+
+fn exr(path: &Path) -> ExrChannels {
+    read_exr_channels(path).unwrap_or_else(|e| panic!("{e}"))
+}
+
+/// The width and height in a PNG file's header (after the 8-byte signature, the IHDR chunk:
+/// length, type, then width and height as big-endian u32).
+fn png_size(path: &Path) -> (u32, u32) {
+    let b = std::fs::read(path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+    assert_eq!(&b[..8], b"\x89PNG\r\n\x1a\n", "{}: a PNG file", path.display());
+    assert_eq!(&b[12..16], b"IHDR");
+    let be = |i: usize| u32::from_be_bytes([b[i], b[i + 1], b[i + 2], b[i + 3]]);
+    (be(16), be(20))
+}
+
+const AOV_CHANNELS: [&str; 14] = [
+    "albedo.R",
+    "albedo.G",
+    "albedo.B",
+    "normal.X",
+    "normal.Y",
+    "normal.Z",
+    "depth.Z",
+    "mis_light.R",
+    "mis_light.G",
+    "mis_light.B",
+    "mis_bsdf.R",
+    "mis_bsdf.G",
+    "mis_bsdf.B",
+    "mis_share.Y",
+];
+
+#[test]
+fn every_aov_as_exr_layers_and_pngs_and_the_colour_unchanged() {
+    let d = Dir::new();
+    let common = ["render", "s.toml", "--spp", "4", "--seed", "5", "-i", "direct:strategy=mis"];
+    let out = d.ok(&[&common[..], &["--aov", "albedo,normal,depth", "--aov", "mis", "-o", "a.exr", "-o", "a.png"]].concat());
+    assert!(out.contains(", AOVs albedo,normal,depth,mis in "), "{out}");
+    d.ok(&[&common[..], &["-o", "b.exr", "-o", "b.png"]].concat());
+    let names = d.names();
+    for n in ["a.exr", "a.png", "a.albedo.png", "a.normal.png", "a.depth.png", "a.mis.png", "b.exr", "b.png"] {
+        assert!(names.contains(n), "{n} written: {names:?}");
+    }
+    // nothing else: no AOV files without --aov, no temporary files left
+    assert_eq!(names.len(), 9, "{names:?}");
+    for n in ["a.albedo.png", "a.normal.png", "a.depth.png", "a.mis.png"] {
+        assert_eq!(png_size(&d.file(n)), (SIDE, SIDE), "{n}");
+    }
+    // the colour PNG does not change either
+    assert_eq!(std::fs::read(d.file("a.png")).unwrap(), std::fs::read(d.file("b.png")).unwrap());
+
+    let (a, b) = (exr(&d.file("a.exr")), exr(&d.file("b.exr")));
+    // the colour, its variance and the count are bit-identical with and without the AOVs
+    for (name, values) in &b.channels {
+        let bits = |v: &[f32]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+        assert_eq!(bits(a.require(Path::new("a.exr"), name).unwrap()), bits(values), "channel {name}");
+    }
+    assert_eq!(a.channels.len(), b.channels.len() + AOV_CHANNELS.len(), "channels: {}", a.names());
+    let get = |n: &str| a.require(Path::new("a.exr"), n).unwrap();
+    for n in AOV_CHANNELS {
+        assert!(get(n).iter().all(|v| v.is_finite()), "{n}: finite");
+    }
+    let pixels = (SIDE * SIDE) as usize;
+    // light + bsdf is the colour up to f32 rounding (the parts are summed in another order)
+    for ch in ["R", "G", "B"] {
+        let (colour, l, bs) = (get(ch), get(&format!("mis_light.{ch}")), get(&format!("mis_bsdf.{ch}")));
+        for (i, ((&c, &l), &bs)) in colour.iter().zip(l).zip(bs).enumerate() {
+            assert!(l >= 0.0 && bs >= 0.0);
+            assert!((l + bs - c).abs() <= 8.0 * f32::EPSILON * c, "pixel {i} {ch}: {l} + {bs} vs {c}");
+        }
+    }
+    for i in 0..pixels {
+        let n2: f32 = ["normal.X", "normal.Y", "normal.Z"].iter().map(|n| get(n)[i] * get(n)[i]).sum();
+        assert!(n2 <= 1.0 + 1e-4, "pixel {i}: |n|² = {n2}");
+        assert!(get("depth.Z")[i] >= 0.0);
+        assert!((0.0..=1.0).contains(&get("mis_share.Y")[i]));
+        assert!(["albedo.R", "albedo.G", "albedo.B"].iter().all(|n| (0.0..=1.0).contains(&get(n)[i])));
+    }
+    // a pixel all of whose samples miss is 0 in every geometric AOV; the box fills nearly
+    // the whole view
+    let depth = get("depth.Z");
+    for i in (0..pixels).filter(|&i| depth[i] == 0.0) {
+        let v: Vec<f32> = ["albedo.R", "albedo.G", "albedo.B", "normal.X", "normal.Y", "normal.Z"].iter().map(|n| get(n)[i]).collect();
+        assert_eq!(v, [0.0; 6], "pixel {i}: a miss");
+    }
+    assert!(depth.iter().filter(|&&z| z > 0.0).count() > pixels * 9 / 10);
+    // the walls are lit both ways: some pixels lean to light sampling, some to BSDF sampling
+    let share = get("mis_share.Y");
+    assert!(share.iter().any(|&s| s > 0.5) && share.iter().any(|&s| s < 0.5));
+}
+
+#[test]
+fn mis_needs_the_direct_mis_integrator() {
+    let d = Dir::new();
+    for integrator in ["path", "direct:strategy=light"] {
+        d.fails(
+            &["render", "s.toml", "--spp", "1", "-i", integrator, "--aov", "albedo,mis", "-o", "a.exr", "-o", "a.png"],
+            &["--aov", "mis", "needs -i direct:strategy=mis"],
+        );
+    }
+}
+
+#[test]
+fn unknown_kind_lists_the_allowed_ones() {
+    let d = Dir::new();
+    d.fails(&["render", "s.toml", "--spp", "1", "--aov", "foo", "-o", "a.exr"], &["--aov", "foo", "albedo, normal, depth, mis"]);
+    d.fails(&["render", "s.toml", "--spp", "1", "--aov", "depth,,normal", "-o", "a.exr"], &["--aov", "albedo, normal, depth, mis"]);
+}
+
+/// A render stopped by SIGINT keeps its last whole pass, but skips the AOV pass: the files
+/// hold the colour only, and the exit code is still 130.
+#[test]
+fn a_stopped_render_skips_the_aovs() {
+    let d = Dir::new();
+    let child = mcrt()
+        .args(["render", "s.toml", "--spp", "1000000", "-i", "direct:strategy=mis", "--aov", "albedo,mis", "-o", "a.exr", "-o", "a.png"])
+        .current_dir(d.tmp.path())
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .expect("run mcrt");
+    // long enough for the signal handler to be installed and a pass or two to finish
+    std::thread::sleep(Duration::from_millis(1500));
+    // SAFETY: kill with the pid of a child process that has not been waited for
+    assert_eq!(unsafe { libc::kill(child.id() as libc::pid_t, libc::SIGINT) }, 0);
+    let out = child.wait_with_output().expect("wait");
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    assert_eq!(out.status.code(), Some(130), "{stdout}\n{}", String::from_utf8_lossy(&out.stderr));
+    assert!(stdout.contains("AOVs skipped (stopped by SIGINT)"), "{stdout}");
+    let names = d.names();
+    assert!(!names.iter().any(|n| n.contains("albedo") || n.contains("mis")), "{names:?}");
+    if names.contains("a.exr") {
+        let a = exr(&d.file("a.exr"));
+        assert!(a.get("albedo.R").is_none() && a.get("mis_share.Y").is_none(), "{}", a.names());
+    }
+}
