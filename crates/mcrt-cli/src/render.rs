@@ -52,10 +52,15 @@ pub struct RenderArgs {
     #[arg(long, default_value_t = 0.0, allow_negative_numbers = true)]
     pub exposure: f32,
     /// Integrator and options, `name:key=value,…` (overrides the scene's `[integrator]`
-    /// when the names agree). `path` options: lighting=implicit|nee|mis,
-    /// rr=off|reflectance|weight|throughput, rr_depth=K, max_depth=D (path segments including
-    /// the camera ray: 1 = emitters only, 2 = direct light, -1 = unlimited),
-    /// heuristic=average|balance|power|max, beta=B, light_selection=uniform|power.
+    /// when the names agree; docs/estimators.md explains each).
+    /// `path`: lighting=implicit|nee|mis, rr=off|reflectance|weight|throughput, rr_depth=K,
+    /// max_depth=D (path segments including the camera ray: 1 = emitters only, 2 = direct
+    /// light, -1 = unlimited), heuristic=average|balance|power|max, beta=B,
+    /// light_selection=uniform|power, hide_emitters=true|false.
+    /// `direct`: strategy=uniform|cosine|bsdf|light|mis, light_samples=N, bsdf_samples=M,
+    /// heuristic=…, beta=B, mis=multi|one, light_selection=…, hide_emitters=….
+    /// `irradiance`: strategy=uniform|cosine|light, samples=N, light_selection=….
+    /// `distribution`: branching=N, max_depth=D, min_contribution=C, light_selection=….
     #[arg(short = 'i', long = "integrator")]
     pub integrator: Option<String>,
     /// Sampler: independent or stratified (stratified needs a square spp).
