@@ -21,7 +21,7 @@ use mcrt::image::{write_image, write_image_tagged, write_png_rgb8, ExrTag, Image
 use mcrt::integrator::{Integrator, IntegratorSpec};
 use mcrt::render::{film_memory_bytes, human_bytes, render_with, Budget, RenderControl, RenderSettings, RenderStats, Resume};
 use mcrt::sampling::SamplerKind;
-use mcrt::scene::{load_scene, SceneSource};
+use mcrt::scene::{load_scene_within, SceneSource};
 use mcrt::Error;
 use std::io::Write;
 use std::path::{Path, PathBuf};
@@ -346,7 +346,8 @@ pub fn run(a: RenderArgs) -> Result<()> {
         // from here on a first SIGINT / SIGTERM stops the render cleanly
         stop::install();
     }
-    let scene = load_scene(&src)?;
+    // meshes are held against --max-memory before they are parsed, the film after the scene
+    let scene = load_scene_within(&src, max_memory)?;
     let spec = match (&scene.integrator, &a.integrator) {
         (Some(s), Some(cli)) => s.overridden_by(&IntegratorSpec::parse_cli(cli)?),
         (None, Some(cli)) => IntegratorSpec::parse_cli(cli)?,

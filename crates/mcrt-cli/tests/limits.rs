@@ -133,6 +133,69 @@ fn input_files_are_limited_by_size() {
     d.fails(&["render", "env.toml"], &["huge.exr", "4294967297 bytes", "limit is 4294967296"]);
 }
 
+/// Writes an OBJ file of one vertex and `faces` faces of `corners` corners each (all the same
+/// vertex), then `tail`; returns the line of the last face.
+fn degenerate_obj(path: &Path, faces: u64, corners: usize, tail: &str) -> u64 {
+    use std::io::Write;
+    let mut out = std::io::BufWriter::new(std::fs::File::create(path).expect("create"));
+    let mut face = String::from("f");
+    for _ in 0..corners {
+        face.push_str(" 1");
+    }
+    face.push('\n');
+    out.write_all(b"v 0 0 0\n").unwrap();
+    for _ in 0..faces {
+        out.write_all(face.as_bytes()).unwrap();
+    }
+    out.write_all(tail.as_bytes()).unwrap();
+    out.flush().unwrap();
+    1 + faces
+}
+
+#[test]
+fn meshes_over_the_triangle_limit_are_refused_before_parsing() {
+    let d = Dir::new();
+    let text = format!("{BASE}\n[[shapes]]\ntype = \"obj\"\nfile = \"huge.obj\"\n");
+    d.write("mesh.toml", &text);
+    // 998 triangles per face of 1000 corners: the face that goes over 64 Mi triangles, then
+    // a line no parse would accept. A loader that parsed (or checked) the whole file before
+    // counting would name that line; the scan stops at the face and names what it counted.
+    let limit = mcrt::scene::load::obj::MAX_TRIANGLES as u64;
+    let faces = limit / 998 + 1;
+    let last = degenerate_obj(&d.file("huge.obj"), faces, 1000, "v not a number\nf 1 2 3 4 5\n");
+    let triangles = faces * 998;
+    d.fails(
+        &["render", "mesh.toml", "-o", "out.exr"],
+        &[
+            &format!("huge.obj:{last}: f: {triangles} triangles in the {faces} faces up to here"),
+            "counted before the file is parsed",
+            &format!("the limit is {limit}"),
+        ],
+    );
+    // one face fewer is within the limit: the last line is the first error found
+    let bad = degenerate_obj(&d.file("huge.obj"), faces - 1, 1000, "v not a number\n") + 1;
+    d.fails(&["render", "mesh.toml", "-o", "out.exr"], &[&format!("huge.obj:{bad}: v: `not` is not a finite number")]);
+
+    // without that line, a mesh of 64 Mi triangles whose estimate (one vertex per corner)
+    // exceeds the memory available is refused before it is read into memory
+    let path = d.file("huge.obj");
+    degenerate_obj(&path, faces - 1, 1000, "");
+    let len = std::fs::metadata(&path).unwrap().len();
+    let counts = mcrt::scene::load::obj::count_obj_bytes(&std::fs::read(&path).unwrap(), "huge.obj").expect("within the limits");
+    assert_eq!(counts.triangles, (faces - 1) * 998);
+    let need = mcrt::scene::load::obj::mesh_memory_bytes(&counts, len);
+    match mcrt::render::available_memory() {
+        // with a margin, as the memory available changes from one moment to the next
+        Some(avail) if need / 5 * 4 > avail => {
+            d.fails(
+                &["render", "mesh.toml", "-o", "out.exr"],
+                &[&format!("huge.obj:1: obj: a mesh of {} triangles (1 `v` lines, {} faces", counts.triangles, counts.faces), "available"],
+            );
+        }
+        other => println!("skipped the memory case: {need} bytes needed, {other:?} available"),
+    }
+}
+
 /// The header of an uncompressed scan-line EXR file of `w × h` pixels in `channels` half
 /// channels, followed by `extra` zero bytes (no pixels: the header alone must be refused).
 fn exr_header(w: i32, h: i32, channels: usize, extra: usize) -> Vec<u8> {
@@ -228,4 +291,32 @@ fn outputs_that_cannot_be_written_are_found_first() {
 fn set_mode(p: &Path, mode: u32) {
     use std::os::unix::fs::PermissionsExt;
     std::fs::set_permissions(p, std::fs::Permissions::from_mode(mode)).unwrap();
+}
+
+/// `--max-memory` holds OBJ meshes too, checked on the counts before the file is parsed: a
+/// mesh of 20 000 triangles (a few MB by the estimate) is refused at 1 MB with a message that
+/// names the file and the counts, although the 8x8 film alone fits; the same scene renders
+/// with 64 MB.
+#[test]
+fn meshes_are_held_against_max_memory() {
+    let d = Dir::new();
+    let n = 100usize;
+    let mut obj = String::new();
+    for j in 0..=n {
+        for i in 0..=n {
+            obj += &format!("v {} {} 0\n", i as f32 / n as f32 - 0.5, j as f32 / n as f32 - 0.5);
+        }
+    }
+    for j in 0..n {
+        for i in 0..n {
+            let a = j * (n + 1) + i + 1;
+            obj += &format!("f {} {} {}\nf {} {} {}\n", a, a + 1, a + n + 2, a, a + n + 2, a + n + 1);
+        }
+    }
+    d.write("grid.obj", &obj);
+    let scene = BASE.replace("type = \"sphere\"\nradius = 1\n", "type = \"obj\"\nfile = \"grid.obj\"\n");
+    d.write("grid.toml", &scene);
+    let msg = d.fails(&["render", "grid.toml", "-o", "g.exr", "--max-memory", "1M"], &["grid.obj", "20000 triangles", "--max-memory"]);
+    assert!(msg.contains("counted before the file is parsed"), "{msg}");
+    d.ok(&["render", "grid.toml", "-o", "g.exr", "--max-memory", "64M"]);
 }

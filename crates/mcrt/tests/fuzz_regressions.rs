@@ -125,19 +125,118 @@ fn exr_huge_tile_size() {
     }
 }
 
-/// A 600-byte single-level tiled EXR (found by the `exr` target) with a chunk that names
-/// resolution level (8, 0). The `exr` crate (1.74.3) reaches a `debug_assert_eq!` on it
-/// ("line should have been filtered"), so in a build with debug assertions the read panics
-/// inside the decoder; built as `mcrt` ships (release, `cargo test --release`) it returns
-/// without panicking. Not fixed in `mcrt`: nothing in the header tells this file apart.
+/// A 600-byte single-level tiled EXR (found by the `exr` target) whose only chunk names
+/// resolution level (8, 0) where the offset table places the tile of level (0, 0). The `exr`
+/// crate (1.74.3) picks chunks by their place in the table and then trusts the coordinates
+/// they name, and reached a `debug_assert_eq!` ("line should have been filtered"): in a build
+/// with debug assertions the read panicked inside the decoder. The chunk check now refuses
+/// every chunk that is not the block its table entry stands for, in every build.
 #[test]
-#[cfg_attr(debug_assertions, ignore = "panics in a debug assertion of the exr crate; run with --release")]
 fn exr_chunk_of_another_resolution_level() {
     let bytes = data("exr-chunk-of-another-level");
-    if let Err(e) = read_exr_bytes(&bytes, "fuzz.exr") {
-        assert_one_line(&e);
+    for r in [read_exr_bytes(&bytes, "fuzz.exr").err(), read_exr_channels_bytes(&bytes, "fuzz.exr").err()] {
+        let msg = assert_one_line(&r.expect("refused"));
+        assert!(msg.starts_with("fuzz.exr: EXR chunk 0 of part 0 (at byte "), "{msg}");
+        assert!(msg.contains("of level (8, 0), not tile (0, 0) of level (0, 0)"), "{msg}");
     }
-    if let Err(e) = read_exr_channels_bytes(&bytes, "fuzz.exr") {
-        assert_one_line(&e);
+    let dir = tempfile::tempdir().unwrap();
+    let p = dir.path().join("fuzz.exr");
+    std::fs::write(&p, &bytes).unwrap();
+    assert_one_line(&read_exr(&p).expect_err("refused"));
+    assert_one_line(&read_exr_channels(&p).expect_err("refused"));
+}
+
+/// Files as EXR writers make them pass the chunk check and read back: scan lines under each
+/// compression and in both line orders, tiles, mip and rip maps, a data window away from the
+/// origin, and two parts (the first is read).
+#[test]
+fn exr_chunk_check_passes_well_formed_files() {
+    use exr::math::RoundingMode;
+    use exr::prelude::*;
+    let (w, h) = (7usize, 5usize);
+    let values = |c: usize, size: Vec2<usize>| -> Vec<f32> { (0..size.area()).map(|i| (i * 3 + c) as f32 * 0.25).collect() };
+    let flat = |name: &str, c: usize| AnyChannel::new(name, Levels::Singular(FlatSamples::F32(values(c, Vec2(w, h)))));
+    let rgb = || AnyChannels::sort(vec![flat("R", 0), flat("G", 1), flat("B", 2)].into());
+    let mip = |name: &str, c: usize| {
+        let levels = exr::meta::mip_map_levels(RoundingMode::Down, Vec2(w, h)).map(|(_, s)| FlatSamples::F32(values(c, s))).collect();
+        AnyChannel::new(name, Levels::Mip { level_data: levels, rounding_mode: RoundingMode::Down })
+    };
+    let rip = |name: &str, c: usize| {
+        let sizes: Vec<_> = exr::meta::rip_map_levels(RoundingMode::Up, Vec2(w, h)).collect();
+        let count = Vec2(exr::meta::compute_level_count(RoundingMode::Up, w), exr::meta::compute_level_count(RoundingMode::Up, h));
+        let map_data = sizes.iter().map(|(_, s)| FlatSamples::F32(values(c, *s))).collect();
+        AnyChannel::new(name, Levels::Rip { level_data: RipMaps { map_data, level_count: count }, rounding_mode: RoundingMode::Up })
+    };
+    let encode = |compression, blocks, line_order| Encoding { compression, blocks, line_order };
+    let mut files: Vec<(String, Vec<u8>)> = Vec::new();
+    let mut write = |what: String, image: Image<Layers<AnyChannels<Levels<FlatSamples>>>>| {
+        let mut bytes = std::io::Cursor::new(Vec::new());
+        image.write().to_buffered(&mut bytes).unwrap_or_else(|e| panic!("{what}: {e}"));
+        files.push((what, bytes.into_inner()));
+    };
+    let one = |enc: Encoding, channels: AnyChannels<Levels<FlatSamples>>, at: Vec2<i32>| {
+        let mut attributes = LayerAttributes::named("main");
+        attributes.layer_position = at;
+        let layer = Layer::new((w, h), attributes, enc, channels);
+        Image::new(ImageAttributes::new(IntegerBounds::new(at, (w, h))), vec![layer].into())
+    };
+    for compression in [Compression::Uncompressed, Compression::RLE, Compression::ZIP1, Compression::ZIP16, Compression::PIZ] {
+        for order in [LineOrder::Increasing, LineOrder::Decreasing] {
+            let enc = encode(compression, Blocks::ScanLines, order);
+            write(format!("scan lines, {compression:?}, {order:?}"), one(enc, rgb(), Vec2(-3, 5)));
+        }
+        let enc = encode(compression, Blocks::Tiles(Vec2(2, 3)), LineOrder::Increasing);
+        write(format!("tiles, {compression:?}"), one(enc, rgb(), Vec2(4, -2)));
     }
+    let tiles = encode(Compression::ZIP1, Blocks::Tiles(Vec2(2, 2)), LineOrder::Increasing);
+    let mips = AnyChannels::sort(vec![mip("R", 0), mip("G", 1), mip("B", 2)].into());
+    write("mip maps".into(), one(tiles, mips, Vec2(0, 0)));
+    let rips = AnyChannels::sort(vec![rip("R", 0), rip("G", 1), rip("B", 2)].into());
+    write("rip maps".into(), one(tiles, rips, Vec2(1, 1)));
+    let mut two = one(encode(Compression::ZIP16, Blocks::ScanLines, LineOrder::Increasing), rgb(), Vec2(0, 0));
+    let mut second = two.layer_data[0].clone();
+    second.attributes.layer_name = Some("second".into());
+    second.encoding = tiles;
+    two.layer_data.push(second);
+    write("two parts".into(), two);
+
+    let want: Vec<f32> = (0..w * h).flat_map(|i| [0, 1, 2].map(|c| (i * 3 + c) as f32 * 0.25)).collect();
+    for (what, bytes) in &files {
+        let (fw, fh, got) = read_exr_bytes(bytes, "ok.exr").unwrap_or_else(|e| panic!("{what}: {e}"));
+        assert_eq!((fw as usize, fh as usize), (w, h), "{what}");
+        assert_eq!(got, want, "{what}");
+        let ch = read_exr_channels_bytes(bytes, "ok.exr").unwrap_or_else(|e| panic!("{what}: {e}"));
+        assert_eq!(ch.interleaved_rgb(Path::new("ok.exr"), "").unwrap(), want, "{what}");
+    }
+    assert_eq!(files.len(), 18);
+}
+
+/// Offset tables whose entries point at the wrong chunk, or outside the file, are refused
+/// before decoding, whatever chunk the decoder would pick.
+#[test]
+fn exr_offset_table_that_misplaces_chunks() {
+    use exr::prelude::*;
+    let (w, h) = (7usize, 5usize);
+    let channels = AnyChannels::sort(
+        ["B", "G", "R"].map(|n| AnyChannel::new(n, FlatSamples::F32(vec![0.5; w * h]))).into_iter().collect::<Vec<_>>().into(),
+    );
+    let enc = Encoding { compression: Compression::Uncompressed, blocks: Blocks::ScanLines, line_order: LineOrder::Increasing };
+    let image = Image::from_layer(Layer::new((w, h), LayerAttributes::default(), enc, channels));
+    let mut bytes = std::io::Cursor::new(Vec::new());
+    image.write().to_buffered(&mut bytes).unwrap();
+    let bytes = bytes.into_inner();
+    read_exr_bytes(&bytes, "ok.exr").expect("as written");
+    // one chunk per row: its row, its size, then 7 pixels of 3 f32; the table just before
+    let chunk = 4 + 4 + w * 3 * 4;
+    let table = bytes.len() - h * chunk - h * 8;
+    let entry = |b: &[u8], i: usize| u64::from_le_bytes(b[table + 8 * i..table + 8 * i + 8].try_into().unwrap());
+    assert_eq!(entry(&bytes, 0), (table + h * 8) as u64, "the table found");
+    let mut swapped = bytes.clone();
+    swapped[table..table + 16].rotate_left(8);
+    let msg = assert_one_line(&read_exr_bytes(&swapped, "t.exr").expect_err("refused"));
+    assert!(msg.starts_with("t.exr: EXR chunk 0 of part 0 (at byte ") && msg.contains("starts at row 1, not in the block"), "{msg}");
+    let mut outside = bytes.clone();
+    outside[table + 16..table + 24].copy_from_slice(&(bytes.len() as u64).to_le_bytes());
+    let msg = assert_one_line(&read_exr_channels_bytes(&outside, "t.exr").expect_err("refused"));
+    assert!(msg.contains("EXR offset table: chunk 2 of part 0 at byte"), "{msg}");
 }

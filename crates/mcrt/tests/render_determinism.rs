@@ -5,6 +5,9 @@
 //!
 //! The built-in Cornell box at 4 spp (256 x 256, path tracer with max_depth 8) keeps each
 //! render well under a second in release mode.
+//!
+//! The EXR written from a film is the same bytes every time too (its tiles are compressed in
+//! parallel, and the file must not depend on which finishes first).
 
 use mcrt::film::{Film, PixelSums};
 use mcrt::integrator::Integrator;
@@ -127,4 +130,35 @@ fn builtin_and_file_give_the_same_image() {
     assert_nontrivial(&a);
     let b = render_new(&file, &file_integrator, job(2, 7, SamplerKind::Independent));
     assert_identical(&a, &b, "built-in vs scenes/cornell.toml");
+}
+
+#[test]
+fn the_same_film_gives_the_same_exr_bytes() {
+    use mcrt::image::{write_image, ImageLayers};
+    let (scene, integrator) = load(&SceneSource::Builtin("cornell"));
+    let film = render_new(&scene, &integrator, job(2, 3, SamplerKind::Independent));
+    let (rgb, var) = (film.mean_rgb(), film.variance_rgb());
+    let count: Vec<f32> = film.pixels.iter().map(|p| p.count as f32).collect();
+    let dir = tempfile::tempdir().unwrap();
+    // 16 tiles of 64x64 per channel, 7 channels: a parallel writer that kept completion order
+    // would almost never give the same order five times
+    let files: Vec<Vec<u8>> = (0..5)
+        .map(|i| {
+            let path = dir.path().join(format!("{i}.exr"));
+            let img = ImageLayers {
+                width: film.width,
+                height: film.height,
+                rgb: &rgb,
+                extra: vec![("variance", &var)],
+                mono: vec![("count", &count)],
+                exposure: 0.0,
+            };
+            write_image(&path, &img).unwrap();
+            std::fs::read(&path).unwrap()
+        })
+        .collect();
+    assert!(files[0].len() > 10_000);
+    for (i, f) in files.iter().enumerate().skip(1) {
+        assert!(f == &files[0], "write {i} differs from write 0 in bytes");
+    }
 }

@@ -119,7 +119,10 @@ fn write_exr(path: &Path, img: &ImageLayers, tags: &[(&str, ExrTag)]) -> Result<
         };
         attributes.other.insert(Text::new_or_none(name).ok_or_else(|| format!("attribute `{name}`: not an EXR name"))?, value);
     }
-    let layer = Layer::new((w, h), attributes, Encoding::FAST_LOSSLESS, AnyChannels::sort(channels.into()));
+    // RLE in 64x64 tiles, compressed in parallel; the increasing line order makes the writer
+    // put the tiles in order whatever thread finishes first, so the same image is the same bytes
+    let encoding = Encoding { line_order: LineOrder::Increasing, ..Encoding::FAST_LOSSLESS };
+    let layer = Layer::new((w, h), attributes, encoding, AnyChannels::sort(channels.into()));
     Image::from_layer(layer).write().to_file(path).map_err(|e| e.to_string())
 }
 
@@ -184,12 +187,17 @@ fn exr_err(shown: &str, e: exr::error::Error) -> Error {
 
 /// Checks an EXR file's size (`len` bytes) and its header's image sizes against the limits
 /// above before anything is decoded, so that a file announcing a huge image is refused
-/// instead of exhausting memory. `read` is at the start of the file.
-fn check_exr_header(read: impl std::io::Read, len: u64, shown: &str) -> Result<(), Error> {
+/// instead of exhausting memory. `read` is at the start of the file. Returns the headers and
+/// their length in bytes: the offset tables start there.
+fn check_exr_header(read: impl std::io::Read, len: u64, shown: &str) -> Result<(exr::meta::MetaData, u64), Error> {
     if len > MAX_EXR_INPUT_BYTES {
         return Err(shown_err(shown, format!("EXR file of {len} bytes; the limit is {MAX_EXR_INPUT_BYTES}")));
     }
-    let meta = exr::meta::MetaData::read_from_buffered(read, false).map_err(|e| exr_err(shown, e))?;
+    // the headers end with a zero byte that the parser consumes when it has peeked at it, so
+    // the bytes it has taken are the headers, no more
+    let mut counted = CountingRead { inner: read, bytes: 0 };
+    let meta = exr::meta::MetaData::read_from_buffered(&mut counted, false).map_err(|e| exr_err(shown, e))?;
+    let header_len = counted.bytes;
     for h in meta.headers.iter() {
         let (w, ht) = (h.layer_size.width(), h.layer_size.height());
         if w > MAX_EXR_INPUT_SIDE || ht > MAX_EXR_INPUT_SIDE {
@@ -233,20 +241,146 @@ fn check_exr_header(read: impl std::io::Read, len: u64, shown: &str) -> Result<(
             ));
         }
     }
+    Ok((meta, header_len))
+}
+
+/// A reader that counts the bytes taken from it.
+struct CountingRead<R> {
+    inner: R,
+    bytes: u64,
+}
+
+impl<R: std::io::Read> std::io::Read for CountingRead<R> {
+    fn read(&mut self, buf: &mut [u8]) -> std::io::Result<usize> {
+        let n = self.inner.read(buf)?;
+        self.bytes += n as u64;
+        Ok(n)
+    }
+}
+
+/// Checks that every entry of the offset tables points, inside the file, at a chunk that
+/// names the block the entry stands for: its part and its tile and resolution level, or its
+/// first scan line. `read` is the whole file, `len` bytes; the tables start at `header_len`.
+///
+/// The decoder picks the chunks it wants (the first layer that has the channels asked for,
+/// its largest resolution level) by their place in the offset table, then decodes each with
+/// the part and coordinates the chunk itself names, and it assumes that the two agree. A
+/// chunk that names another block breaks that assumption: `exr` 1.74 stops at a
+/// `debug_assert!` ("line should have been filtered", "block should have been filtered
+/// out") in a build with debug assertions, and without them writes the block where it does
+/// not belong. No file an EXR writer makes has such a chunk, so it is refused here.
+///
+/// Why a check rather than `std::panic::catch_unwind` around the decoder: a panic prints its
+/// message before it can be caught (a second line on the terminal), the fuzz targets abort
+/// on any panic whether caught or not, and the decoder's own state is unknown afterwards. The
+/// check needs the headers, the tables and at most 20 bytes of each chunk.
+fn check_exr_chunks(
+    read: &mut (impl std::io::Read + std::io::Seek),
+    meta: &exr::meta::MetaData,
+    header_len: u64,
+    len: u64,
+    shown: &str,
+) -> Result<(), Error> {
+    use exr::meta::BlockDescription;
+    use std::io::SeekFrom;
+    let io = |e: std::io::Error| shown_err(shown, e);
+    // the decoder validates the headers before it reads the tables; the table lengths below
+    // rely on that
+    exr::meta::MetaData::validate(&meta.headers, false).map_err(|e| exr_err(shown, e))?;
+    let entries: u64 = meta.headers.iter().map(|h| h.chunk_count as u64).sum();
+    let chunks_start = header_len.saturating_add(entries.saturating_mul(8));
+    if chunks_start > len {
+        return Err(shown_err(shown, format!("EXR offset tables of {entries} entries do not fit in a file of {len} bytes")));
+    }
+    let multipart = meta.requirements.is_multilayer();
+    let mut table_at = header_len;
+    for (part, h) in meta.headers.iter().enumerate() {
+        let mut table = vec![0u8; h.chunk_count * 8];
+        read.seek(SeekFrom::Start(table_at)).map_err(io)?;
+        read.read_exact(&mut table).map_err(io)?;
+        table_at += table.len() as u64;
+        let tiled = matches!(h.blocks, BlockDescription::Tiles(_));
+        let need = if multipart { 4 } else { 0 } + if tiled { 16 } else { 4 };
+        // the order of the decoder: entry i of a part's table stands for its block i
+        let blocks = h.blocks_increasing_y_order();
+        if blocks.len() != h.chunk_count {
+            return Err(shown_err(shown, format!("EXR part {part} has {} blocks but {} chunks", blocks.len(), h.chunk_count)));
+        }
+        for ((i, block), entry) in blocks.enumerate().zip(table.chunks_exact(8)) {
+            let at = u64::from_le_bytes(entry.try_into().expect("8 bytes"));
+            if at < chunks_start || at.saturating_add(need as u64) > len {
+                return Err(shown_err(
+                    shown,
+                    format!("EXR offset table: chunk {i} of part {part} at byte {at}, outside the chunks (bytes {chunks_start}..{len})"),
+                ));
+            }
+            let mut head = [0u8; 20];
+            read.seek(SeekFrom::Start(at)).map_err(io)?;
+            read.read_exact(&mut head[..need]).map_err(io)?;
+            let int = |k: usize| i32::from_le_bytes(head[4 * k..4 * k + 4].try_into().expect("4 bytes")) as i64;
+            let first = if multipart { 1 } else { 0 };
+            if multipart && int(0) != part as i64 {
+                return Err(shown_err(
+                    shown,
+                    format!(
+                        "EXR chunk {i} of part {part} (at byte {at}) names part {}; a chunk must be where its part's table places it",
+                        int(0)
+                    ),
+                ));
+            }
+            let (t, l) = (block.location.tile_index, block.location.level_index);
+            if tiled {
+                let got = [int(first), int(first + 1), int(first + 2), int(first + 3)];
+                let want = [t.x() as i64, t.y() as i64, l.x() as i64, l.y() as i64];
+                if got != want {
+                    return Err(shown_err(
+                        shown,
+                        format!(
+                            "EXR chunk {i} of part {part} (at byte {at}) holds tile ({}, {}) of level ({}, {}), not tile ({}, {}) of \
+                             level ({}, {}) where the offset table places it",
+                            got[0], got[1], got[2], got[3], want[0], want[1], want[2], want[3]
+                        ),
+                    ));
+                }
+            } else {
+                // the decoder's block of a chunk: (y - the window's top) / rows per block
+                let y = int(first);
+                let lines = h.compression.scan_lines_per_block() as i64;
+                let from_top = y - h.own_attributes.layer_position.y() as i64;
+                if from_top < 0 || from_top / lines != t.y() as i64 {
+                    return Err(shown_err(
+                        shown,
+                        format!(
+                            "EXR chunk {i} of part {part} (at byte {at}) starts at row {y}, not in the block of {lines} rows where the \
+                             offset table places it"
+                        ),
+                    ));
+                }
+            }
+        }
+    }
     Ok(())
 }
 
-/// Opens an EXR file and checks its header ([`check_exr_header`]); returns the file,
-/// buffered and back at its start.
+/// Checks the header ([`check_exr_header`]) and the chunks ([`check_exr_chunks`]) of a whole
+/// EXR file of `len` bytes; `read` may be anywhere in it.
+fn check_exr(read: &mut (impl std::io::Read + std::io::Seek), len: u64, shown: &str) -> Result<(), Error> {
+    read.seek(std::io::SeekFrom::Start(0)).map_err(|e| shown_err(shown, e))?;
+    let (meta, header_len) = check_exr_header(std::io::BufReader::new(&mut *read), len, shown)?;
+    check_exr_chunks(read, &meta, header_len, len, shown)
+}
+
+/// Opens an EXR file and checks it ([`check_exr`]); returns the file, buffered and back at
+/// its start.
 fn open_checked_exr(path: &Path) -> Result<std::io::BufReader<std::fs::File>, Error> {
     use std::io::{Seek, SeekFrom};
     let shown = path.display().to_string();
-    let file = std::fs::File::open(path).map_err(|e| io_err(path, e))?;
+    let mut file = std::fs::File::open(path).map_err(|e| io_err(path, e))?;
     let len = file.metadata().map_err(|e| io_err(path, e))?.len();
-    let mut read = std::io::BufReader::new(file);
-    check_exr_header(&mut read, len, &shown)?;
-    read.seek(SeekFrom::Start(0)).map_err(|e| io_err(path, e))?;
-    Ok(read)
+    // the file itself, unbuffered: the chunk check reads a few bytes here and there
+    check_exr(&mut file, len, &shown)?;
+    file.seek(SeekFrom::Start(0)).map_err(|e| io_err(path, e))?;
+    Ok(std::io::BufReader::new(file))
 }
 
 /// Decodes the first RGB layer of a checked EXR file.
@@ -283,7 +417,7 @@ pub fn read_exr(path: &Path) -> Result<(u32, u32, Vec<f32>), Error> {
 
 /// [`read_exr`] of a whole EXR file held in memory; `shown` names it in messages.
 pub fn read_exr_bytes(bytes: &[u8], shown: &str) -> Result<(u32, u32, Vec<f32>), Error> {
-    check_exr_header(bytes, bytes.len() as u64, shown)?;
+    check_exr(&mut std::io::Cursor::new(bytes), bytes.len() as u64, shown)?;
     decode_exr_rgb(std::io::Cursor::new(bytes), shown)
 }
 
@@ -361,7 +495,7 @@ pub fn read_exr_channels(path: &Path) -> Result<ExrChannels, Error> {
 
 /// [`read_exr_channels`] of a whole EXR file held in memory; `shown` names it in messages.
 pub fn read_exr_channels_bytes(bytes: &[u8], shown: &str) -> Result<ExrChannels, Error> {
-    check_exr_header(bytes, bytes.len() as u64, shown)?;
+    check_exr(&mut std::io::Cursor::new(bytes), bytes.len() as u64, shown)?;
     decode_exr_channels(std::io::Cursor::new(bytes), shown)
 }
 

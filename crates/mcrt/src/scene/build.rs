@@ -2,7 +2,7 @@
 //! names the file, the line and the field (`error: FILE:LINE: field: reason`).
 
 use super::desc::{SceneDesc, ShapeDesc, ToWorldDesc};
-use super::load::{obj::load_obj, Source};
+use super::load::{obj::load_obj_within, Source};
 use super::{builtin, Scene, ShapeInfo};
 use crate::accel::Bvh;
 use crate::bsdf::{Bsdf, Dielectric, Diffuse, Mirror, Phong, RoughConductor};
@@ -57,18 +57,27 @@ impl SceneSource {
 
 /// Loads and builds a scene from a file or built-in.
 pub fn load_scene(src: &SceneSource) -> Result<Scene, Error> {
+    load_scene_within(src, None)
+}
+
+/// [`load_scene`], refusing any OBJ mesh whose memory exceeds `max_memory` bytes (`None`: the
+/// memory available), before the mesh is parsed.
+pub fn load_scene_within(src: &SceneSource, max_memory: Option<u64>) -> Result<Scene, Error> {
     let source = src.source()?;
-    build_scene(&source)
+    let desc = source.parse()?;
+    Builder { src: &source, max_memory }.build(desc)
 }
 
 /// Parses and builds the scene in `source`.
 pub fn build_scene(source: &Source) -> Result<Scene, Error> {
     let desc = source.parse()?;
-    Builder { src: source }.build(desc)
+    Builder { src: source, max_memory: None }.build(desc)
 }
 
 struct Builder<'a> {
     src: &'a Source,
+    /// Memory an OBJ mesh may take (`None`: the memory available).
+    max_memory: Option<u64>,
 }
 
 fn num(v: &Value) -> Option<f32> {
@@ -763,7 +772,7 @@ impl Builder<'_> {
                 if !path.is_file() {
                     return self.err(f.span(), format!("{field}.file"), format!("cannot read `{shown}`: no such file"));
                 }
-                let mesh = load_obj(&path, &shown)?;
+                let mesh = load_obj_within(&path, &shown, self.max_memory)?;
                 if mesh.indices.len() > MAX_TRIANGLES {
                     return self.err(
                         f.span(),

@@ -1,33 +1,176 @@
 //! Wavefront OBJ meshes, read with `tobj` (polygons triangulated, one index per vertex).
 //! All objects and groups of a file become one mesh; per-vertex normals are kept when every
 //! vertex has one. On a malformed file the error names the first offending line.
+//!
+//! Before `tobj` sees a file, one pass over its lines ([`count_obj_bytes`], streamed from
+//! the file by [`load_obj`]) checks every statement `tobj` interprets and counts what the
+//! mesh will hold: vertices, faces, and the triangles the faces make once fanned. The counts
+//! are held against [`MAX_TRIANGLES`] and [`MAX_OBJ_VERTICES`] as they grow, and the memory
+//! the mesh will take ([`mesh_memory_bytes`]) against the memory there is, all before the
+//! file is read into memory. A file over a limit costs that one pass, holding one line at a
+//! time, and nothing more. The same limits are checked again on the parsed mesh.
 
 use crate::error::Error;
 use crate::geometry::Mesh;
 use crate::math::Vec3;
+use std::io::{BufRead, Read, Seek, SeekFrom};
 use std::path::Path;
+
+pub use crate::scene::build::MAX_TRIANGLES;
 
 /// Largest OBJ file read.
 pub const MAX_OBJ_BYTES: u64 = 4 << 30;
 
-/// Loads an OBJ file; `shown` is how the path appears in messages.
+/// Largest number of `v` statements in an OBJ file: three per triangle of the largest mesh
+/// ([`MAX_TRIANGLES`]). A mesh never has more vertices than its faces have corners, and a
+/// face of `n` corners makes `n - 2` triangles, so the parsed mesh of a file within both
+/// limits has at most this many vertices too.
+pub const MAX_OBJ_VERTICES: u64 = 3 * MAX_TRIANGLES as u64;
+
+/// Longest line of an OBJ file, in bytes (without its line break). The scan holds one line
+/// at a time; a polygon of a million corners takes about 10 MB.
+pub const MAX_OBJ_LINE_BYTES: usize = 64 << 20;
+
+/// What the scan of an OBJ file counted before the file is parsed.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct ObjCounts {
+    /// Lines of the file.
+    pub lines: u64,
+    /// `v` statements (vertex positions).
+    pub positions: u64,
+    /// `v` statements that also give a colour (six numbers).
+    pub colours: u64,
+    /// `vt` statements.
+    pub tex_coords: u64,
+    /// `vn` statements.
+    pub normals: u64,
+    /// Faces: the `f` statements, and the `l` statements of three or more points, which
+    /// `tobj` reads as polygons too (an `l` of one or two points is dropped).
+    pub faces: u64,
+    /// Vertex references of those faces, `n` for a face of `n` corners.
+    pub corners: u64,
+    /// The corners of the faces of more than four corners (`tobj` lists those apart).
+    pub polygon_corners: u64,
+    /// At least as many vertices as the parsed mesh has. One index per vertex gives each
+    /// distinct reference (`v`, `v/vt`, `v//vn`, `v/vt/vn`) of an object its own vertex, so
+    /// an object has at most its corners; one whose references each name one index (`7`,
+    /// `7/7`, `7//7`, `7/7/7`) has at most its positions times the forms it writes them in.
+    pub vertices: u64,
+    /// Triangles of those faces fanned: `n - 2` for a face of `n` corners. This is the
+    /// number of triangles of the parsed mesh.
+    pub triangles: u64,
+}
+
+/// Loads an OBJ file; `shown` is how the path appears in messages. The memory the mesh needs
+/// is held against the memory available (see [`load_obj_within`]).
 pub fn load_obj(path: &Path, shown: &str) -> Result<Mesh, Error> {
+    load_obj_within(path, shown, None)
+}
+
+/// [`load_obj`], refusing a mesh whose memory ([`mesh_memory_bytes`]) exceeds `max_memory`
+/// bytes or, with `None`, the memory available ([`crate::render::available_memory`]; no
+/// check where that is not known). The size of the file is checked before it is opened for
+/// reading, the counts and the memory before it is read into memory and parsed.
+pub fn load_obj_within(path: &Path, shown: &str, max_memory: Option<u64>) -> Result<Mesh, Error> {
     let io = |e: std::io::Error| Error::Io { path: shown.to_string(), reason: e.to_string() };
     let len = std::fs::metadata(path).map_err(io)?.len();
     if len > MAX_OBJ_BYTES {
         return Err(Error::scene(shown, 1, "obj", format!("OBJ file of {len} bytes; the limit is {MAX_OBJ_BYTES}")));
     }
-    let text = std::fs::read(path).map_err(io)?;
-    load_obj_bytes(&text, shown)
+    let mut file = std::fs::File::open(path).map_err(io)?;
+    let counts = scan(std::io::BufReader::new(&mut file), shown)?;
+    check_mesh_memory(&counts, len, max_memory, shown)?;
+    // the same open file as the scan: a file renamed in between cannot slip past it
+    file.seek(SeekFrom::Start(0)).map_err(io)?;
+    let mut text = Vec::with_capacity(len as usize);
+    file.read_to_end(&mut text).map_err(io)?;
+    parse(&text, shown)
 }
 
-/// [`load_obj`] of the text of an OBJ file held in memory; `shown` names it in messages.
+/// [`load_obj`] of the text of an OBJ file held in memory; `shown` names it in messages. The
+/// counts are checked against the limits; memory is not checked (the caller already holds the
+/// text, and [`check_mesh_memory`] takes the counts of [`count_obj_bytes`]).
 pub fn load_obj_bytes(text: &[u8], shown: &str) -> Result<Mesh, Error> {
-    let opts = tobj::LoadOptions { triangulate: true, single_index: true, ignore_points: true, ignore_lines: true };
-    // check first: tobj's errors carry no line numbers, and some malformed input it accepts
-    if let Some((line, field, reason)) = first_bad_line(text) {
-        return Err(Error::scene(shown, line, field, reason));
+    scan(text, shown)?;
+    parse(text, shown)
+}
+
+/// The scan [`load_obj`] and [`load_obj_bytes`] make before parsing: every statement checked,
+/// the counts, and the limits on them.
+pub fn count_obj_bytes(text: &[u8], shown: &str) -> Result<ObjCounts, Error> {
+    scan(text, shown)
+}
+
+/// Memory in bytes that loading an OBJ file of `file_len` bytes with these counts takes, and
+/// that its mesh then takes in the scene: the larger of the two peaks.
+///
+/// - Parsing: the text, what `tobj` keeps of each statement (positions, colours, texture
+///   coordinates and normals as `f32`; 104 bytes per face, 24 more per corner of a polygon),
+///   then the meshes it makes, with the hash table that gives each distinct corner its
+///   vertex, then our copy of them.
+/// - In the scene: the mesh, each triangle in the shape's list, its weight in the area
+///   distribution, its primitive, and the BVH build: a reference per primitive, up to two
+///   binary nodes per primitive, held twice while the parallel build joins its halves.
+///
+/// The vertices are the bound [`ObjCounts::vertices`] and the BVH's nodes as many as a
+/// build can make, so the estimate errs on the large side: for a grid of 2 M triangles with
+/// normals (`f 7//7 …`, a 92 MB file), 600 MB against a peak of 440 MB measured.
+pub fn mesh_memory_bytes(c: &ObjCounts, file_len: u64) -> u64 {
+    use crate::accel::bvh::build::{BuildRef, Node};
+    use crate::geometry::{Prim, Triangle};
+    use std::mem::size_of;
+    let vertices = c.vertices;
+    let tris = c.triangles;
+    let if_any = |n: u64, bytes: u64| if n > 0 { bytes } else { 0 };
+    let tobj_vertex = 12 + if_any(c.normals, 12) + if_any(c.tex_coords, 8) + if_any(c.colours, 12);
+    let our_vertex = 12 + if_any(c.normals, 12);
+    let statements = 12 * c.positions + 12 * c.colours + 8 * c.tex_coords + 12 * c.normals + 104 * c.faces + 24 * c.polygon_corners;
+    // hash table entries of 32 bytes and a control byte, at down to 7/16 load while it grows
+    let corner_table = 80 * vertices;
+    let tobj_meshes = tobj_vertex * vertices + 12 * tris;
+    let ours = our_vertex * vertices + 12 * tris;
+    let parse = file_len + (statements + corner_table + tobj_meshes).max(tobj_meshes + ours);
+    let bvh_build = size_of::<BuildRef>() as u64 + 4 * size_of::<Node>() as u64 + 4;
+    let per_triangle = size_of::<Triangle>() as u64 + 12 + size_of::<Prim>() as u64 + bvh_build;
+    let scene = ours + per_triangle * tris;
+    parse.max(scene)
+}
+
+/// Refuses a mesh whose memory ([`mesh_memory_bytes`]) exceeds `max_memory` or, with `None`,
+/// the memory available; the error names the OBJ file and the counts.
+pub fn check_mesh_memory(c: &ObjCounts, file_len: u64, max_memory: Option<u64>, shown: &str) -> Result<(), Error> {
+    use crate::render::human_bytes;
+    let need = mesh_memory_bytes(c, file_len);
+    let (limit, what) = match max_memory {
+        Some(m) => (m, "allowed (--max-memory)"),
+        None => match crate::render::available_memory() {
+            Some(a) => (a, "available"),
+            None => return Ok(()),
+        },
+    };
+    if need <= limit {
+        return Ok(());
     }
+    Err(Error::scene(
+        shown,
+        1,
+        "obj",
+        format!(
+            "a mesh of {} triangles ({} `v` lines, {} faces with {} corners, counted before the file is parsed) needs about {} \
+             of memory to load, more than the {} {what}",
+            c.triangles,
+            c.positions,
+            c.faces,
+            c.corners,
+            human_bytes(need),
+            human_bytes(limit)
+        ),
+    ))
+}
+
+/// The mesh of a file that passed the scan.
+fn parse(text: &[u8], shown: &str) -> Result<Mesh, Error> {
+    let opts = tobj::LoadOptions { triangulate: true, single_index: true, ignore_points: true, ignore_lines: true };
     let mut reader = std::io::BufReader::new(text);
     let (models, _) = tobj::load_obj_buf(&mut reader, &opts, |_| Err(tobj::LoadError::OpenFileFailed))
         .map_err(|e| Error::scene(shown, 1, "obj", format!("cannot parse OBJ: {e}")))?;
@@ -43,6 +186,15 @@ pub fn load_obj_bytes(text: &[u8], shown: &str) -> Result<Mesh, Error> {
             _ => normals = None,
         }
     }
+    // the scan's limits, on what was parsed: the scan counts exactly these triangles, and
+    // never fewer vertices than a mesh within its limits can have, so these only fail if the
+    // scan has a bug
+    if mesh.indices.len() > MAX_TRIANGLES {
+        return Err(Error::scene(shown, 1, "obj", format!("{} triangles; the limit is {MAX_TRIANGLES}", mesh.indices.len())));
+    }
+    if mesh.positions.len() as u64 > MAX_OBJ_VERTICES {
+        return Err(Error::scene(shown, 1, "obj", format!("{} vertices; the limit is {MAX_OBJ_VERTICES}", mesh.positions.len())));
+    }
     if mesh.indices.is_empty() {
         return Err(Error::scene(shown, 1, "obj", "the file has no faces"));
     }
@@ -50,92 +202,354 @@ pub fn load_obj_bytes(text: &[u8], shown: &str) -> Result<Mesh, Error> {
     Ok(mesh)
 }
 
-/// Scans the statements `tobj` interprets and reports the first malformed one:
-/// `(line, field, reason)`.
-fn first_bad_line(text: &[u8]) -> Option<(usize, &'static str, String)> {
-    let text = match std::str::from_utf8(text) {
-        Ok(t) => t,
-        Err(e) => {
-            let line = text[..e.valid_up_to()].iter().filter(|&&b| b == b'\n').count() + 1;
-            return Some((line, "obj", "not valid UTF-8 text".into()));
+/// Reads `read` one line at a time through [`Scan::line`], stopping at the first malformed
+/// statement or the first count over its limit.
+fn scan(read: impl BufRead, shown: &str) -> Result<ObjCounts, Error> {
+    scan_within(read, shown, Scan::new(MAX_TRIANGLES as u64, MAX_OBJ_VERTICES, MAX_OBJ_LINE_BYTES))
+}
+
+/// [`scan`] with the limits of `s`.
+fn scan_within(mut read: impl BufRead, shown: &str, mut s: Scan) -> Result<ObjCounts, Error> {
+    let mut buf = Vec::new();
+    loop {
+        buf.clear();
+        let n = (&mut read)
+            .take(s.max_line as u64 + 2)
+            .read_until(b'\n', &mut buf)
+            .map_err(|e| Error::Io { path: shown.to_string(), reason: e.to_string() })?;
+        if n == 0 {
+            s.end_object();
+            return Ok(s.counts);
         }
-    };
-    let (mut nv, mut nt, mut nn) = (0i64, 0i64, 0i64);
-    for (i, raw) in text.lines().enumerate() {
-        let line = i + 1;
-        let l = raw.split('#').next().unwrap_or("").trim();
-        let mut it = l.split_whitespace();
-        let Some(tag) = it.next() else { continue };
-        let args: Vec<&str> = it.collect();
-        let floats = |n: usize, what: &'static str| -> Option<(usize, &'static str, String)> {
-            if args.len() < n {
-                return Some((line, what, format!("expected {n} numbers, found {}", args.len())));
+        s.counts.lines += 1;
+        let line = s.counts.lines as usize;
+        // the line breaks of `str::lines` and of `tobj`: `\n`, or `\r\n`
+        if buf.last() == Some(&b'\n') {
+            buf.pop();
+            if buf.last() == Some(&b'\r') {
+                buf.pop();
             }
-            for a in &args[..n] {
-                match a.parse::<f32>() {
-                    Ok(v) if v.is_finite() => {}
-                    _ => return Some((line, what, format!("`{a}` is not a finite number"))),
+        }
+        if buf.len() > s.max_line {
+            return Err(Error::scene(shown, line, "obj", format!("a line longer than {} bytes", s.max_line)));
+        }
+        let Ok(text) = std::str::from_utf8(&buf) else {
+            return Err(Error::scene(shown, line, "obj", "not valid UTF-8 text"));
+        };
+        s.line(text).map_err(|(field, reason)| Error::scene(shown, line, field, reason))?;
+    }
+}
+
+/// The counts so far, and their limits.
+struct Scan {
+    counts: ObjCounts,
+    /// The object being read (`tobj` starts a new one at each `o` or `g` after a face).
+    object: Object,
+    max_triangles: u64,
+    max_vertices: u64,
+    max_line: usize,
+}
+
+/// What bounds the vertices of one object: its corners; the forms of reference it uses
+/// (bit `k` for form `k`: 0 `v`, 1 `v/vt`, 2 `v//vn`, 3 `v/vt/vn`); whether every reference
+/// names one index.
+#[derive(Clone, Copy)]
+struct Object {
+    corners: u64,
+    forms: u8,
+    one_index: bool,
+}
+
+impl Object {
+    const EMPTY: Object = Object { corners: 0, forms: 0, one_index: true };
+}
+
+impl Scan {
+    fn new(max_triangles: u64, max_vertices: u64, max_line: usize) -> Self {
+        Scan { counts: ObjCounts::default(), object: Object::EMPTY, max_triangles, max_vertices, max_line }
+    }
+
+    /// Adds the vertices of the object read so far to the bound, and starts another.
+    fn end_object(&mut self) {
+        let o = std::mem::replace(&mut self.object, Object::EMPTY);
+        let by_position = if o.one_index { self.counts.positions * o.forms.count_ones() as u64 } else { u64::MAX };
+        self.counts.vertices += o.corners.min(by_position);
+    }
+
+    /// Checks one line (without its line break) as `tobj` will read it and counts what it
+    /// adds; `Err((field, reason))` for a malformed statement or a count over its limit.
+    fn line(&mut self, raw: &str) -> Result<(), (&'static str, String)> {
+        let (max_triangles, max_vertices) = (self.max_triangles, self.max_vertices);
+        let c = &mut self.counts;
+        let l = raw.split('#').next().unwrap_or("");
+        let mut args = l.split_whitespace();
+        let Some(tag) = args.next() else { return Ok(()) };
+        let finite = |a: &str, what: &'static str| -> Result<f32, (&'static str, String)> {
+            match a.parse::<f32>() {
+                Ok(v) if v.is_finite() => Ok(v),
+                _ => Err((what, format!("`{a}` is not a finite number"))),
+            }
+        };
+        // the first `n` arguments as finite numbers; how many arguments there are in all
+        let numbers = |n: usize, what: &'static str| -> Result<([f32; 3], usize), (&'static str, String)> {
+            let mut v = [0.0; 3];
+            let mut found = 0;
+            for a in args.clone() {
+                if found < n {
+                    v[found] = finite(a, what)?;
                 }
+                found += 1;
             }
-            None
+            if found < n {
+                return Err((what, format!("expected {n} numbers, found {found}")));
+            }
+            Ok((v, found))
         };
         match tag {
             "v" => {
-                if let Some(e) = floats(3, "v") {
-                    return Some(e);
-                }
-                nv += 1;
-            }
-            "vt" => {
-                if let Some(e) = floats(1, "vt") {
-                    return Some(e);
-                }
-                nt += 1;
-            }
-            "vn" => {
-                if let Some(e) = floats(3, "vn") {
-                    return Some(e);
-                }
-                nn += 1;
-            }
-            "f" => {
-                if args.len() < 3 {
-                    return Some((line, "f", format!("a face needs at least 3 vertices, found {}", args.len())));
-                }
-                for a in &args {
-                    for (k, part) in a.split('/').enumerate() {
-                        if part.is_empty() && k > 0 {
-                            continue;
+                let (p, found) = numbers(3, "v")?;
+                match found {
+                    3 => {}
+                    // a weight that divides the position
+                    4 => {
+                        let a = args.clone().nth(3).unwrap_or("");
+                        let w = finite(a, "v")?;
+                        if w == 0.0 {
+                            return Err(("v", "the weight (the fourth number) is zero".into()));
                         }
-                        let count = [nv, nt, nn][k.min(2)];
-                        let idx: i64 = match part.parse() {
-                            Ok(v) => v,
-                            Err(_) => return Some((line, "f", format!("`{a}` is not a vertex reference"))),
-                        };
-                        let resolved = if idx < 0 { count + idx + 1 } else { idx };
-                        if idx == 0 || resolved < 1 || resolved > count {
-                            return Some((line, "f", format!("index {idx} out of range (1..={count} defined so far)")));
+                        if p.iter().any(|x| !(x / w).is_finite()) {
+                            return Err(("v", format!("the position divided by the weight `{a}` is not finite")));
                         }
                     }
+                    6 => c.colours += 1,
+                    n => return Err(("v", format!("expected 3 numbers, 4 (with a weight) or 6 (with a colour), found {n}"))),
+                }
+                c.positions += 1;
+                if c.positions > max_vertices {
+                    return Err((
+                        "v",
+                        format!(
+                            "{} `v` lines up to here (counted before the file is parsed); the limit is {max_vertices} \
+                             vertices, three per triangle of the largest mesh",
+                            c.positions
+                        ),
+                    ));
+                }
+            }
+            "vt" => {
+                numbers(2, "vt")?;
+                c.tex_coords += 1;
+            }
+            "vn" => {
+                numbers(3, "vn")?;
+                c.normals += 1;
+            }
+            "o" | "g" => self.end_object(),
+            "f" | "l" => {
+                let counts = [c.positions as i64, c.tex_coords as i64, c.normals as i64];
+                let mut n = 0u64;
+                let (mut forms, mut one_index) = (0u8, true);
+                for a in args {
+                    let [v, vt, vn] = check_reference(a, counts).map_err(|r| (if tag == "f" { "f" } else { "l" }, r))?;
+                    forms |= 1 << (vt.is_some() as u8 + 2 * vn.is_some() as u8);
+                    one_index &= vt.is_none_or(|t| Some(t) == v) && vn.is_none_or(|t| Some(t) == v);
+                    n += 1;
+                }
+                if tag == "f" && n < 3 {
+                    return Err(("f", format!("a face needs at least 3 vertices, found {n}")));
+                }
+                if n == 0 {
+                    return Err(("l", "a line needs at least one vertex".into()));
+                }
+                if n >= 3 {
+                    c.faces += 1;
+                    c.corners += n;
+                    if n > 4 {
+                        c.polygon_corners += n;
+                    }
+                    c.triangles += n - 2;
+                    let o = &mut self.object;
+                    o.corners += n;
+                    o.forms |= forms;
+                    o.one_index &= one_index;
+                }
+                if c.triangles > max_triangles {
+                    return Err((
+                        if tag == "f" { "f" } else { "l" },
+                        format!(
+                            "{} triangles in the {} faces up to here (a face of n vertices makes n - 2; counted before the file \
+                             is parsed); the limit is {max_triangles}",
+                            c.triangles, c.faces
+                        ),
+                    ));
                 }
             }
             _ => {}
         }
+        Ok(())
     }
-    None
+}
+
+/// Checks one vertex reference of a face, `v`, `v/vt`, `v//vn` or `v/vt/vn`, against the
+/// positions, texture coordinates and normals defined so far (`counts`, in that order);
+/// returns the three indices it names (from 1, negative ones resolved).
+fn check_reference(a: &str, counts: [i64; 3]) -> Result<[Option<i64>; 3], String> {
+    let mut named = [None; 3];
+    for (k, part) in a.split('/').enumerate() {
+        if k > 2 {
+            return Err(format!("`{a}` is not a vertex reference (more than three parts)"));
+        }
+        if part.is_empty() && k > 0 {
+            continue;
+        }
+        let count = counts[k];
+        let idx: i64 = match part.parse() {
+            Ok(v) => v,
+            Err(_) => return Err(format!("`{a}` is not a vertex reference")),
+        };
+        let resolved = if idx < 0 { count + idx + 1 } else { idx };
+        if idx == 0 || resolved < 1 || resolved > count {
+            return Err(format!("index {idx} out of range (1..={count} defined so far)"));
+        }
+        named[k] = Some(resolved);
+    }
+    Ok(named)
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
 
+    /// The line of the first error, if any.
+    fn bad_line(text: &str) -> Option<usize> {
+        match count_obj_bytes(text.as_bytes(), "t.obj") {
+            Ok(_) => None,
+            Err(Error::Scene { line, .. }) => Some(line),
+            Err(e) => panic!("{e}"),
+        }
+    }
+
     #[test]
     fn finds_bad_lines() {
-        assert_eq!(first_bad_line(b"v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n"), None);
-        assert_eq!(first_bad_line(b"v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 4\n").unwrap().0, 4);
-        assert_eq!(first_bad_line(b"v 0 0\n").unwrap().0, 1);
-        assert_eq!(first_bad_line(b"v 0 0 0\nv nan 0 0\n").unwrap().0, 2);
-        assert_eq!(first_bad_line(b"v 0 0 0\nv 1 0 0\nv 0 1 0\nf -1 -2 -3\n"), None);
-        assert_eq!(first_bad_line(b"v 0 0 0\nf 1 x 1\n").unwrap().0, 2);
+        assert_eq!(bad_line("v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n"), None);
+        assert_eq!(bad_line("v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 4\n"), Some(4));
+        assert_eq!(bad_line("v 0 0\n"), Some(1));
+        assert_eq!(bad_line("v 0 0 0\nv nan 0 0\n"), Some(2));
+        assert_eq!(bad_line("v 0 0 0\nv 1 0 0\nv 0 1 0\nf -1 -2 -3\n"), None);
+        assert_eq!(bad_line("v 0 0 0\nf 1 x 1\n"), Some(2));
+        assert_eq!(bad_line("v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1/1/1/1 2 3\n"), Some(4));
+        assert_eq!(bad_line("v 0 0 0\nvt 0.5\n"), Some(2));
+        assert_eq!(bad_line("v 0 0 0 1 1\n"), Some(1));
+        assert_eq!(bad_line("v 0 0 0 0\n"), Some(1));
+        assert_eq!(bad_line("v 1e30 0 0 1e-30\n"), Some(1));
+        assert_eq!(bad_line("v 0 0 0 2\nv 0 0 0 1 0.5 0\n"), None);
+        assert_eq!(bad_line("v 0 0 0\nl\n"), Some(2));
+        assert_eq!(bad_line("v 0 0 0\nl 1 2\n"), Some(2));
+        // line breaks as `tobj` sees them; invalid UTF-8 is found at its line
+        assert_eq!(bad_line("v 0 0 0\r\nv 1 0 0\r\nv 0 1 0\r\nf 1 2 4\r\n"), Some(4));
+        assert_eq!(count_obj_bytes(b"v 0 0 0\n\xff\n", "t.obj").unwrap_err().to_string(), "t.obj:2: obj: not valid UTF-8 text");
+    }
+
+    #[test]
+    fn counts_what_tobj_makes() {
+        let text = "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nv 0.5 2 0\nvn 0 0 1\nvt 0 0\n\
+                    f 1 2 3\nf 1 2 3 4\nf 1 2 3 4 5\nl 1 2\nl 1 2 3\nl 1\ng other\nf 1//1 2//1 3//1\n";
+        let c = count_obj_bytes(text.as_bytes(), "t.obj").unwrap();
+        // vertices: 5 positions in the first object, 3 corners in the second
+        let expect = ObjCounts {
+            lines: 15,
+            positions: 5,
+            colours: 0,
+            tex_coords: 1,
+            normals: 1,
+            faces: 5,
+            corners: 18,
+            polygon_corners: 5,
+            vertices: 8,
+            triangles: 8,
+        };
+        assert_eq!(c, expect);
+        let mesh = load_obj_bytes(text.as_bytes(), "t.obj").unwrap();
+        assert_eq!(mesh.indices.len() as u64, c.triangles);
+        assert_eq!(mesh.positions.len(), 8);
+    }
+
+    #[test]
+    fn vertices_are_bounded_by_corners_and_positions() {
+        let vertices = |text: &str| {
+            let c = count_obj_bytes(text.as_bytes(), "t.obj").unwrap();
+            let mesh = load_obj_bytes(text.as_bytes(), "t.obj").unwrap();
+            assert!(mesh.positions.len() as u64 <= c.vertices, "{text}");
+            c.vertices
+        };
+        let quad = "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nvn 0 0 1\nvn 0 0 1\nvn 0 0 1\nvn 0 0 1\nvt 0 0\n";
+        // one index per reference: the positions, once per form used
+        assert_eq!(vertices(&format!("{quad}f 1 2 3\nf 1 3 4\n")), 4);
+        assert_eq!(vertices(&format!("{quad}f 1//1 2//2 3//3\nf 1//1 3//3 4//4\n")), 4);
+        assert_eq!(vertices(&format!("{quad}f 1//1 2//2 3//3\nf 1 3 4\n")), 6);
+        // references that name other indices: a vertex per corner
+        assert_eq!(vertices(&format!("{quad}f 1//4 2//4 3//4\nf 1//4 3//4 4//4\n")), 6);
+        assert_eq!(vertices(&format!("{quad}f 1/1 2/1 3/1 4/1\n")), 4);
+        // each object on its own: `tobj` gives each object its own vertices
+        assert_eq!(vertices(&format!("{quad}f 1 2 3\no b\nf 1 3 4\ng\ng c\nf 1 2 3 4\n")), 10);
+    }
+
+    #[test]
+    fn memory_is_checked_before_parsing() {
+        let dir = tempfile::tempdir().unwrap();
+        let p = dir.path().join("m.obj");
+        // a valid file but for its last line: a check after the parse would name that line
+        std::fs::write(&p, "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\nf 1 2 3 1 2 3\nv x\n").unwrap();
+        let e = load_obj_within(&p, "m.obj", Some(10)).unwrap_err().to_string();
+        assert_eq!(e, "m.obj:6: v: `x` is not a finite number", "the scan comes first");
+        std::fs::write(&p, "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\nf 1 2 3 1 2 3\n").unwrap();
+        let c = count_obj_bytes(&std::fs::read(&p).unwrap(), "m.obj").unwrap();
+        let need = mesh_memory_bytes(&c, std::fs::metadata(&p).unwrap().len());
+        let e = load_obj_within(&p, "m.obj", Some(need - 1)).unwrap_err().to_string();
+        assert!(e.starts_with("m.obj:1: obj: a mesh of 5 triangles (3 `v` lines, 2 faces with 9 corners"), "{e}");
+        assert!(e.ends_with("allowed (--max-memory)"), "{e}");
+        assert_eq!(load_obj_within(&p, "m.obj", Some(need)).unwrap().indices.len(), 5);
+        // a mesh of 64 Mi triangles that share their vertices needs more than 15 GB
+        let big = ObjCounts {
+            positions: 32 << 20,
+            faces: 64 << 20,
+            corners: 3 << 26,
+            vertices: 32 << 20,
+            triangles: 64 << 20,
+            ..Default::default()
+        };
+        assert!(mesh_memory_bytes(&big, 2 << 30) > 15_000_000_000);
+    }
+
+    #[test]
+    fn counts_are_limited_as_they_grow() {
+        let small = |t: u64, v: u64| Scan::new(t, v, 100);
+        // the limit is reached at a line, and what follows it is not looked at
+        let text: &[u8] = b"v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\nf 1 2 3 1\nf 1 2 3\nnot even OBJ: \xff\n";
+        assert_eq!(scan_within(text, "t.obj", small(4, 9)).unwrap_err().to_string(), "t.obj:7: obj: not valid UTF-8 text");
+        let e = scan_within(text, "t.obj", small(3, 9)).unwrap_err().to_string();
+        assert_eq!(
+            e,
+            "t.obj:6: f: 4 triangles in the 3 faces up to here (a face of n vertices makes n - 2; counted before the file is \
+             parsed); the limit is 3"
+        );
+        let e = scan_within(text, "t.obj", small(9, 2)).unwrap_err().to_string();
+        assert_eq!(
+            e,
+            "t.obj:3: v: 3 `v` lines up to here (counted before the file is parsed); the limit is 2 vertices, three per \
+             triangle of the largest mesh"
+        );
+        let e = scan_within("v 0 0 0\nl 1 1 1 1\n".as_bytes(), "t.obj", small(1, 9)).unwrap_err().to_string();
+        assert!(e.starts_with("t.obj:2: l: 2 triangles in the 1 faces"), "{e}");
+    }
+
+    #[test]
+    fn long_lines_are_refused() {
+        let scan = |text: &[u8]| scan_within(text, "t.obj", Scan::new(9, 9, 10)).map_err(|e| e.to_string());
+        assert_eq!(scan(b"v 0 0 0\n#23456789012"), Err("t.obj:2: obj: a line longer than 10 bytes".into()));
+        assert_eq!(scan(b"v 0 0 0\n#2345678901\n"), Err("t.obj:2: obj: a line longer than 10 bytes".into()));
+        assert_eq!(scan(b"v 0 0 0\n#2345678901\r\n"), Err("t.obj:2: obj: a line longer than 10 bytes".into()));
+        // ten bytes and the line break, or the end of the file
+        assert!(scan(b"v 0 0 0\n#234567890\r\n#234567890\n#234567890").is_ok());
     }
 }
