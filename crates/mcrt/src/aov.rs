@@ -43,9 +43,6 @@ use rayon::prelude::*;
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicBool, Ordering};
 
-/// Rows per parallel task.
-const ROWS_PER_TASK: usize = 4;
-
 /// One kind of AOV.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum AovKind {
@@ -130,7 +127,7 @@ impl AovSet {
     }
 
     pub fn is_empty(&self) -> bool {
-        self.kinds().is_empty()
+        !(self.geometric() || self.mis)
     }
 
     /// True when a sample needs the closest hit of its camera ray.
@@ -349,7 +346,7 @@ pub fn render_aovs(
     let geometric = set.geometric();
     let mut sums = vec![AovSums::default(); w * h];
     let stopped = AtomicBool::new(false);
-    let band_len = ROWS_PER_TASK * w.max(1);
+    let band_len = render::ROWS_PER_TASK * w.max(1);
     pool.install(|| {
         sums.par_chunks_mut(band_len).enumerate().for_each_init(
             || sampler.clone(),

@@ -30,8 +30,8 @@ use std::time::Instant;
 
 /// Largest number of samples per pixel accepted.
 pub const MAX_SPP: u32 = 1 << 24;
-/// Rows per parallel task.
-const ROWS_PER_TASK: usize = 4;
+/// Rows per parallel task (also of the AOV pass).
+pub(crate) const ROWS_PER_TASK: usize = 4;
 /// Target duration of one pass (bounds the latency of progress and cancellation).
 const PASS_SECONDS: f64 = 0.25;
 /// How many bad samples are remembered by position.
