@@ -521,3 +521,61 @@ fn aabb_hit_accepts_rays_in_face_planes() {
     // and rays outside the slabs still miss
     assert!(b.hit(Vec3::new(-0.1, 0.5, -1.0), Vec3::new(0.0, 0.0, 1.0).recip(), 0.0, f32::INFINITY).is_none());
 }
+
+/// A scene's `cube` is built as six parallelograms; they must be the surface of the
+/// twelve-triangle cube (`Mesh::cube`) under the same transform: on 200 000 random rays
+/// (from outside and inside, aimed at points in and around the cube) both report a hit or
+/// both a miss, at the same point (to rounding), with the same unit normal. The two tests differ only
+/// where a ray passes within rounding of an edge of the cube: there the two may pick either
+/// face (a tie: the same `t`, on the edge of the face; allowed in fewer than 0.1% of hits).
+#[test]
+fn cube_faces_match_the_triangle_cube() {
+    use mcrt::geometry::Mesh;
+    let t = Transform::translate(Vec3::new(0.4, -0.3, 1.1))
+        .then_after(&Transform::rotate(Vec3::new(0.3, 1.0, -0.6), 23.0).unwrap())
+        .then_after(&Transform::scale(Vec3::new(0.3, 1.2, 0.7)).unwrap());
+    let faces: Vec<Prim> = Mesh::cube_faces()
+        .iter()
+        .map(|&(n, u, v)| {
+            Prim::Planar(Box::new(Planar::from_axes(PlanarKind::Rectangle, t.point(n), t.vector(u), t.vector(v), 0).unwrap()))
+        })
+        .collect();
+    let mesh = Mesh::cube().transformed(&t);
+    let tris: Vec<Prim> = (0..mesh.indices.len()).map(|i| Prim::Triangle(mesh.triangle(i, 0))).collect();
+    let normal = |p: &Prim| match p {
+        Prim::Planar(q) => q.n,
+        Prim::Triangle(tr) => tr.normal_unnormalized().normalize(),
+        _ => unreachable!(),
+    };
+    let (a, b) = (BruteForce { prims: &faces }, BruteForce { prims: &tris });
+    let mut g = Gen::new(0xc0be);
+    let (mut hits, mut ties, n) = (0, 0, 200_000);
+    for i in 0..n {
+        let o = if i % 4 == 0 { t.point(g.point(0.9)) } else { t.point(g.point(4.0)) };
+        let ray = Ray::new(o, t.point(g.point(1.3)) - o);
+        match (a.intersect(&ray), b.intersect(&ray)) {
+            (None, None) => {}
+            (Some(x), Some(y)) => {
+                hits += 1;
+                let (nx, ny) = (normal(&faces[x.prim as usize]), normal(&tris[y.prim as usize]));
+                if (nx - ny).length() >= 1e-5 {
+                    // a ray through an edge: a tie, provided the two hits are one point
+                    // on the edge of the face found
+                    let on_edge = x.hit.u.abs().max(x.hit.v.abs()) > 1.0 - 1e-5;
+                    let same_t = (x.hit.t - y.hit.t).abs() <= T_REL * y.hit.t;
+                    assert!(on_edge && same_t, "ray {i}: normal {nx} vs {ny} off an edge: {x:?} {y:?}");
+                    ties += 1;
+                    continue;
+                }
+                // the two points agree across the face to rounding of the scene's size (2.5);
+                // along a grazing ray that is a distance longer by 1 / |cos|
+                let across = (x.hit.t - y.hit.t).abs() * ray.d.dot(ny).abs();
+                assert!(across <= 1e-5 * 2.5, "ray {i}: t {} vs {}, {across} across the face", x.hit.t, y.hit.t);
+            }
+            (x, y) => panic!("ray {i} from {o}: faces {x:?}, triangles {y:?}"),
+        }
+        assert_eq!(a.occluded(&ray), b.occluded(&ray), "ray {i}");
+    }
+    assert!(hits > n / 2, "only {hits} of {n} rays hit the cube");
+    assert!(ties * 1000 < hits, "{ties} of {hits} hits on an edge");
+}

@@ -30,9 +30,9 @@ use std::f64::consts::PI;
 use testkit::{MeanVar, PlaneGrid, SphereGrid};
 
 const ALPHA: f64 = 0.01;
-/// Rectangle, disk, sphere, planar mesh, non-planar mesh (points); rectangle, disk, sphere by
-/// solid angle (directions).
-const N_CHI2: usize = 8;
+/// Rectangle, disk, sphere, planar mesh, non-planar mesh, cube faces (points); rectangle, disk,
+/// sphere by solid angle (directions).
+const N_CHI2: usize = 9;
 const Z_MAX: f64 = 5.0;
 const CHI2_SAMPLES: u64 = 1_000_000;
 const Z_SAMPLES: usize = 200_000;
@@ -213,6 +213,51 @@ fn scattered_mesh_points_are_uniform() {
     res.assert_passes(ALPHA, N_CHI2);
 }
 
+/// The six faces of a cube scaled by (0.5, 1, 2) and placed off every axis (faces of three
+/// different areas): points land on face `k` with probability `A_k / A` and uniformly in its
+/// `(s, t)` square. Faces are laid side by side, `8/3` apart, on a grid whose cells of side
+/// `2/3` have the faces' edges on cell boundaries.
+#[test]
+fn cube_face_points_are_uniform() {
+    let to_world = placement().then_after(&Transform::scale(Vec3::new(0.5, 1.0, 2.0)).unwrap());
+    let faces: Vec<Planar> = mcrt::geometry::Mesh::cube_faces()
+        .iter()
+        .map(|&(n, u, v)| Planar::from_axes(PlanarKind::Rectangle, to_world.point(n), to_world.vector(u), to_world.vector(v), 0).unwrap())
+        .collect();
+    let areas: Vec<f32> = faces.iter().map(|f| f.area()).collect();
+    let total: f64 = areas.iter().map(|&a| a as f64).sum();
+    assert!((total - 4.0 * (0.5 + 1.0 + 2.0) * 2.0).abs() < 1e-4, "surface area {total}");
+    let shape = AreaShape::Faces { by_area: Distribution1D::new(&areas).unwrap(), faces: faces.clone() };
+    assert!((shape.area() as f64 - total).abs() < 1e-5 * total);
+    let mut rng = Pcg32::new(6, 5);
+    let gap = 8.0 / 3.0;
+    let res = PlaneGrid::new(-5.0 / 3.0, 15.0, -5.0 / 3.0, 5.0 / 3.0).with_resolution(25, 5).chi2(
+        "cube faces",
+        CHI2_SAMPLES,
+        || {
+            let (y, n) = shape.sample_area(next_u(&mut rng));
+            let dist = |f: &Planar| dot(sub(dvec(y), dvec(f.center)), dvec(f.n)).abs();
+            let k = (0..faces.len()).min_by(|&i, &j| dist(&faces[i]).total_cmp(&dist(&faces[j]))).unwrap();
+            let f = &faces[k];
+            assert!(dist(f) < 1e-5, "{y} lies on no face");
+            assert!((n - f.n).length() < 1e-6, "normal {n} is not face {k}'s");
+            assert!(f.n.dot(f.center - to_world.point(Vec3::ZERO)) > 0.0, "face {k}'s normal points inwards");
+            let st = coords(sub(dvec(y), dvec(f.center)), dvec(f.a), dvec(f.b));
+            Some([gap * k as f64 + st[0], st[1]])
+        },
+        |p| {
+            let k = ((p[0] + 4.0 / 3.0) / gap).floor();
+            let s = p[0] - gap * k;
+            if (0.0..6.0).contains(&k) && s.abs() <= 1.0 && p[1].abs() <= 1.0 {
+                areas[k as usize] as f64 / total / 4.0
+            } else {
+                0.0
+            }
+        },
+    );
+    res.assert_passes(ALPHA, N_CHI2);
+}
+
 #[test]
 fn sphere_points_are_uniform() {
     let s = sphere();
@@ -251,7 +296,7 @@ fn pdf_towards(l: &AreaLight, x: Vec3, w: Vec3) -> f32 {
             }
             None => return 0.0,
         },
-        AreaShape::Mesh { .. } => unreachable!("directions are tested on analytic shapes"),
+        AreaShape::Mesh { .. } | AreaShape::Faces { .. } => unreachable!("directions are tested on single shapes"),
     };
     if n.dot(w) >= 0.0 {
         return 0.0;

@@ -38,9 +38,9 @@ fn assets() -> &'static Path {
 }
 
 const SHAPE_TYPES: [&str; 6] = ["rectangle", "disk", "cube", "sphere", "obj", "mesh"];
-/// Primitives each shape type adds (the OBJ shape is the icosahedron, the inline mesh a
-/// tetrahedron).
-const SHAPE_PRIMS: [usize; 6] = [1, 1, 12, 1, 20, 4];
+/// Primitives each shape type adds (a cube is six parallelograms, the OBJ shape is the
+/// icosahedron, the inline mesh a tetrahedron).
+const SHAPE_PRIMS: [usize; 6] = [1, 1, 6, 1, 20, 4];
 
 #[derive(Clone, Debug)]
 enum Step {

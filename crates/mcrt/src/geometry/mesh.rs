@@ -34,6 +34,21 @@ impl Mesh {
     /// The cube `[-1,1]^3`: 6 faces of 4 vertices and 2 triangles each, counter-clockwise seen
     /// from outside, so that `(v1 - v0) x (v2 - v0)` points outwards (as Mitsuba's `cube`).
     pub fn cube() -> Mesh {
+        let mut m = Mesh::default();
+        for (n, u, v) in Mesh::cube_faces() {
+            let base = m.positions.len() as u32;
+            for (su, sv) in [(-1.0, -1.0), (1.0, -1.0), (1.0, 1.0), (-1.0, 1.0)] {
+                m.positions.push(n + u * su + v * sv);
+            }
+            m.indices.push([base, base + 1, base + 2]);
+            m.indices.push([base, base + 2, base + 3]);
+        }
+        m
+    }
+
+    /// The faces of the cube `[-1,1]^3` as `(centre = outward normal, u, v)` with
+    /// `u x v` pointing outwards: face `k` is `n + s u + t v` for `s, t` in `[-1, 1]`.
+    pub fn cube_faces() -> [(Vec3, Vec3, Vec3); 6] {
         // each face: outward axis, and two in-plane axes (u, v) with u x v = outward
         let faces: [(Vec3, Vec3, Vec3); 6] = [
             (-Vec3::Y, Vec3::Z, Vec3::X),
@@ -43,18 +58,8 @@ impl Mesh {
             (-Vec3::X, Vec3::Y, Vec3::Z),
             (Vec3::X, Vec3::Z, Vec3::Y),
         ];
-        let mut m = Mesh::default();
-        for (n, u0, v0) in faces {
-            // orient (u, v) so that u x v = n
-            let (u, v) = if u0.cross(v0).dot(n) > 0.0 { (u0, v0) } else { (v0, u0) };
-            let base = m.positions.len() as u32;
-            for (su, sv) in [(-1.0, -1.0), (1.0, -1.0), (1.0, 1.0), (-1.0, 1.0)] {
-                m.positions.push(n + u * su + v * sv);
-            }
-            m.indices.push([base, base + 1, base + 2]);
-            m.indices.push([base, base + 2, base + 3]);
-        }
-        m
+        // orient (u, v) so that u x v = n
+        faces.map(|(n, u0, v0)| if u0.cross(v0).dot(n) > 0.0 { (n, u0, v0) } else { (n, v0, u0) })
     }
 }
 

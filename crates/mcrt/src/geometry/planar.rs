@@ -29,9 +29,11 @@ pub struct Planar {
 impl Planar {
     /// `None` if the transform squashes the shape to zero area.
     pub fn new(kind: PlanarKind, to_world: &Transform, shape: u32) -> Option<Self> {
-        let center = to_world.point(Vec3::ZERO);
-        let a = to_world.vector(Vec3::X);
-        let b = to_world.vector(Vec3::Y);
+        Planar::from_axes(kind, to_world.point(Vec3::ZERO), to_world.vector(Vec3::X), to_world.vector(Vec3::Y), shape)
+    }
+
+    /// The shape `center + u a + v b` over the local domain; `None` if `a` and `b` span no area.
+    pub fn from_axes(kind: PlanarKind, center: Vec3, a: Vec3, b: Vec3, shape: u32) -> Option<Self> {
         let nn = a.cross(b);
         let n = nn.try_normalize()?;
         let a_dual = b.cross(n) / a.dot(b.cross(n));

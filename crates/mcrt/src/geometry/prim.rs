@@ -4,17 +4,25 @@
 use super::{Planar, Sphere, Triangle};
 use crate::math::{Aabb, Ray, Vec3};
 use glam::Vec4;
+use std::cell::OnceCell;
 
-/// A ray with the quantities every box and triangle test needs, computed once per ray.
-#[derive(Clone, Copy, Debug)]
+/// A ray with the quantities the box and primitive tests need, computed once per ray; the
+/// triangle test's shear only when the ray first meets a triangle (a ray that meets only
+/// planar shapes and spheres never pays for it).
+#[derive(Clone, Debug)]
 pub struct RayPre {
     pub o: Vec3,
     pub d: Vec3,
     /// Reciprocal direction, for the box tests.
     pub inv_d: Vec3,
-    /// Axis permutation of the watertight triangle test (Woop et al. 2013): `kz` is the
-    /// dominant axis of `d`, `(kx, ky)` the other two (swapped when `d[kz] < 0`, to keep the
-    /// winding).
+    shear: OnceCell<Shear>,
+}
+
+/// The ray in the coordinates of the watertight triangle test (Woop et al. 2013).
+#[derive(Clone, Copy, Debug)]
+pub struct Shear {
+    /// Axis permutation: `kz` is the dominant axis of `d`, `(kx, ky)` the other two (swapped
+    /// when `d[kz] < 0`, to keep the winding).
     pub kx: usize,
     pub ky: usize,
     pub kz: usize,
@@ -27,10 +35,8 @@ pub struct RayPre {
     pub sz: f32,
 }
 
-impl RayPre {
-    #[inline(always)]
-    pub fn new(ray: &Ray) -> Self {
-        let (o, d) = (ray.o, ray.d);
+impl Shear {
+    fn new(o: Vec3, d: Vec3) -> Self {
         let a = d.abs();
         // the dominant axis kz and the other two in cyclic order, with d and o permuted alike
         let (mut kx, mut ky, kz, mut p_d, mut p_o) = if a.x > a.y && a.x > a.z {
@@ -47,10 +53,7 @@ impl RayPre {
             p_o.swap(0, 1);
         }
         let sz = 1.0 / p_d[2];
-        RayPre {
-            o,
-            d,
-            inv_d: d.recip(),
+        Shear {
             kx,
             ky,
             kz,
@@ -59,6 +62,19 @@ impl RayPre {
             sy: Vec4::splat(p_d[1] * sz),
             sz,
         }
+    }
+}
+
+impl RayPre {
+    #[inline(always)]
+    pub fn new(ray: &Ray) -> Self {
+        RayPre { o: ray.o, d: ray.d, inv_d: ray.d.recip(), shear: OnceCell::new() }
+    }
+
+    /// The triangle test's view of the ray, computed at the first call.
+    #[inline(always)]
+    pub fn shear(&self) -> &Shear {
+        self.shear.get_or_init(|| Shear::new(self.o, self.d))
     }
 }
 

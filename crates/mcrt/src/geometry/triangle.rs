@@ -86,6 +86,7 @@ impl Triangle {
 
     #[inline(always)]
     pub fn intersect(&self, r: &RayPre, t_min: f32, t_max: f32) -> Option<PrimHit> {
+        let r = r.shear();
         // the vertices relative to the origin, by the ray's permuted axes: lanes are the
         // vertices (a, b, c) = (p0, p1, p2) - o
         let z = self.row(r.kz) - r.o_k[2];

@@ -216,10 +216,11 @@ impl DirectIntegrator {
     ) -> Option<(Rgb, f32, f32, bool)> {
         let u_sel = sampler.next_1d();
         let u = sampler.next_2d();
-        let ds = lighting::sample_direct(scene, si, self.opt.light_selection, u_sel, u, stats)?;
+        let ds = lighting::sample_light(scene, si, self.opt.light_selection, u_sel, u)?;
         let wi = si.frame.to_local(ds.wi);
         let f = bsdf.eval(wo, wi);
-        if f.is_black() {
+        // the BSDF first: a sample it gives zero needs no shadow ray
+        if f.is_black() || !lighting::unoccluded(scene, &ds, stats) {
             return None;
         }
         Some((f * ds.li * (wi.z.abs() / ds.pdf), ds.pdf, bsdf.pdf(wo, wi), ds.is_delta))

@@ -8,7 +8,7 @@ use crate::light::LightSelection;
 use crate::math::{Ray, Rgb, Vec2, Vec3};
 use crate::scene::Scene;
 
-/// A light sample seen from a surface point, already tested for visibility.
+/// A light sample seen from a surface point, with the shadow ray that tests its visibility.
 #[derive(Clone, Copy, Debug)]
 pub struct DirectSample {
     /// World direction towards the light.
@@ -19,10 +19,31 @@ pub struct DirectSample {
     /// (for a delta light: the choice probability alone).
     pub pdf: f32,
     pub is_delta: bool,
+    /// From the surface point to just short of the light sample.
+    pub shadow: Ray,
 }
 
-/// Picks a light with `u_sel`, samples it with `u`, and traces the shadow ray.
-/// `None` when the light cannot contribute or is occluded.
+/// Picks a light with `u_sel` and samples it with `u`, without tracing the shadow ray (see
+/// [`unoccluded`]): an integrator that finds the BSDF zero for `wi` need not trace it.
+/// `None` when the light cannot contribute.
+#[inline(always)]
+pub fn sample_light(scene: &Scene, si: &SurfaceInteraction, how: LightSelection, u_sel: f32, u: Vec2) -> Option<DirectSample> {
+    let (k, pmf, _) = scene.selector(how).sample(u_sel)?;
+    let ls = scene.lights[k].sample_li(si.p, u)?;
+    if ls.li.is_black() || ls.pdf <= 0.0 {
+        return None;
+    }
+    Some(DirectSample { wi: ls.wi, li: ls.li, pdf: ls.pdf * pmf, is_delta: ls.is_delta, shadow: scene.shadow_ray(si, &ls) })
+}
+
+/// Traces the shadow ray of `ds`: whether the light sample is visible.
+#[inline(always)]
+pub fn unoccluded(scene: &Scene, ds: &DirectSample, stats: &mut TraceStats) -> bool {
+    stats.rays += 1;
+    !scene.occluded(&ds.shadow)
+}
+
+/// [`sample_light`] and [`unoccluded`]: `None` when the light cannot contribute or is occluded.
 #[inline(always)]
 pub fn sample_direct(
     scene: &Scene,
@@ -32,16 +53,8 @@ pub fn sample_direct(
     u: Vec2,
     stats: &mut TraceStats,
 ) -> Option<DirectSample> {
-    let (k, pmf, _) = scene.selector(how).sample(u_sel)?;
-    let ls = scene.lights[k].sample_li(si.p, u)?;
-    if ls.li.is_black() || ls.pdf <= 0.0 {
-        return None;
-    }
-    stats.rays += 1;
-    if scene.occluded(&scene.shadow_ray(si, &ls)) {
-        return None;
-    }
-    Some(DirectSample { wi: ls.wi, li: ls.li, pdf: ls.pdf * pmf, is_delta: ls.is_delta })
+    let ds = sample_light(scene, si, how, u_sel, u)?;
+    unoccluded(scene, &ds, stats).then_some(ds)
 }
 
 /// What a ray found where it ended: emitted radiance towards the ray's origin, and the

@@ -175,14 +175,19 @@ impl PathIntegrator {
     ) -> Rgb {
         let u_sel = sampler.next_1d();
         let u = sampler.next_2d();
-        let Some(ds) = lighting::sample_direct(scene, si, self.opt.light_selection, u_sel, u, stats) else {
+        let Some(ds) = lighting::sample_light(scene, si, self.opt.light_selection, u_sel, u) else {
             obs.no_light_sample();
             return Rgb::BLACK;
         };
         let wi = si.frame.to_local(ds.wi);
         let f = bsdf.eval(wo, wi);
+        // the BSDF first: a sample it gives zero needs no shadow ray
         if f.is_black() {
             obs.light_sample(&ds, 0.0, Rgb::BLACK);
+            return Rgb::BLACK;
+        }
+        if !lighting::unoccluded(scene, &ds, stats) {
+            obs.no_light_sample();
             return Rgb::BLACK;
         }
         let w = if ds.is_delta || self.opt.lighting == Lighting::Nee {

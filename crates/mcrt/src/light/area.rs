@@ -24,7 +24,15 @@ use std::f32::consts::PI;
 pub enum AreaShape {
     Planar(Planar),
     Sphere(Sphere),
-    Mesh { triangles: Vec<Triangle>, by_area: Option<Distribution1D> },
+    Mesh {
+        triangles: Vec<Triangle>,
+        by_area: Option<Distribution1D>,
+    },
+    /// Parallelograms (a cube's six faces), chosen by area.
+    Faces {
+        faces: Vec<Planar>,
+        by_area: Distribution1D,
+    },
 }
 
 impl AreaShape {
@@ -33,6 +41,7 @@ impl AreaShape {
             AreaShape::Planar(p) => p.area(),
             AreaShape::Sphere(s) => s.area(),
             AreaShape::Mesh { by_area, .. } => by_area.as_ref().map_or(0.0, |d| d.total() as f32),
+            AreaShape::Faces { by_area, .. } => by_area.total() as f32,
         }
     }
 
@@ -58,6 +67,11 @@ impl AreaShape {
                 let b = warp::square_to_uniform_triangle(Vec2::new(ux, u.y));
                 let p = t.point(b.x, b.y);
                 (p, t.normal_unnormalized().normalize())
+            }
+            AreaShape::Faces { faces, by_area } => {
+                let (i, _, ux) = by_area.sample(u.x);
+                let f = &faces[i];
+                (f.point(2.0 * Vec2::new(ux, u.y) - Vec2::ONE), f.n)
             }
         }
     }

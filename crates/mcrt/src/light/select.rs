@@ -41,7 +41,12 @@ impl LightSelector {
     /// `(light index, probability, u rescaled)`, or `None` when the scene has no lights.
     #[inline]
     pub fn sample(&self, u: f32) -> Option<(usize, f32, f32)> {
-        self.dist.as_ref().map(|d| d.sample(u))
+        match &self.dist {
+            // one light (the common case): no search
+            Some(d) if d.len() == 1 => Some((0, d.pmf(0), u)),
+            Some(d) => Some(d.sample(u)),
+            None => None,
+        }
     }
 
     #[inline]

@@ -738,7 +738,26 @@ impl Builder<'_> {
                 prims.push(Prim::Planar(Box::new(p)));
                 Ok(AreaShape::Planar(p))
             }
-            "cube" => mesh_shape(Mesh::cube().transformed(&to_world), prims, meshes),
+            "cube" => {
+                // six parallelograms: the surface of Mitsuba's twelve-triangle cube, with half
+                // the primitives and a cheaper test per primitive
+                let mut faces = Vec::with_capacity(6);
+                for (n, u, v) in Mesh::cube_faces() {
+                    let Some(f) =
+                        Planar::from_axes(PlanarKind::Rectangle, to_world.point(n), to_world.vector(u), to_world.vector(v), shape)
+                    else {
+                        let at = sd.to_world.as_ref().map_or(span, |t| t.span());
+                        return self.err(at, format!("{field}.to_world"), "the transform gives a face of the cube zero area");
+                    };
+                    faces.push(f);
+                }
+                let Some(by_area) = Distribution1D::new(&faces.iter().map(|f| f.area()).collect::<Vec<_>>()) else {
+                    let at = sd.to_world.as_ref().map_or(span, |t| t.span());
+                    return self.err(at, format!("{field}.to_world"), "the transform gives the cube no finite area");
+                };
+                prims.extend(faces.iter().map(|f| Prim::Planar(Box::new(*f))));
+                Ok(AreaShape::Faces { faces, by_area })
+            }
             "sphere" => {
                 let c = match &sd.center {
                     Some(c) => self.finite3(c, &format!("{field}.center"))?,
@@ -860,6 +879,16 @@ fn flip_built(shape: AreaShape, prims: &mut [Prim], meshes: &mut [Mesh]) -> Area
                 }
             }
             AreaShape::Mesh { triangles, by_area }
+        }
+        AreaShape::Faces { mut faces, by_area } => {
+            let start = prims.len() - faces.len();
+            for (p, f) in prims[start..].iter_mut().zip(faces.iter_mut()) {
+                f.n = -f.n;
+                if let Prim::Planar(q) = p {
+                    q.n = -q.n;
+                }
+            }
+            AreaShape::Faces { faces, by_area }
         }
         s @ AreaShape::Sphere(_) => s,
     }
