@@ -4,7 +4,7 @@
 //! `normalize(cross(c1 - c0, c3 - c0))`.
 
 use super::prim::{PrimHit, RayPre};
-use crate::math::{Aabb, Transform, Vec2, Vec3};
+use crate::math::{Aabb, Frame, Transform, Vec2, Vec3};
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum PlanarKind {
@@ -18,8 +18,10 @@ pub struct Planar {
     pub center: Vec3,
     pub a: Vec3,
     pub b: Vec3,
-    /// Unit front normal.
+    /// Unit front normal (see [`Planar::flip`]).
     pub n: Vec3,
+    /// The shading frame about `n`, built once for every hit.
+    pub frame: Frame,
     /// Dual basis: `u = (p - c) . a_dual`, `v = (p - c) . b_dual`.
     a_dual: Vec3,
     b_dual: Vec3,
@@ -41,7 +43,13 @@ impl Planar {
         if !(a_dual.is_finite() && b_dual.is_finite()) {
             return None;
         }
-        Some(Planar { kind, center, a, b, n, a_dual, b_dual, shape })
+        Some(Planar { kind, center, a, b, n, frame: Frame::from_normal(n), a_dual, b_dual, shape })
+    }
+
+    /// Turns the shape's front side to the back.
+    pub fn flip(&mut self) {
+        self.n = -self.n;
+        self.frame = Frame::from_normal(self.n);
     }
 
     pub fn area(&self) -> f32 {

@@ -69,7 +69,7 @@ pub struct Emission {
 }
 
 /// Emission seen along `ray` when it hits `hit` (front side only) or escapes (environment).
-#[inline]
+#[inline(always)]
 pub fn emission(scene: &Scene, ray: &Ray, hit: Option<&SurfaceInteraction>) -> Option<Emission> {
     match hit {
         Some(si) => {

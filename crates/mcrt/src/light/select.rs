@@ -39,7 +39,7 @@ impl LightSelector {
     }
 
     /// `(light index, probability, u rescaled)`, or `None` when the scene has no lights.
-    #[inline]
+    #[inline(always)]
     pub fn sample(&self, u: f32) -> Option<(usize, f32, f32)> {
         match &self.dist {
             // one light (the common case): no search

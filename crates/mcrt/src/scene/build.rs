@@ -855,9 +855,9 @@ impl Builder<'_> {
 fn flip_built(shape: AreaShape, prims: &mut [Prim], meshes: &mut [Mesh]) -> AreaShape {
     match shape {
         AreaShape::Planar(mut p) => {
-            p.n = -p.n;
+            p.flip();
             if let Some(Prim::Planar(q)) = prims.last_mut() {
-                q.n = -q.n;
+                q.flip();
             }
             AreaShape::Planar(p)
         }
@@ -883,9 +883,9 @@ fn flip_built(shape: AreaShape, prims: &mut [Prim], meshes: &mut [Mesh]) -> Area
         AreaShape::Faces { mut faces, by_area } => {
             let start = prims.len() - faces.len();
             for (p, f) in prims[start..].iter_mut().zip(faces.iter_mut()) {
-                f.n = -f.n;
+                f.flip();
                 if let Prim::Planar(q) = p {
-                    q.n = -q.n;
+                    q.flip();
                 }
             }
             AreaShape::Faces { faces, by_area }

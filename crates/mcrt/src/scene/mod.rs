@@ -113,7 +113,7 @@ impl Scene {
     pub fn intersect(&self, ray: &Ray) -> Option<SurfaceInteraction> {
         let h = self.accel.intersect(ray)?;
         let prim = &self.accel.prims()[h.prim as usize];
-        let (p, ng, ns) = match prim {
+        let (p, ng, frame) = match prim {
             Prim::Triangle(t) => {
                 let (b1, b2) = (h.hit.u, h.hit.v);
                 let b0 = 1.0 - b1 - b2;
@@ -127,18 +127,19 @@ impl Scene {
                 });
                 match ns {
                     // keep the geometric normal on the shading normal's side
-                    Some(ns) => (p, if ng.dot(ns) < 0.0 { -ng } else { ng }, ns),
-                    None => (p, ng, ng),
+                    Some(ns) => (p, if ng.dot(ns) < 0.0 { -ng } else { ng }, Frame::from_normal(ns)),
+                    None => (p, ng, Frame::from_normal(ng)),
                 }
             }
             Prim::Sphere(s) => {
                 let d = (ray.at(h.hit.t) - s.center).normalize();
                 let n = if self.shapes[s.shape as usize].flip { -d } else { d };
-                (s.center + d * s.radius, n, n)
+                (s.center + d * s.radius, n, Frame::from_normal(n))
             }
-            Prim::Planar(q) => (q.point(crate::math::Vec2::new(h.hit.u, h.hit.v)), q.n, q.n),
+            // a planar shape's frame is the same everywhere: built with the shape
+            Prim::Planar(q) => (q.point(crate::math::Vec2::new(h.hit.u, h.hit.v)), q.n, q.frame),
         };
-        Some(SurfaceInteraction { p, ng, frame: Frame::from_normal(ns), t: h.hit.t, shape: prim.shape(), prim: h.prim })
+        Some(SurfaceInteraction { p, ng, frame, t: h.hit.t, shape: prim.shape(), prim: h.prim })
     }
 
     /// Radius of the bounding sphere of the scene's geometry.

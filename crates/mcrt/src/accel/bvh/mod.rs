@@ -195,12 +195,11 @@ impl<P: Primitive> Bvh<P> {
                 let e = (n.child[k], n.count[k], tn[k]);
                 // start loading every entered child now: its latency then overlaps the work
                 // on the nearer ones
-                // (prefetching computes an address only: any index is harmless)
-                if e.1 == 0 {
-                    prefetch(self.nodes.as_ptr().wrapping_add(e.0 as usize));
-                } else {
-                    prefetch(self.prims.as_ptr().wrapping_add(e.0 as usize));
-                }
+                // (prefetching computes an address only: any index is harmless). A select, not
+                // a branch, picks the array: nodes and leaves come in no predictable order
+                let node = self.nodes.as_ptr().wrapping_add(e.0 as usize) as *const u8;
+                let leaf = self.prims.as_ptr().wrapping_add(e.0 as usize) as *const u8;
+                prefetch(if e.1 == 0 { node } else { leaf } as *const WideNode);
                 let mut j = sp;
                 // any-hit queries need no order
                 while !ANY && j > base && stack.get(j - 1).2 < e.2 {
