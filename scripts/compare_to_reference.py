@@ -30,9 +30,16 @@ ap.add_argument("reference")
 ap.add_argument("--spp", type=float, default=1024)
 ap.add_argument("--ref-spp", type=float, default=16384)
 a = ap.parse_args()
-img = np.array(mi.Bitmap(a.image)).astype(np.float64)
+# channels by name (the file also holds mcrt's `count` layer)
+bmp = mi.Bitmap(a.image)
+names = [f.name for f in bmp.struct_()]
+img = np.array(bmp).astype(np.float64)
+try:
+    rgb = img[..., [names.index(c) for c in ("R", "G", "B")]]
+    var = img[..., [names.index("variance." + c) for c in ("R", "G", "B")]]
+except ValueError:
+    raise SystemExit(f"error: {a.image}: needs the channels R, G, B and variance.R/G/B, has {names}")
 ref = np.array(mi.Bitmap(a.reference)).astype(np.float64)[..., :3]
-rgb, var = img[..., :3], img[..., 3:6]
 for c, n in enumerate("RGB"):
     m, r = rgb[..., c].mean(), ref[..., c].mean()
     print(f"{n}: mcrt {m:.6f}  reference {r:.6f}  relative difference {100 * (m - r) / r:+.3f}%")
