@@ -21,7 +21,7 @@ use mcrt::image::{write_image, write_image_tagged, write_png_rgb8, ExrTag, Image
 use mcrt::integrator::{Integrator, IntegratorSpec};
 use mcrt::render::{film_memory_bytes, human_bytes, render_with, Budget, RenderControl, RenderSettings, RenderStats, Resume};
 use mcrt::sampling::SamplerKind;
-use mcrt::scene::{load_scene_within, SceneSource};
+use mcrt::scene::{load_scene_with, LoadOptions, SceneSource};
 use mcrt::Error;
 use std::io::Write;
 use std::path::{Path, PathBuf};
@@ -38,6 +38,10 @@ pub struct RenderArgs {
     /// Render for this many seconds instead (whole passes; the image has uniform spp).
     #[arg(long)]
     pub time: Option<f64>,
+    /// Film size WIDTHxHEIGHT instead of the scene's `[film]` (e.g. 128x128 for a quick
+    /// look); the field of view stays on the camera's `fov_axis`.
+    #[arg(long, value_name = "WxH", value_parser = parse_size, allow_hyphen_values = true)]
+    pub size: Option<(u32, u32)>,
     /// Worker threads (default: one per core).
     #[arg(long, default_value_t = 0)]
     pub threads: usize,
@@ -110,6 +114,7 @@ impl RenderArgs {
             scene: "cornell".into(),
             spp: None,
             time: None,
+            size: None,
             threads: 0,
             seed: 0,
             outputs: vec!["cornell.exr".into(), "cornell.png".into()],
@@ -347,7 +352,7 @@ pub fn run(a: RenderArgs) -> Result<()> {
         stop::install();
     }
     // meshes are held against --max-memory before they are parsed, the film after the scene
-    let scene = load_scene_within(&src, max_memory)?;
+    let scene = load_scene_with(&src, &LoadOptions { max_memory, film_size: a.size })?;
     let spec = match (&scene.integrator, &a.integrator) {
         (Some(s), Some(cli)) => s.overridden_by(&IntegratorSpec::parse_cli(cli)?),
         (None, Some(cli)) => IntegratorSpec::parse_cli(cli)?,
@@ -520,4 +525,15 @@ pub fn run(a: RenderArgs) -> Result<()> {
         std::process::exit(stop::exit_code(sig));
     }
     Ok(())
+}
+
+/// `WIDTHxHEIGHT`, each side in 1..=16384 (`--size`).
+fn parse_size(s: &str) -> Result<(u32, u32), String> {
+    let bad = || format!("expected WIDTHxHEIGHT with each side in 1..={}, e.g. 256x256; got `{s}`", mcrt::scene::build::MAX_RESOLUTION);
+    let (w, h) = s.split_once(['x', 'X']).ok_or_else(bad)?;
+    let side = |t: &str| t.trim().parse::<u32>().ok().filter(|&v| (1..=mcrt::scene::build::MAX_RESOLUTION).contains(&(v as i64)));
+    match (side(w), side(h)) {
+        (Some(w), Some(h)) => Ok((w, h)),
+        _ => Err(bad()),
+    }
 }

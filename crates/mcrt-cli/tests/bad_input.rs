@@ -545,6 +545,22 @@ fn argument_parser_errors_are_one_line() {
     d.fails(&["render"], &["SCENE"]);
 }
 
+/// `--size WxH`: a malformed size or a side outside 1..=16384 is refused by the argument
+/// parser in one line; a good one sets the film (the PFM written has that size).
+#[test]
+fn film_size_flag() {
+    let d = Dir::new();
+    d.write("s.toml", BASE);
+    for bad in ["0x10", "10x0", "16385x8", "abc", "12x", "x12", "-3x4", "12x12x12", "1.5x2"] {
+        d.fails(&["render", "s.toml", "-o", "out.exr", "--size", bad], &["--size", bad, "WIDTHxHEIGHT"]);
+    }
+    let r = d.run(&["render", "s.toml", "-q", "--spp", "1", "--size", "7x5", "-o", "small.pfm"]);
+    assert_eq!(r.code, Some(0), "stderr: {}", r.stderr);
+    let pfm = std::fs::read(d.path().join("small.pfm")).expect("read small.pfm");
+    assert!(pfm.starts_with(b"PF\n7 5\n"), "header {:?}", String::from_utf8_lossy(&pfm[..pfm.len().min(12)]));
+    assert_eq!(pfm.len(), b"PF\n7 5\n-1.0\n".len() + 7 * 5 * 3 * 4, "7x5 RGB f32 pixels");
+}
+
 // ---------------------------------------------------------------- raybench
 
 fn header(magic: &[u8; 8], words: [u32; 4]) -> Vec<u8> {

@@ -63,21 +63,35 @@ pub fn load_scene(src: &SceneSource) -> Result<Scene, Error> {
 /// [`load_scene`], refusing any OBJ mesh whose memory exceeds `max_memory` bytes (`None`: the
 /// memory available), before the mesh is parsed.
 pub fn load_scene_within(src: &SceneSource, max_memory: Option<u64>) -> Result<Scene, Error> {
+    load_scene_with(src, &LoadOptions { max_memory, ..LoadOptions::default() })
+}
+
+/// What a caller may change about a scene as it is loaded.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct LoadOptions {
+    /// Memory an OBJ mesh may take (`None`: the memory available); see [`load_scene_within`].
+    pub max_memory: Option<u64>,
+    /// Film width and height instead of the file's `[film]` (each in `1..=MAX_RESOLUTION`;
+    /// the camera keeps its field of view on its `fov_axis`).
+    pub film_size: Option<(u32, u32)>,
+}
+
+/// [`load_scene`] with [`LoadOptions`].
+pub fn load_scene_with(src: &SceneSource, opt: &LoadOptions) -> Result<Scene, Error> {
     let source = src.source()?;
     let desc = source.parse()?;
-    Builder { src: &source, max_memory }.build(desc)
+    Builder { src: &source, opt: *opt }.build(desc)
 }
 
 /// Parses and builds the scene in `source`.
 pub fn build_scene(source: &Source) -> Result<Scene, Error> {
     let desc = source.parse()?;
-    Builder { src: source, max_memory: None }.build(desc)
+    Builder { src: source, opt: LoadOptions::default() }.build(desc)
 }
 
 struct Builder<'a> {
     src: &'a Source,
-    /// Memory an OBJ mesh may take (`None`: the memory available).
-    max_memory: Option<u64>,
+    opt: LoadOptions,
 }
 
 fn num(v: &Value) -> Option<f32> {
@@ -217,6 +231,16 @@ impl Builder<'_> {
                 (*f.width.get_ref() as u32, *f.height.get_ref() as u32)
             }
             None => (256, 256),
+        };
+        let (width, height) = match self.opt.film_size {
+            Some((w, h)) => {
+                let ok = |x: u32| (1..=MAX_RESOLUTION).contains(&(x as i64));
+                if !(ok(w) && ok(h)) {
+                    return Err(Error::Invalid(format!("film size: must be in 1..={MAX_RESOLUTION} on each side, got {w}x{h}")));
+                }
+                (w, h)
+            }
+            None => (width, height),
         };
         let camera = self.camera(&d, width, height)?;
 
@@ -791,7 +815,7 @@ impl Builder<'_> {
                 if !path.is_file() {
                     return self.err(f.span(), format!("{field}.file"), format!("cannot read `{shown}`: no such file"));
                 }
-                let mesh = load_obj_within(&path, &shown, self.max_memory)?;
+                let mesh = load_obj_within(&path, &shown, self.opt.max_memory)?;
                 if mesh.indices.len() > MAX_TRIANGLES {
                     return self.err(
                         f.span(),

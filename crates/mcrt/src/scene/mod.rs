@@ -11,7 +11,7 @@ pub mod builtin;
 pub mod desc;
 pub mod load;
 
-pub use build::{load_scene, load_scene_within, SceneSource};
+pub use build::{load_scene, load_scene_with, load_scene_within, LoadOptions, SceneSource};
 
 use crate::accel::{Accel, Bvh};
 use crate::bsdf::Bsdf;
