@@ -5,8 +5,8 @@
 # THREADS=1 scripts/tutorial_pictures.sh renders on one thread; the pictures are the same for
 # any thread count. Each picture is made by the command the tutorial shows, with -o NAME.png.
 # Two things differ from the commands as printed there:
-# - veach-mis is rendered from a copy of scenes/veach-mis.toml whose film is 256x171 instead of
-#   384x256 (same camera: its field of view is on the smaller axis), to keep the pictures small;
+# - veach-mis is rendered with --size 256x171 instead of its 384x256 film (same camera: its
+#   field of view is on the smaller axis), to keep the pictures small;
 # - when pngquant is installed (Debian: apt-get install pngquant), every PNG is reduced to 256
 #   colours without dithering, which keeps a noisy 256x256 picture under about 80 kB.
 # The reference of step 5 (about 2 minutes on one core) goes to a temporary folder, removed at the end.
@@ -26,10 +26,8 @@ mkdir -p "$out"
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 
-# a 256x171 copy of Veach's scene
-sed -e 's/^width = 384$/width = 256/' -e 's/^height = 256$/height = 171/' "$root/scenes/veach-mis.toml" >"$work/veach-mis.toml"
-grep -q '^width = 256$' "$work/veach-mis.toml" && grep -q '^height = 171$' "$work/veach-mis.toml" ||
-    { echo "error: scenes/veach-mis.toml: its [film] is no longer 384x256; update $0" >&2; exit 1; }
+# Veach's scene at 256x171
+veach=(veach-mis --size 256x171)
 
 # shrink NAME: reduce docs/img/tutorial/NAME.png to 256 colours if pngquant is there
 shrink() {
@@ -61,12 +59,12 @@ for n in 9 36; do
 done
 
 # 4. direct light on Veach's scene, 32 spp
-pic veach-light "$work/veach-mis.toml" -i direct:strategy=light --spp 32 --seed 1
-pic veach-bsdf "$work/veach-mis.toml" -i direct:strategy=bsdf --spp 32 --seed 1
-pic veach-balance "$work/veach-mis.toml" -i direct:strategy=mis,heuristic=balance --spp 32 --seed 1
-pic veach-power "$work/veach-mis.toml" -i direct:strategy=mis,heuristic=power --spp 32 --seed 1
+pic veach-light "${veach[@]}" -i direct:strategy=light --spp 32 --seed 1
+pic veach-bsdf "${veach[@]}" -i direct:strategy=bsdf --spp 32 --seed 1
+pic veach-balance "${veach[@]}" -i direct:strategy=mis,heuristic=balance --spp 32 --seed 1
+pic veach-power "${veach[@]}" -i direct:strategy=mis,heuristic=power --spp 32 --seed 1
 # the MIS share image of the balance heuristic: --aov mis writes NAME.mis.png beside NAME.png
-"$m" render "$work/veach-mis.toml" --threads "$threads" -q -i direct:strategy=mis,heuristic=balance --spp 32 --seed 1 --aov mis -o "$work/share.png"
+"$m" render "${veach[@]}" --threads "$threads" -q -i direct:strategy=mis,heuristic=balance --spp 32 --seed 1 --aov mis -o "$work/share.png"
 mv "$work/share.mis.png" "$out/veach-share.png"
 shrink veach-share
 
