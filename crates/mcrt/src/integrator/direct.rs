@@ -220,7 +220,7 @@ impl DirectIntegrator {
         let wi = si.frame.to_local(ds.wi);
         let f = bsdf.eval(wo, wi);
         // the BSDF first: a sample it gives zero needs no shadow ray
-        if f.is_black() || !lighting::unoccluded(scene, &ds, stats) {
+        if f.is_black() || !lighting::unoccluded(scene, si, &ds, stats) {
             return None;
         }
         Some((f * ds.li * (wi.z.abs() / ds.pdf), ds.pdf, bsdf.pdf(wo, wi), ds.is_delta))

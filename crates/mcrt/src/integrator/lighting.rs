@@ -8,7 +8,7 @@ use crate::light::LightSelection;
 use crate::math::{Ray, Rgb, Vec2, Vec3};
 use crate::scene::Scene;
 
-/// A light sample seen from a surface point, with the shadow ray that tests its visibility.
+/// A light sample seen from a surface point, before its visibility is tested.
 #[derive(Clone, Copy, Debug)]
 pub struct DirectSample {
     /// World direction towards the light.
@@ -19,8 +19,10 @@ pub struct DirectSample {
     /// (for a delta light: the choice probability alone).
     pub pdf: f32,
     pub is_delta: bool,
-    /// From the surface point to just short of the light sample.
-    pub shadow: Ray,
+    /// Where the sample lies on the light (for the shadow ray of [`unoccluded`]).
+    pub p: Vec3,
+    pub n: Vec3,
+    pub dist: f32,
 }
 
 /// Picks a light with `u_sel` and samples it with `u`, without tracing the shadow ray (see
@@ -33,14 +35,15 @@ pub fn sample_light(scene: &Scene, si: &SurfaceInteraction, how: LightSelection,
     if ls.li.is_black() || ls.pdf <= 0.0 {
         return None;
     }
-    Some(DirectSample { wi: ls.wi, li: ls.li, pdf: ls.pdf * pmf, is_delta: ls.is_delta, shadow: scene.shadow_ray(si, &ls) })
+    Some(DirectSample { wi: ls.wi, li: ls.li, pdf: ls.pdf * pmf, is_delta: ls.is_delta, p: ls.p, n: ls.n, dist: ls.dist })
 }
 
-/// Traces the shadow ray of `ds`: whether the light sample is visible.
+/// Traces the shadow ray from `si` to the light sample `ds`: whether it is visible. (The ray
+/// is built here, so a sample the integrator drops costs nothing more.)
 #[inline(always)]
-pub fn unoccluded(scene: &Scene, ds: &DirectSample, stats: &mut TraceStats) -> bool {
+pub fn unoccluded(scene: &Scene, si: &SurfaceInteraction, ds: &DirectSample, stats: &mut TraceStats) -> bool {
     stats.rays += 1;
-    !scene.occluded(&ds.shadow)
+    !scene.occluded(&scene.shadow_ray(si, ds.wi, ds.p, ds.n, ds.dist))
 }
 
 /// [`sample_light`] and [`unoccluded`]: `None` when the light cannot contribute or is occluded.
@@ -54,7 +57,7 @@ pub fn sample_direct(
     stats: &mut TraceStats,
 ) -> Option<DirectSample> {
     let ds = sample_light(scene, si, how, u_sel, u)?;
-    unoccluded(scene, &ds, stats).then_some(ds)
+    unoccluded(scene, si, &ds, stats).then_some(ds)
 }
 
 /// What a ray found where it ended: emitted radiance towards the ray's origin, and the

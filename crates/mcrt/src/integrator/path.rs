@@ -186,7 +186,7 @@ impl PathIntegrator {
             obs.light_sample(&ds, 0.0, Rgb::BLACK);
             return Rgb::BLACK;
         }
-        if !lighting::unoccluded(scene, &ds, stats) {
+        if !lighting::unoccluded(scene, si, &ds, stats) {
             obs.no_light_sample();
             return Rgb::BLACK;
         }

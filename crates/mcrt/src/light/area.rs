@@ -45,18 +45,10 @@ impl AreaShape {
         }
     }
 
-    /// A point uniform in area and its unit front normal. (The common rectangle inline, the
-    /// other shapes out of line.)
+    /// A point uniform in area and its unit front normal. (Planar shapes inline, the other
+    /// shapes out of line.)
     #[inline(always)]
     pub fn sample_area(&self, u: Vec2) -> (Vec3, Vec3) {
-        match self {
-            AreaShape::Planar(p) if p.kind == PlanarKind::Rectangle => (p.point(2.0 * u - Vec2::ONE), p.n),
-            _ => self.sample_area_other(u),
-        }
-    }
-
-    #[inline(never)]
-    fn sample_area_other(&self, u: Vec2) -> (Vec3, Vec3) {
         match self {
             AreaShape::Planar(p) => {
                 let uv = match p.kind {
@@ -65,6 +57,14 @@ impl AreaShape {
                 };
                 (p.point(uv), p.n)
             }
+            _ => self.sample_area_other(u),
+        }
+    }
+
+    #[inline(never)]
+    fn sample_area_other(&self, u: Vec2) -> (Vec3, Vec3) {
+        match self {
+            AreaShape::Planar(_) => unreachable!("sampled inline by sample_area"),
             AreaShape::Sphere(s) => {
                 let d = warp::square_to_uniform_sphere(u);
                 (s.center + d * s.radius, d)

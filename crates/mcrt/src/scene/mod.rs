@@ -18,7 +18,7 @@ use crate::bsdf::Bsdf;
 use crate::camera::Pinhole;
 use crate::geometry::{Mesh, Prim, SurfaceInteraction};
 use crate::integrator::IntegratorSpec;
-use crate::light::{Light, LightSample, LightSelection, LightSelector};
+use crate::light::{Light, LightSelection, LightSelector};
 use crate::math::{offset_origin, Aabb, Frame, Ray, Rgb, Vec3};
 use crate::sampling::SamplerKind;
 
@@ -96,14 +96,16 @@ impl Scene {
         self.accel.occluded(ray)
     }
 
-    /// The shadow ray from `si` to a light sample (stopping just short of the light).
+    /// The shadow ray from `si` towards `wi`, to the light point `p` with normal `n` (zero for
+    /// a point light) at distance `dist` (infinite for the environment), stopping just short
+    /// of the light.
     #[inline]
-    pub fn shadow_ray(&self, si: &SurfaceInteraction, ls: &LightSample) -> Ray {
-        let o = si.spawn_origin(ls.wi);
-        if ls.dist.is_infinite() {
-            return Ray::new(o, ls.wi);
+    pub fn shadow_ray(&self, si: &SurfaceInteraction, wi: Vec3, p: Vec3, n: Vec3, dist: f32) -> Ray {
+        let o = si.spawn_origin(wi);
+        if dist.is_infinite() {
+            return Ray::new(o, wi);
         }
-        let target = if ls.n == Vec3::ZERO { ls.p } else { offset_origin(ls.p, ls.n, -ls.wi) };
+        let target = if n == Vec3::ZERO { p } else { offset_origin(p, n, -wi) };
         Ray::segment(o, target - o, 1.0 - SHADOW_EPS)
     }
 
