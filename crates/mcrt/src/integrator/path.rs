@@ -186,16 +186,18 @@ impl PathIntegrator {
             obs.light_sample(&ds, 0.0, Rgb::BLACK);
             return Rgb::BLACK;
         }
-        if !lighting::unoccluded(scene, si, &ds, stats) {
-            obs.no_light_sample();
-            return Rgb::BLACK;
-        }
+        // the contribution before the shadow ray: it does not depend on the ray, and its
+        // arithmetic then overlaps with the traversal
         let w = if ds.is_delta || self.opt.lighting == Lighting::Nee {
             1.0
         } else {
             self.opt.heuristic.weight2(ds.pdf, bsdf.pdf(wo, wi), self.opt.beta)
         };
         let c = f * ds.li * (wi.z.abs() * w / ds.pdf);
+        if !lighting::unoccluded(scene, si, &ds, stats) {
+            obs.no_light_sample();
+            return Rgb::BLACK;
+        }
         obs.light_sample(&ds, w, c);
         c
     }
@@ -240,6 +242,10 @@ impl PathIntegrator {
             }
             let bsdf = scene.bsdf(si.shape);
             let wo = si.frame.to_local(wo_world);
+            // The continuation is sampled before the light: the two are independent, and the
+            // sampling arithmetic then overlaps with the shadow ray's traversal.
+            let u_lobe = sampler.next_1d();
+            let bs = bsdf.sample(wo, u_lobe, sampler.next_2d());
             if o.lighting != Lighting::Implicit && !bsdf.is_delta() {
                 l += beta * self.sample_light(scene, &si, bsdf, wo, sampler, stats, obs);
             }
@@ -252,8 +258,7 @@ impl PathIntegrator {
                     break;
                 }
             }
-            let u_lobe = sampler.next_1d();
-            let Some(bs) = bsdf.sample(wo, u_lobe, sampler.next_2d()) else {
+            let Some(bs) = bs else {
                 obs.end("the BSDF gave no sample");
                 break;
             };
