@@ -13,12 +13,15 @@ const INV_4PI: f32 = 0.25 * FRAC_1_PI;
 
 /// `(sin t, cos t)` for `|t| <= π/4`, by their Taylor series to degree 9 and 10 (truncation
 /// error below 3e-9 there, so the result is within a few ulps). Warps call this instead of
-/// the C library's `sincosf`, whose range reduction costs several times as much.
+/// the C library's `sincosf`, whose range reduction costs several times as much. The
+/// polynomials in `x = t²` are evaluated by Estrin's scheme (pairs of terms, then pairs of
+/// pairs), whose chain of dependent operations is shorter than Horner's.
 #[inline(always)]
 fn sin_cos_small(t: f32) -> (f32, f32) {
-    let t2 = t * t;
-    let s = t * (1.0 + t2 * (-1.0 / 6.0 + t2 * (1.0 / 120.0 + t2 * (-1.0 / 5040.0 + t2 * (1.0 / 362880.0)))));
-    let c = 1.0 + t2 * (-0.5 + t2 * (1.0 / 24.0 + t2 * (-1.0 / 720.0 + t2 * (1.0 / 40320.0 - t2 * (1.0 / 3628800.0)))));
+    let x = t * t;
+    let x2 = x * x;
+    let s = t * ((1.0 - x * (1.0 / 6.0)) + x2 * ((1.0 / 120.0 - x * (1.0 / 5040.0)) + x2 * (1.0 / 362880.0)));
+    let c = (1.0 - 0.5 * x) + x2 * ((1.0 / 24.0 - x * (1.0 / 720.0)) + x2 * (1.0 / 40320.0 - x * (1.0 / 3628800.0)));
     (s, c)
 }
 
