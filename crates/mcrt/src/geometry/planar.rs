@@ -85,17 +85,22 @@ impl Planar {
 
     #[inline]
     pub fn intersect(&self, r: &RayPre, t_min: f32, t_max: f32) -> Option<PrimHit> {
+        // The hit point's coordinates are linear in t: with o' = o - c, (o' + t d) . a_dual =
+        // o' . a_dual + t (d . a_dual). All six dot products are independent of t and of each
+        // other, so only one multiply-add waits for the division.
+        let oc = r.o - self.center;
         let dn = r.d.dot(self.n);
+        let (ou, du) = (oc.dot(self.a_dual), r.d.dot(self.a_dual));
+        let (ov, dv) = (oc.dot(self.b_dual), r.d.dot(self.b_dual));
         if dn == 0.0 {
             return None;
         }
-        let t = (self.center - r.o).dot(self.n) / dn;
+        let t = -oc.dot(self.n) / dn;
         if !(t >= t_min && t <= t_max) {
             return None;
         }
-        let q = r.o + r.d * t - self.center;
-        let u = q.dot(self.a_dual);
-        let v = q.dot(self.b_dual);
+        let u = ou + t * du;
+        let v = ov + t * dv;
         let inside = match self.kind {
             PlanarKind::Rectangle => u.abs() <= 1.0 && v.abs() <= 1.0,
             PlanarKind::Disk => u * u + v * v <= 1.0,

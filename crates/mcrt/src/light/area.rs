@@ -171,13 +171,16 @@ impl AreaLight {
         if dist2 <= 0.0 {
             return None;
         }
-        let dist = dist2.sqrt();
-        let wi = d / dist;
-        let cos_y = -n.dot(wi);
-        if cos_y <= 0.0 {
+        // the cosine at the light from `d` itself, `-n.d = cos_y dist`: the test and the pdf
+        // then need not wait for the square root and the division of `wi`
+        let nd = -n.dot(d);
+        if nd <= 0.0 {
             return None; // back side: emits nothing
         }
-        let pdf = dist2 / (cos_y * self.area);
+        let dist = dist2.sqrt();
+        let wi = d / dist;
+        // dist² / (cos_y area)
+        let pdf = dist2 * dist / (nd * self.area);
         Some(LightSample { wi, dist, p: y, n, li: self.radiance, pdf, is_delta: false })
     }
 
