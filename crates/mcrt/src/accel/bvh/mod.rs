@@ -122,8 +122,10 @@ impl<P: Primitive> Bvh<P> {
         let (ix, iy, iz) = (Vec4::splat(r.inv_d.x), Vec4::splat(r.inv_d.y), Vec4::splat(r.inv_d.z));
         let vt_min = Vec4::splat(t_min);
         // rows of the slab the ray enters first on each axis, chosen by the sign of its
-        // direction, and of the slab it leaves by
-        let near = [(r.inv_d.x < 0.0) as usize * 3, 1 + (r.inv_d.y < 0.0) as usize * 3, 2 + (r.inv_d.z < 0.0) as usize * 3];
+        // direction, and of the slab it leaves by. (The sign bit of d is that of 1/d, -0
+        // included, and is known without waiting for the division.)
+        let neg = |x: f32| x.is_sign_negative() as usize * 3;
+        let near = [neg(r.d.x), 1 + neg(r.d.y), 2 + neg(r.d.z)];
         let far = [3 - near[0], 5 - near[1], 7 - near[2]];
         let mut best: Option<Hit> = None;
         // entries: (child or first primitive, primitive count (0 = node), entry distance)
@@ -173,8 +175,9 @@ impl<P: Primitive> Bvh<P> {
                 if h > 0 && !n.used(4 * h) {
                     break;
                 }
-                let tn = ((row(near[0], h) - ox) * ix).max((row(near[1], h) - oy) * iy).max((row(near[2], h) - oz) * iz).max(vt_min);
-                let tf = ((row(far[0], h) - ox) * ix).min((row(far[1], h) - oy) * iy).min((row(far[2], h) - oz) * iz).min(vt_max);
+                // (paired, so that each is two operations deep rather than three)
+                let tn = ((row(near[0], h) - ox) * ix).max((row(near[1], h) - oy) * iy).max(((row(near[2], h) - oz) * iz).max(vt_min));
+                let tf = ((row(far[0], h) - ox) * ix).min((row(far[1], h) - oy) * iy).min(((row(far[2], h) - oz) * iz).min(vt_max));
                 mask |= tn.cmple(tf * ROBUST_SCALE).bitmask() << (4 * h);
                 t_near[4 * h..4 * h + 4].copy_from_slice(&tn.to_array());
             }
