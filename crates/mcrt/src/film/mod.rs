@@ -74,12 +74,13 @@ impl Film {
 
     /// The image of pixel means as interleaved linear RGB `f32`.
     pub fn mean_rgb(&self) -> Vec<f32> {
-        self.pixels.iter().flat_map(|p| p.mean().map(|v| v as f32)).collect()
+        self.pixels.iter().flat_map(|p| p.mean().map(to_f32)).collect()
     }
 
-    /// Per-channel variance of each pixel mean, interleaved.
+    /// Per-channel variance of each pixel mean, interleaved. (A variance beyond the range of
+    /// `f32`, which samples near `f32::MAX` give, is stored as `f32::MAX`, not as infinity.)
     pub fn variance_rgb(&self) -> Vec<f32> {
-        self.pixels.iter().flat_map(|p| p.variance_of_mean().map(|v| v as f32)).collect()
+        self.pixels.iter().flat_map(|p| p.variance_of_mean().map(to_f32)).collect()
     }
 
     /// Mean of each channel over the whole image.
@@ -95,9 +96,28 @@ impl Film {
     }
 }
 
+/// A film value as `f32`, saturated at `f32::MAX` (a plain cast overflows to infinity, and
+/// no image holds infinities).
+#[inline]
+fn to_f32(v: f64) -> f32 {
+    v.min(f32::MAX as f64) as f32
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn huge_samples_give_finite_images() {
+        // samples 0 and 1e30 (finite in f32): the variance of the mean, 2.5e59, is far
+        // beyond f32, and a plain cast would store infinity
+        let mut film = Film::new(1, 1);
+        film.pixels[0].add(Rgb::splat(0.0));
+        film.pixels[0].add(Rgb::splat(1e30));
+        assert!(film.pixels[0].variance_of_mean()[0] > f32::MAX as f64);
+        assert!(film.variance_rgb().iter().all(|v| *v == f32::MAX));
+        assert!(film.mean_rgb().iter().all(|v| (*v - 5e29).abs() <= 5e29 * 1e-6));
+    }
 
     #[test]
     fn mean_and_variance_of_known_samples() {
