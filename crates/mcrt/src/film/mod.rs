@@ -99,7 +99,7 @@ impl Film {
 /// A film value as `f32`, saturated at `f32::MAX` (a plain cast overflows to infinity, and
 /// no image holds infinities).
 #[inline]
-fn to_f32(v: f64) -> f32 {
+pub(crate) fn to_f32(v: f64) -> f32 {
     v.min(f32::MAX as f64) as f32
 }
 

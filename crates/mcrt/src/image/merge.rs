@@ -15,6 +15,7 @@
 
 use super::io::{read_exr_channels, ImageLayers};
 use crate::error::Error;
+use crate::film::to_f32;
 use std::path::Path;
 
 /// The largest count `f32` holds exactly (2²⁴); every whole number up to it is exact.
@@ -90,10 +91,11 @@ impl Moments {
 
     /// Interleaved RGB means as `f32`.
     pub fn mean_rgb(&self) -> Vec<f32> {
-        self.mean.iter().map(|&v| v as f32).collect()
+        self.mean.iter().map(|&v| to_f32(v)).collect()
     }
 
-    /// Interleaved RGB variance of the mean, `D/((n − 1)·n)`, as `f32` (0 below two samples).
+    /// Interleaved RGB variance of the mean, `D/((n − 1)·n)`, as `f32` (0 below two samples;
+    /// saturated at `f32::MAX`, like the film's).
     pub fn variance_rgb(&self) -> Vec<f32> {
         (0..self.mean.len())
             .map(|c| {
@@ -101,7 +103,7 @@ impl Moments {
                 if n < 2.0 {
                     0.0
                 } else {
-                    (self.dev2[c] / ((n - 1.0) * n)) as f32
+                    to_f32(self.dev2[c] / ((n - 1.0) * n))
                 }
             })
             .collect()
