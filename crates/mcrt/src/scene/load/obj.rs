@@ -168,10 +168,30 @@ pub fn check_mesh_memory(c: &ObjCounts, file_len: u64, max_memory: Option<u64>, 
     ))
 }
 
+/// `text` without its comments: `#` starts a comment anywhere on a line, as the scan reads
+/// it, while `tobj` knows only whole-line comments and takes the words of a trailing one for
+/// more numbers (`v 1 2 3 # top` fails as a colour). Borrowed when no line has a trailing
+/// comment, as in most files.
+fn without_trailing_comments(text: &[u8]) -> std::borrow::Cow<'_, [u8]> {
+    let trailing = |line: &[u8]| line.iter().position(|&b| b == b'#').is_some_and(|k| line[..k].iter().any(|b| !b.is_ascii_whitespace()));
+    if !text.split(|&b| b == b'\n').any(trailing) {
+        return std::borrow::Cow::Borrowed(text);
+    }
+    let mut out = Vec::with_capacity(text.len());
+    for (i, line) in text.split(|&b| b == b'\n').enumerate() {
+        if i > 0 {
+            out.push(b'\n');
+        }
+        out.extend_from_slice(line.split(|&b| b == b'#').next().unwrap_or(&[]));
+    }
+    std::borrow::Cow::Owned(out)
+}
+
 /// The mesh of a file that passed the scan.
 fn parse(text: &[u8], shown: &str) -> Result<Mesh, Error> {
     let opts = tobj::LoadOptions { triangulate: true, single_index: true, ignore_points: true, ignore_lines: true };
-    let mut reader = std::io::BufReader::new(text);
+    let text = without_trailing_comments(text);
+    let mut reader = std::io::BufReader::new(&text[..]);
     let (models, _) = tobj::load_obj_buf(&mut reader, &opts, |_| Err(tobj::LoadError::OpenFileFailed))
         .map_err(|e| Error::scene(shown, 1, "obj", format!("cannot parse OBJ: {e}")))?;
     let mut mesh = Mesh::default();
@@ -448,6 +468,18 @@ mod tests {
         // line breaks as `tobj` sees them; invalid UTF-8 is found at its line
         assert_eq!(bad_line("v 0 0 0\r\nv 1 0 0\r\nv 0 1 0\r\nf 1 2 4\r\n"), Some(4));
         assert_eq!(count_obj_bytes(b"v 0 0 0\n\xff\n", "t.obj").unwrap_err().to_string(), "t.obj:2: obj: not valid UTF-8 text");
+    }
+
+    #[test]
+    fn trailing_comments_are_comments() {
+        // a trailing comment on a vertex, a face and the last line (no newline), and a
+        // whole-line one: the same mesh as without them
+        let with =
+            load_obj_bytes(b"# a triangle\nv 0 0 0 # origin\nv 1 0 0\r\nv 0 1 0\t# top\nf 1 2 3 # the face\n# end", "t.obj").unwrap();
+        let without = load_obj_bytes(b"v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n", "t.obj").unwrap();
+        assert_eq!(with.positions, without.positions);
+        assert_eq!(with.indices, without.indices);
+        assert_eq!(with.indices.len(), 1);
     }
 
     #[test]
