@@ -17,7 +17,7 @@ use clap::Args;
 use mcrt::aov::{self, AovKind, AovSet, Aovs};
 use mcrt::checkpoint::{self, RenderIdentity};
 use mcrt::film::Film;
-use mcrt::image::{write_image, write_image_tagged, write_png_rgb8, ExrTag, ImageFormat, ImageLayers};
+use mcrt::image::{write_image, write_image_tagged, write_png_rgb8, ExrTag, ImageFormat, ImageLayers, RenderLayers};
 use mcrt::integrator::{Integrator, IntegratorSpec};
 use mcrt::render::{film_memory_bytes, human_bytes, render_with, Budget, RenderControl, RenderSettings, RenderStats, Resume};
 use mcrt::sampling::SamplerKind;
@@ -248,10 +248,7 @@ struct Written {
 }
 
 fn write_images(outputs: &[PathBuf], film: &Film, aovs: Option<&Aovs>, exposure: f32, spp: u32, done: &mut Written) {
-    let rgb = film.mean_rgb();
-    let var = film.variance_rgb();
-    // samples per pixel, exact in f32 up to 2^24 = MAX_SPP; `mcrt merge` pools by it
-    let count: Vec<f32> = film.pixels.iter().map(|p| p.count as f32).collect();
+    let layers = RenderLayers::from_film(film);
     let aov_channels = aovs.map(Aovs::exr_channels).unwrap_or_default();
     // one attribute only: the EXR writer orders several by a hash map, which would make the
     // bytes of the file differ from run to run
@@ -263,14 +260,7 @@ fn write_images(outputs: &[PathBuf], film: &Film, aovs: Option<&Aovs>, exposure:
         }
     };
     for o in outputs {
-        let mut img = ImageLayers {
-            width: film.width,
-            height: film.height,
-            rgb: &rgb,
-            extra: vec![("variance", &var)],
-            mono: vec![("count", &count)],
-            exposure,
-        };
+        let mut img = layers.layers(exposure);
         let format = ImageFormat::from_path(o).ok();
         if format == Some(ImageFormat::Exr) {
             img.extra.extend(aov_channels.rgb.iter().map(|(n, v)| (*n, v.as_slice())));

@@ -273,8 +273,7 @@ pub fn run(a: StudyArgs) -> Result<()> {
     for (k, o) in outcomes.iter().enumerate() {
         let n = k + 1;
         png(&out(&format!("estimator-{n}.png")), &o.rgb)?;
-        let count: Vec<f32> = o.run.film.pixels.iter().map(|p| p.count as f32).collect();
-        write_render(&out(&format!("estimator-{n}.exr")), w, h, &o.rgb, Some(&o.run.film.variance_rgb()), Some(&count))?;
+        write_render(&out(&format!("estimator-{n}.exr")), w, h, &o.rgb, Some(&o.run.film.variance_rgb()), Some(&o.run.film.count_f32()))?;
         let s: Vec<u8> = signed[k].iter().flat_map(|v| signed_colour(v / signed_scale)).collect();
         write_png_rgb8(&out(&format!("estimator-{n}-signed.png")), w, h, s)?;
         let m: Vec<u8> = absolute[k].iter().flat_map(|v| ramp_colour(v / abs_scale)).collect();

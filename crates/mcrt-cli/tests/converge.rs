@@ -31,7 +31,7 @@
 //! reference.
 
 use mcrt::film::Film;
-use mcrt::image::{write_image, ImageLayers};
+use mcrt::image::{write_image, RenderLayers};
 use mcrt::integrator::{Integrator, IntegratorSpec};
 use mcrt::render::{render, Budget, RenderControl, RenderSettings};
 use mcrt::scene::{load_scene, SceneSource};
@@ -154,17 +154,7 @@ fn render_reference(scene: &Path, spp: u32, seed: u64, out: &Path) {
     let settings = RenderSettings { budget: Budget::Spp(spp), threads: 0, seed, sampler: scene.sampler };
     let mut film = Film::new(scene.width, scene.height);
     render(&scene, &integrator, &settings, &mut film, 0, &RenderControl::default()).expect("render");
-    let (rgb, var) = (film.mean_rgb(), film.variance_rgb());
-    let count: Vec<f32> = film.pixels.iter().map(|p| p.count as f32).collect();
-    let img = ImageLayers {
-        width: film.width,
-        height: film.height,
-        rgb: &rgb,
-        extra: vec![("variance", &var)],
-        mono: vec![("count", &count)],
-        exposure: 0.0,
-    };
-    write_image(out, &img).expect("write reference");
+    write_image(out, &RenderLayers::from_film(&film).layers(0.0)).expect("write reference");
 }
 
 /// One row of convergence.csv.

@@ -134,26 +134,17 @@ fn builtin_and_file_give_the_same_image() {
 
 #[test]
 fn the_same_film_gives_the_same_exr_bytes() {
-    use mcrt::image::{write_image, ImageLayers};
+    use mcrt::image::{write_image, RenderLayers};
     let (scene, integrator) = load(&SceneSource::Builtin("cornell"));
     let film = render_new(&scene, &integrator, job(2, 3, SamplerKind::Independent));
-    let (rgb, var) = (film.mean_rgb(), film.variance_rgb());
-    let count: Vec<f32> = film.pixels.iter().map(|p| p.count as f32).collect();
+    let layers = RenderLayers::from_film(&film);
     let dir = tempfile::tempdir().unwrap();
     // 16 tiles of 64x64 per channel, 7 channels: a parallel writer that kept completion order
     // would almost never give the same order five times
     let files: Vec<Vec<u8>> = (0..5)
         .map(|i| {
             let path = dir.path().join(format!("{i}.exr"));
-            let img = ImageLayers {
-                width: film.width,
-                height: film.height,
-                rgb: &rgb,
-                extra: vec![("variance", &var)],
-                mono: vec![("count", &count)],
-                exposure: 0.0,
-            };
-            write_image(&path, &img).unwrap();
+            write_image(&path, &layers.layers(0.0)).unwrap();
             std::fs::read(&path).unwrap()
         })
         .collect();

@@ -83,6 +83,11 @@ impl Film {
         self.pixels.iter().flat_map(|p| p.variance_of_mean().map(to_f32)).collect()
     }
 
+    /// Samples per pixel, as `f32`.
+    pub fn count_f32(&self) -> Vec<f32> {
+        self.pixels.iter().map(|p| p.count as f32).collect()
+    }
+
     /// Mean of each channel over the whole image.
     pub fn channel_means(&self) -> [f64; 3] {
         let mut acc = [0.0; 3];

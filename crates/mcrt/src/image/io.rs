@@ -37,6 +37,41 @@ pub struct ImageLayers<'a> {
     pub exposure: f32,
 }
 
+/// The layers every render writes, owned: colour, the variance of each pixel mean (written
+/// as `variance.R/G/B`) and the samples per pixel (`count`, exact in `f32` up to 2^24, the
+/// largest spp; `mcrt merge` pools renders by it).
+pub struct RenderLayers {
+    pub width: u32,
+    pub height: u32,
+    pub rgb: Vec<f32>,
+    pub variance: Vec<f32>,
+    pub count: Vec<f32>,
+}
+
+impl RenderLayers {
+    pub fn from_film(film: &crate::film::Film) -> Self {
+        RenderLayers {
+            width: film.width,
+            height: film.height,
+            rgb: film.mean_rgb(),
+            variance: film.variance_rgb(),
+            count: film.count_f32(),
+        }
+    }
+
+    /// The layers to write, with `exposure` for PNG output.
+    pub fn layers(&self, exposure: f32) -> ImageLayers<'_> {
+        ImageLayers {
+            width: self.width,
+            height: self.height,
+            rgb: &self.rgb,
+            extra: vec![("variance", &self.variance)],
+            mono: vec![("count", &self.count)],
+            exposure,
+        }
+    }
+}
+
 fn temp_path(path: &Path) -> PathBuf {
     let name = path.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
     path.with_file_name(format!(".{name}.tmp-{}", std::process::id()))

@@ -13,7 +13,7 @@
 //! of `Q − n·m²` when the noise is small next to the mean. The result is written back as
 //! `m`, `v = D/((n − 1)·n)` (0 when `n < 2`) and `n`.
 
-use super::io::{read_exr_channels, ImageLayers};
+use super::io::{read_exr_channels, RenderLayers};
 use crate::error::Error;
 use crate::film::to_f32;
 use std::path::Path;
@@ -165,16 +165,8 @@ pub fn merge_files(paths: &[&Path]) -> Result<Moments, Error> {
 
 /// Writes pooled moments as a render's EXR layers (`R, G, B`, `variance.*`, `count`).
 pub fn write_render(path: &Path, m: &Moments) -> Result<(), Error> {
-    let (rgb, var, count) = (m.mean_rgb(), m.variance_rgb(), m.count_f32());
-    let img = ImageLayers {
-        width: m.width,
-        height: m.height,
-        rgb: &rgb,
-        extra: vec![("variance", &var)],
-        mono: vec![("count", &count)],
-        exposure: 0.0,
-    };
-    super::io::write_image(path, &img)
+    let r = RenderLayers { width: m.width, height: m.height, rgb: m.mean_rgb(), variance: m.variance_rgb(), count: m.count_f32() };
+    super::io::write_image(path, &r.layers(0.0))
 }
 
 #[cfg(test)]
