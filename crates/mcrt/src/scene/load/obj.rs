@@ -36,6 +36,9 @@ pub const MAX_OBJ_LINE_BYTES: usize = 64 << 20;
 pub struct ObjCounts {
     /// Lines of the file.
     pub lines: u64,
+    /// Statements followed by a comment on their line (`v 0 1 0 # top`): the parser gets a
+    /// copy of the text without comments when there are any.
+    pub trailing_comments: u64,
     /// `v` statements (vertex positions).
     pub positions: u64,
     /// `v` statements that also give a colour (six numbers).
@@ -84,15 +87,15 @@ pub fn load_obj_within(path: &Path, shown: &str, max_memory: Option<u64>) -> Res
     file.seek(SeekFrom::Start(0)).map_err(io)?;
     let mut text = Vec::with_capacity(len as usize);
     file.read_to_end(&mut text).map_err(io)?;
-    parse(&text, shown)
+    parse(&text, &counts, shown)
 }
 
 /// [`load_obj`] of the text of an OBJ file held in memory; `shown` names it in messages. The
 /// counts are checked against the limits; memory is not checked (the caller already holds the
 /// text, and [`check_mesh_memory`] takes the counts of [`count_obj_bytes`]).
 pub fn load_obj_bytes(text: &[u8], shown: &str) -> Result<Mesh, Error> {
-    scan(text, shown)?;
-    parse(text, shown)
+    let counts = scan(text, shown)?;
+    parse(text, &counts, shown)
 }
 
 /// The scan [`load_obj`] and [`load_obj_bytes`] make before parsing: every statement checked,
@@ -129,7 +132,9 @@ pub fn mesh_memory_bytes(c: &ObjCounts, file_len: u64) -> u64 {
     let corner_table = 80 * vertices;
     let tobj_meshes = tobj_vertex * vertices + 12 * tris;
     let ours = our_vertex * vertices + 12 * tris;
-    let parse = file_len + (statements + corner_table + tobj_meshes).max(tobj_meshes + ours);
+    // the text, and its copy without comments when lines have trailing ones
+    let text = if c.trailing_comments > 0 { 2 * file_len } else { file_len };
+    let parse = text + (statements + corner_table + tobj_meshes).max(tobj_meshes + ours);
     let bvh_build = size_of::<BuildRef>() as u64 + 4 * size_of::<Node>() as u64 + 4;
     let per_triangle = size_of::<Triangle>() as u64 + 12 + size_of::<Prim>() as u64 + bvh_build;
     let scene = ours + per_triangle * tris;
@@ -170,13 +175,9 @@ pub fn check_mesh_memory(c: &ObjCounts, file_len: u64, max_memory: Option<u64>, 
 
 /// `text` without its comments: `#` starts a comment anywhere on a line, as the scan reads
 /// it, while `tobj` knows only whole-line comments and takes the words of a trailing one for
-/// more numbers (`v 1 2 3 # top` fails as a colour). Borrowed when no line has a trailing
-/// comment, as in most files.
-fn without_trailing_comments(text: &[u8]) -> std::borrow::Cow<'_, [u8]> {
-    let trailing = |line: &[u8]| line.iter().position(|&b| b == b'#').is_some_and(|k| line[..k].iter().any(|b| !b.is_ascii_whitespace()));
-    if !text.split(|&b| b == b'\n').any(trailing) {
-        return std::borrow::Cow::Borrowed(text);
-    }
+/// more numbers (`v 1 2 3 # top` fails as a colour). Called only for a file whose scan found
+/// trailing comments.
+fn without_comments(text: &[u8]) -> Vec<u8> {
     let mut out = Vec::with_capacity(text.len());
     for (i, line) in text.split(|&b| b == b'\n').enumerate() {
         if i > 0 {
@@ -184,14 +185,14 @@ fn without_trailing_comments(text: &[u8]) -> std::borrow::Cow<'_, [u8]> {
         }
         out.extend_from_slice(line.split(|&b| b == b'#').next().unwrap_or(&[]));
     }
-    std::borrow::Cow::Owned(out)
+    out
 }
 
 /// The mesh of a file that passed the scan.
-fn parse(text: &[u8], shown: &str) -> Result<Mesh, Error> {
+fn parse(text: &[u8], counts: &ObjCounts, shown: &str) -> Result<Mesh, Error> {
     let opts = tobj::LoadOptions { triangulate: true, single_index: true, ignore_points: true, ignore_lines: true };
-    let text = without_trailing_comments(text);
-    let mut reader = std::io::BufReader::new(&text[..]);
+    let stripped = (counts.trailing_comments > 0).then(|| without_comments(text));
+    let mut reader = std::io::BufReader::new(stripped.as_deref().unwrap_or(text));
     let (models, _) = tobj::load_obj_buf(&mut reader, &opts, |_| Err(tobj::LoadError::OpenFileFailed))
         .map_err(|e| Error::scene(shown, 1, "obj", format!("cannot parse OBJ: {e}")))?;
     let mut mesh = Mesh::default();
@@ -304,6 +305,9 @@ impl Scan {
         let l = raw.split('#').next().unwrap_or("");
         let mut args = l.split_whitespace();
         let Some(tag) = args.next() else { return Ok(()) };
+        if l.len() < raw.len() {
+            c.trailing_comments += 1;
+        }
         let finite = |a: &str, what: &'static str| -> Result<f32, (&'static str, String)> {
             match a.parse::<f32>() {
                 Ok(v) if v.is_finite() => Ok(v),
@@ -480,6 +484,8 @@ mod tests {
         assert_eq!(with.positions, without.positions);
         assert_eq!(with.indices, without.indices);
         assert_eq!(with.indices.len(), 1);
+        let text: &[u8] = b"# a triangle\nv 0 0 0 # origin\nv 1 0 0\r\nv 0 1 0\t# top\nf 1 2 3 # the face\n# end";
+        assert_eq!(count_obj_bytes(text, "t.obj").unwrap().trailing_comments, 3);
     }
 
     #[test]
@@ -490,6 +496,7 @@ mod tests {
         // vertices: 5 positions in the first object, 3 corners in the second
         let expect = ObjCounts {
             lines: 15,
+            trailing_comments: 0,
             positions: 5,
             colours: 0,
             tex_coords: 1,
