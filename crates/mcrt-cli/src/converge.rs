@@ -7,16 +7,16 @@
 //!
 //! The progressive renders, the reference and the list parsing are shared with `mcrt study`.
 
+use crate::args::{self, open_scene, parse_sampler, resolve_spec, spec_text};
 use crate::plot::{self, Curve, Panel, Stroke, PALETTE};
 use anyhow::Result;
 use clap::Args;
 use mcrt::film::Film;
 use mcrt::image::metrics::{compare, first_non_finite, Crop, Metrics, RELMSE_EPS};
 use mcrt::image::{read_exr_channels, read_pfm};
-use mcrt::integrator::{Integrator, IntegratorSpec};
+use mcrt::integrator::Integrator;
 use mcrt::render::{render, validate, Budget, RenderControl, RenderSettings, MAX_SPP};
 use mcrt::sampling::SamplerKind;
-use mcrt::scene::{load_scene, SceneSource};
 use mcrt::{Error, Scene};
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
@@ -28,10 +28,12 @@ pub struct ConvergeArgs {
     /// Integrator and options, `name:key=value,…`, as for `mcrt render` (default: the scene's).
     #[arg(short = 'i', long = "integrator", value_name = "SPEC")]
     pub integrator: Option<String>,
-    /// The image the error is measured against (.exr or .pfm, the scene's size), e.g. a long
+    /// The image the error is measured against (.exr or .pfm, of the scene's size or --size), e.g. a long
     /// render or an `mcrt merge` of several seeds. Required.
     #[arg(long, value_name = "REF.exr")]
     pub reference: Option<PathBuf>,
+    #[arg(long, value_name = "WxH", value_parser = args::parse_size, allow_hyphen_values = true, help = args::SIZE_HELP)]
+    pub size: Option<(u32, u32)>,
     /// Total samples per pixel at each step, e.g. 1,2,4,8; an increasing list renders one
     /// film progressively.
     #[arg(long, value_name = "N1,N2,…", conflicts_with = "time")]
@@ -69,49 +71,6 @@ const CONVERGE_FILES: [&str; 2] = ["convergence.csv", "convergence.svg"];
 
 // ---------------------------------------------------------------------------------------
 // Shared with `mcrt study`
-
-/// The integrator spec of a run: `-i` overrides the scene's `[integrator]` when the names
-/// agree (as in `mcrt render`); with neither, `path`.
-pub fn resolve_spec(scene: &Scene, cli: Option<&str>) -> Result<IntegratorSpec, Error> {
-    Ok(match (&scene.integrator, cli) {
-        (Some(s), Some(c)) => s.overridden_by(&IntegratorSpec::parse_cli(c)?),
-        (None, Some(c)) => IntegratorSpec::parse_cli(c)?,
-        (Some(s), None) => s.clone(),
-        (None, None) => IntegratorSpec::parse_cli("path")?,
-    })
-}
-
-/// A spec written out in full as `name:key=value,…`, the options in alphabetical order.
-pub fn spec_text(spec: &IntegratorSpec) -> String {
-    let opts: Vec<String> = spec
-        .options
-        .iter()
-        .map(|(k, v)| match v.as_str() {
-            Some(s) => format!("{k}={s}"),
-            None => format!("{k}={v}"),
-        })
-        .collect();
-    if opts.is_empty() {
-        spec.name.clone()
-    } else {
-        format!("{}:{}", spec.name, opts.join(","))
-    }
-}
-
-/// `--sampler`, or the scene's sampler.
-pub fn parse_sampler(scene_default: SamplerKind, arg: Option<&str>) -> Result<SamplerKind, Error> {
-    match arg {
-        None => Ok(scene_default),
-        Some("independent") => Ok(SamplerKind::Independent),
-        Some("stratified") => Ok(SamplerKind::Stratified),
-        Some(other) => Err(Error::Invalid(format!("--sampler: unknown sampler `{other}`; allowed: {}", SamplerKind::NAMES.join(", ")))),
-    }
-}
-
-/// Loads a scene given on the command line (a file or a built-in name).
-pub fn open_scene(arg: &str) -> Result<Scene, Error> {
-    load_scene(&SceneSource::resolve(arg)?)
-}
 
 /// Threads, seed and sampler: what every render of a run shares.
 #[derive(Clone, Copy, Debug)]
@@ -422,7 +381,7 @@ pub fn run(a: ConvergeArgs) -> Result<()> {
     };
     let crop_arg = a.crop.as_deref().map(|t| Crop::parse(t).map_err(|e| Error::Invalid(format!("--crop: {e}")))).transpose()?;
     plot::check_out_dir("--out", &a.out, &CONVERGE_FILES)?;
-    let scene = open_scene(&a.scene)?;
+    let scene = open_scene(&a.scene, a.size)?;
     let spec = resolve_spec(&scene, a.integrator.as_deref())?;
     let integrator = Integrator::from_spec(&spec)?;
     let base = Base { threads: a.threads, seed: a.seed, sampler: parse_sampler(scene.sampler, a.sampler.as_deref())? };

@@ -3,6 +3,7 @@
 //! With no arguments it renders the built-in `cornell` scene to `cornell.exr` and
 //! `cornell.png`. Every error is one line, `error: …`, with exit code 2.
 
+mod args;
 mod compare;
 mod converge;
 mod integrate;

@@ -11,6 +11,7 @@
 //! rendered in a second pass after the colour, skipped when a signal stopped the colour
 //! render; a signal during that pass drops them (the colour is still written).
 
+use crate::args::{self, parse_sampler, resolve_spec};
 use crate::progress::{self, stop};
 use anyhow::Result;
 use clap::Args;
@@ -18,9 +19,8 @@ use mcrt::aov::{self, AovKind, AovSet, Aovs};
 use mcrt::checkpoint::{self, RenderIdentity};
 use mcrt::film::Film;
 use mcrt::image::{write_image, write_image_tagged, write_png_rgb8, ExrTag, ImageFormat, ImageLayers, RenderLayers};
-use mcrt::integrator::{Integrator, IntegratorSpec};
+use mcrt::integrator::Integrator;
 use mcrt::render::{film_memory_bytes, human_bytes, render_with, Budget, RenderControl, RenderSettings, RenderStats, Resume};
-use mcrt::sampling::SamplerKind;
 use mcrt::scene::{load_scene_with, LoadOptions, SceneSource};
 use mcrt::Error;
 use std::io::Write;
@@ -38,9 +38,7 @@ pub struct RenderArgs {
     /// Render for this many seconds instead (whole passes; the image has uniform spp).
     #[arg(long)]
     pub time: Option<f64>,
-    /// Film size WIDTHxHEIGHT instead of the scene's `[film]` (e.g. 128x128 for a quick
-    /// look); the field of view stays on the camera's `fov_axis`.
-    #[arg(long, value_name = "WxH", value_parser = parse_size, allow_hyphen_values = true)]
+    #[arg(long, value_name = "WxH", value_parser = args::parse_size, allow_hyphen_values = true, help = args::SIZE_HELP)]
     pub size: Option<(u32, u32)>,
     /// Worker threads (default: one per core).
     #[arg(long, default_value_t = 0)]
@@ -343,21 +341,9 @@ pub fn run(a: RenderArgs) -> Result<()> {
     }
     // meshes are held against --max-memory before they are parsed, the film after the scene
     let scene = load_scene_with(&src, &LoadOptions { max_memory, film_size: a.size })?;
-    let spec = match (&scene.integrator, &a.integrator) {
-        (Some(s), Some(cli)) => s.overridden_by(&IntegratorSpec::parse_cli(cli)?),
-        (None, Some(cli)) => IntegratorSpec::parse_cli(cli)?,
-        (Some(s), None) => s.clone(),
-        (None, None) => IntegratorSpec::parse_cli("path")?,
-    };
+    let spec = resolve_spec(&scene, a.integrator.as_deref())?;
     let integrator = Integrator::from_spec(&spec)?;
-    let sampler = match a.sampler.as_deref() {
-        None => scene.sampler,
-        Some("independent") => SamplerKind::Independent,
-        Some("stratified") => SamplerKind::Stratified,
-        Some(other) => {
-            return Err(Error::Invalid(format!("--sampler: unknown sampler `{other}`; allowed: {}", SamplerKind::NAMES.join(", "))).into())
-        }
-    };
+    let sampler = parse_sampler(scene.sampler, a.sampler.as_deref())?;
     let budget = match (a.spp, a.time) {
         (_, Some(t)) => Budget::Time(t),
         (Some(n), None) => Budget::Spp(n),
@@ -515,15 +501,4 @@ pub fn run(a: RenderArgs) -> Result<()> {
         std::process::exit(stop::exit_code(sig));
     }
     Ok(())
-}
-
-/// `WIDTHxHEIGHT`, each side in 1..=16384 (`--size`).
-fn parse_size(s: &str) -> Result<(u32, u32), String> {
-    let bad = || format!("expected WIDTHxHEIGHT with each side in 1..={}, e.g. 256x256; got `{s}`", mcrt::scene::build::MAX_RESOLUTION);
-    let (w, h) = s.split_once(['x', 'X']).ok_or_else(bad)?;
-    let side = |t: &str| t.trim().parse::<u32>().ok().filter(|&v| (1..=mcrt::scene::build::MAX_RESOLUTION).contains(&(v as i64)));
-    match (side(w), side(h)) {
-        (Some(w), Some(h)) => Ok((w, h)),
-        _ => Err(bad()),
-    }
 }

@@ -7,7 +7,8 @@
 //! Without `--reference`, a reference is rendered first (budget stated on the page and in
 //! the terminal) and saved as `reference.exr`.
 
-use crate::converge::{open_scene, parse_sampler, resolve_spec, sci, spec_text, Base, Floor, Progressive, Reference, Steps};
+use crate::args::{self, open_scene, parse_sampler, resolve_spec, spec_text};
+use crate::converge::{sci, Base, Floor, Progressive, Reference, Steps};
 use crate::plot::{self, Curve, Panel, Stroke, PALETTE};
 use anyhow::Result;
 use clap::Args;
@@ -30,13 +31,15 @@ pub struct StudyArgs {
     /// `[integrator]` when the names agree). Repeat for each estimator to compare.
     #[arg(short = 'i', long = "integrator", value_name = "SPEC", required = true)]
     pub integrators: Vec<String>,
+    #[arg(long, value_name = "WxH", value_parser = args::parse_size, allow_hyphen_values = true, help = args::SIZE_HELP)]
+    pub size: Option<(u32, u32)>,
     /// Seconds of rendering for each estimator (equal time).
     #[arg(long, value_name = "SECONDS", conflicts_with = "spp")]
     pub time: Option<f64>,
     /// Samples per pixel for each estimator instead (equal spp).
     #[arg(long, value_name = "N")]
     pub spp: Option<u32>,
-    /// The reference image (.exr or .pfm, the scene's size). Without it one is rendered
+    /// The reference image (.exr or .pfm, of the scene's size or --size). Without it one is rendered
     /// first and saved as DIR/reference.exr.
     #[arg(long, value_name = "REF.exr")]
     pub reference: Option<PathBuf>,
@@ -137,7 +140,7 @@ pub fn run(a: StudyArgs) -> Result<()> {
     let names = file_names(a.integrators.len(), a.reference.is_none());
     let name_refs: Vec<&str> = names.iter().map(String::as_str).collect();
     plot::check_out_dir("--out", &a.out, &name_refs)?;
-    let scene = open_scene(&a.scene)?;
+    let scene = open_scene(&a.scene, a.size)?;
     let sampler = parse_sampler(scene.sampler, a.sampler.as_deref())?;
     let base = Base { threads: a.threads, seed: a.seed, sampler };
     validate(&base.settings(budget))?;

@@ -2,76 +2,20 @@
 //! it leaves bit-identical, the refusals (one line, exit code 2, nothing written) and a
 //! render stopped by a signal, which skips the AOV pass.
 
+mod common;
+
+use common::Dir;
 use mcrt::image::{read_exr_channels, ExrChannels};
-use std::collections::BTreeSet;
-use std::path::{Path, PathBuf};
-use std::process::{Command, Output, Stdio};
+use std::path::Path;
 use std::time::Duration;
-
-fn mcrt() -> Command {
-    let mut c = Command::new(env!("CARGO_BIN_EXE_mcrt"));
-    c.env_remove("RUST_BACKTRACE");
-    c
-}
-
-/// The Cornell box at `size`² pixels, as a scene file.
-fn cornell(size: u32) -> String {
-    let text = include_str!("../../../scenes/cornell.toml");
-    text.replace("width = 256", &format!("width = {size}")).replace("height = 256", &format!("height = {size}"))
-}
 
 const SIDE: u32 = 48;
 
-struct Dir {
-    tmp: tempfile::TempDir,
-}
-
-impl Dir {
-    fn new() -> Self {
-        let d = Dir { tmp: tempfile::tempdir().expect("temp dir") };
-        std::fs::write(d.file("s.toml"), cornell(SIDE)).expect("write");
-        d
-    }
-
-    fn file(&self, name: &str) -> PathBuf {
-        self.tmp.path().join(name)
-    }
-
-    fn run(&self, args: &[&str]) -> Output {
-        mcrt().args(args).current_dir(self.tmp.path()).output().expect("run mcrt")
-    }
-
-    fn ok(&self, args: &[&str]) -> String {
-        let out = self.run(args);
-        let stderr = String::from_utf8_lossy(&out.stderr);
-        assert!(out.status.success(), "mcrt {}: {:?}\n{stderr}", args.join(" "), out.status);
-        String::from_utf8_lossy(&out.stdout).into_owned()
-    }
-
-    fn names(&self) -> BTreeSet<String> {
-        std::fs::read_dir(self.tmp.path()).unwrap().flatten().map(|e| e.file_name().to_string_lossy().into_owned()).collect()
-    }
-
-    /// Runs `mcrt` expecting a clean refusal: exit code 2, one line `error: …` containing each
-    /// of `needles`, nothing on stdout, and no file created or removed.
-    fn fails(&self, args: &[&str], needles: &[&str]) -> String {
-        let before = self.names();
-        let out = self.run(args);
-        let after = self.names();
-        let stderr = String::from_utf8_lossy(&out.stderr).into_owned();
-        let ctx = format!("mcrt {}\nstderr: {stderr:?}", args.join(" "));
-        assert_eq!(out.status.code(), Some(2), "{ctx}");
-        assert!(out.stdout.is_empty(), "{ctx}");
-        assert!(!stderr.contains("panicked") && !stderr.contains("internal error"), "{ctx}");
-        let lines: Vec<&str> = stderr.lines().collect();
-        assert_eq!(lines.len(), 1, "one line: {ctx}");
-        let msg = lines[0].strip_prefix("error: ").unwrap_or_else(|| panic!("`error: `: {ctx}"));
-        for n in needles {
-            assert!(msg.contains(n), "expected `{n}`: {ctx}");
-        }
-        assert_eq!(before, after, "nothing written: {ctx}");
-        msg.to_string()
-    }
+/// A temporary folder holding `s.toml`, the Cornell box at SIDE² pixels.
+fn new_dir() -> Dir {
+    let d = Dir::new();
+    d.small_cornell("s.toml", SIDE);
+    d
 }
 
 fn exr(path: &Path) -> ExrChannels {
@@ -107,7 +51,7 @@ const AOV_CHANNELS: [&str; 14] = [
 
 #[test]
 fn every_aov_as_exr_layers_and_pngs_and_the_colour_unchanged() {
-    let d = Dir::new();
+    let d = new_dir();
     let common = ["render", "s.toml", "--spp", "4", "--seed", "5", "-i", "direct:strategy=mis"];
     let out = d.ok(&[&common[..], &["--aov", "albedo,normal,depth", "--aov", "mis", "-o", "a.exr", "-o", "a.png"]].concat());
     assert!(out.contains(", AOVs albedo,normal,depth,mis in "), "{out}");
@@ -166,7 +110,7 @@ fn every_aov_as_exr_layers_and_pngs_and_the_colour_unchanged() {
 
 #[test]
 fn mis_needs_the_direct_mis_integrator() {
-    let d = Dir::new();
+    let d = new_dir();
     for integrator in ["path", "direct:strategy=light"] {
         d.fails(
             &["render", "s.toml", "--spp", "1", "-i", integrator, "--aov", "albedo,mis", "-o", "a.exr", "-o", "a.png"],
@@ -177,7 +121,7 @@ fn mis_needs_the_direct_mis_integrator() {
 
 #[test]
 fn unknown_kind_lists_the_allowed_ones() {
-    let d = Dir::new();
+    let d = new_dir();
     d.fails(&["render", "s.toml", "--spp", "1", "--aov", "foo", "-o", "a.exr"], &["--aov", "foo", "albedo, normal, depth, mis"]);
     d.fails(&["render", "s.toml", "--spp", "1", "--aov", "depth,,normal", "-o", "a.exr"], &["--aov", "albedo, normal, depth, mis"]);
 }
@@ -186,14 +130,21 @@ fn unknown_kind_lists_the_allowed_ones() {
 /// hold the colour only, and the exit code is still 130.
 #[test]
 fn a_stopped_render_skips_the_aovs() {
-    let d = Dir::new();
-    let child = mcrt()
-        .args(["render", "s.toml", "--spp", "1000000", "-i", "direct:strategy=mis", "--aov", "albedo,mis", "-o", "a.exr", "-o", "a.png"])
-        .current_dir(d.tmp.path())
-        .stdout(Stdio::piped())
-        .stderr(Stdio::piped())
-        .spawn()
-        .expect("run mcrt");
+    let d = new_dir();
+    let child = d.spawn(&[
+        "render",
+        "s.toml",
+        "--spp",
+        "1000000",
+        "-i",
+        "direct:strategy=mis",
+        "--aov",
+        "albedo,mis",
+        "-o",
+        "a.exr",
+        "-o",
+        "a.png",
+    ]);
     // long enough for the signal handler to be installed and a pass or two to finish
     std::thread::sleep(Duration::from_millis(1500));
     // SAFETY: kill with the pid of a child process that has not been waited for

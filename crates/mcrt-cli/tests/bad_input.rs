@@ -2,9 +2,10 @@
 //! line on stderr, `error: FILE:LINE: field: reason` for scene files (or `error: --flag: …`
 //! for flags), leave no output or temporary file behind, and never panic.
 
-use std::collections::BTreeSet;
+mod common;
+
+use common::Dir;
 use std::path::{Path, PathBuf};
-use std::process::Command;
 
 /// A tiny valid scene: 8x8 film, 1 spp, a diffuse sphere under a rectangular light.
 /// `BASE` ends with a newline, so appended text starts on line `BASE_LINES + 1`.
@@ -33,91 +34,12 @@ to_world = [{ translate = [0, 3, 0] }, { rotate = { axis = [1, 0, 0], angle = 90
 emitter = { radiance = 5 }
 "#;
 
-struct Run {
-    code: Option<i32>,
-    stdout: String,
-    stderr: String,
+/// Scene-file refusals, on top of [`Dir::fails`].
+trait SceneFails {
+    fn scene_fails(&self, text: &str, line: usize, field: &str, needles: &[&str]) -> String;
 }
 
-/// A temporary folder to run `mcrt` in.
-struct Dir {
-    tmp: tempfile::TempDir,
-}
-
-impl Dir {
-    fn new() -> Self {
-        Dir { tmp: tempfile::tempdir().expect("temp dir") }
-    }
-
-    fn path(&self) -> &Path {
-        self.tmp.path()
-    }
-
-    /// Writes `text` to `name` (relative to the folder, creating sub-folders).
-    fn write(&self, name: &str, text: impl AsRef<[u8]>) -> PathBuf {
-        let p = self.path().join(name);
-        if let Some(d) = p.parent() {
-            std::fs::create_dir_all(d).expect("create folder");
-        }
-        std::fs::write(&p, text).expect("write file");
-        p
-    }
-
-    /// Every file and folder below the temp folder, relative to it.
-    fn listing(&self) -> BTreeSet<PathBuf> {
-        fn walk(root: &Path, d: &Path, out: &mut BTreeSet<PathBuf>) {
-            for e in std::fs::read_dir(d).expect("read folder").flatten() {
-                let p = e.path();
-                out.insert(p.strip_prefix(root).expect("below root").to_path_buf());
-                if p.is_dir() {
-                    walk(root, &p, out);
-                }
-            }
-        }
-        let mut out = BTreeSet::new();
-        walk(self.path(), self.path(), &mut out);
-        out
-    }
-
-    fn run(&self, args: &[&str]) -> Run {
-        let out = Command::new(env!("CARGO_BIN_EXE_mcrt"))
-            .args(args)
-            .current_dir(self.path())
-            .env_remove("RUST_BACKTRACE")
-            .output()
-            .expect("run mcrt");
-        Run {
-            code: out.status.code(),
-            stdout: String::from_utf8_lossy(&out.stdout).into_owned(),
-            stderr: String::from_utf8_lossy(&out.stderr).into_owned(),
-        }
-    }
-
-    /// Runs `mcrt` expecting a clean failure; returns the error line (without `error: `).
-    /// Checks: exit code 2, one line on stderr starting with `error: `, nothing on stdout, no
-    /// panic, no file created or left behind, and that the line contains each of `needles`.
-    fn fails(&self, args: &[&str], needles: &[&str]) -> String {
-        let before = self.listing();
-        let r = self.run(args);
-        let after = self.listing();
-        let ctx = format!("mcrt {}\nstderr: {:?}\nstdout: {:?}", args.join(" "), r.stderr, r.stdout);
-        assert!(!r.stderr.contains("panicked") && !r.stderr.contains("internal error"), "panic: {ctx}");
-        assert!(!r.stderr.contains("RUST_BACKTRACE"), "backtrace hint: {ctx}");
-        assert_eq!(r.code, Some(2), "exit code: {ctx}");
-        let lines: Vec<&str> = r.stderr.lines().collect();
-        assert_eq!(lines.len(), 1, "stderr must be exactly one line: {ctx}");
-        assert!(r.stderr.ends_with('\n'), "stderr must end with a newline: {ctx}");
-        let msg = lines[0].strip_prefix("error: ").unwrap_or_else(|| panic!("must start with `error: `: {ctx}"));
-        assert!(r.stdout.is_empty(), "nothing on stdout: {ctx}");
-        let created: Vec<_> = after.difference(&before).collect();
-        let removed: Vec<_> = before.difference(&after).collect();
-        assert!(created.is_empty() && removed.is_empty(), "files created {created:?} / removed {removed:?}: {ctx}");
-        for n in needles {
-            assert!(msg.contains(n), "expected `{n}` in the message: {ctx}");
-        }
-        msg.to_string()
-    }
-
+impl SceneFails for Dir {
     /// Writes `text` as `s.toml` and renders it, expecting a clean failure whose message
     /// starts with `s.toml:LINE: FIELD: ` and contains `needles`.
     fn scene_fails(&self, text: &str, line: usize, field: &str, needles: &[&str]) -> String {

@@ -2,6 +2,9 @@
 //! the first ones are named by pixel and sample index, the same for any thread count or pass
 //! split, and `--debug-sample` recomputes any sample exactly as the render took it.
 
+mod common;
+
+use common::Dir;
 use mcrt::bsdf::{Bsdf, Diffuse};
 use mcrt::debug::debug_sample;
 use mcrt::film::Film;
@@ -11,14 +14,10 @@ use mcrt::render::{render, render_with, BadSample, Budget, RenderControl, Render
 use mcrt::sampling::SamplerKind;
 use mcrt::scene::load::Source;
 use mcrt::Scene;
-use std::path::Path;
-use std::process::Command;
 
 /// The Cornell box at `size × size`, with the light's radiance replaced by `radiance`.
 fn cornell(size: u32, radiance: Option<&str>) -> String {
-    let mut t = include_str!("../../../scenes/cornell.toml")
-        .replace("width = 256", &format!("width = {size}"))
-        .replace("height = 256", &format!("height = {size}"));
+    let mut t = common::cornell_toml(size);
     if let Some(r) = radiance {
         let start = t.find("emitter = { radiance = ").expect("the light");
         let end = start + t[start..].find('}').unwrap() + 1;
@@ -36,11 +35,6 @@ fn scene_of(text: &str) -> (Scene, Integrator) {
 
 fn settings(spp: u32, threads: usize, sampler: SamplerKind) -> RenderSettings {
     RenderSettings { budget: Budget::Spp(spp), threads, seed: 5, sampler }
-}
-
-fn mcrt(dir: &Path, args: &[&str]) -> (i32, String, String) {
-    let out = Command::new(env!("CARGO_BIN_EXE_mcrt")).args(args).current_dir(dir).output().unwrap();
-    (out.status.code().unwrap_or(-1), String::from_utf8_lossy(&out.stdout).into_owned(), String::from_utf8_lossy(&out.stderr).into_owned())
 }
 
 /// A white wall whose reflectance is NaN: every path that reaches it gives a NaN sample,
@@ -115,11 +109,10 @@ fn debug_sample_gives_the_value_the_render_took() {
 
 #[test]
 fn summary_names_bad_samples_and_debug_sample_shows_the_path() {
-    let dir = tempfile::tempdir().unwrap();
+    let dir = Dir::new();
     // a light at the largest f32 radiance: a path that adds light twice overflows to inf
-    std::fs::write(dir.path().join("hot.toml"), cornell(16, Some("3.4e38"))).unwrap();
-    let (code, out, err) = mcrt(dir.path(), &["render", "hot.toml", "--spp", "16", "-o", "hot.exr", "--threads", "2"]);
-    assert_eq!(code, 0, "{err}");
+    dir.write("hot.toml", cornell(16, Some("3.4e38")));
+    let out = dir.ok(&["render", "hot.toml", "--spp", "16", "-o", "hot.exr", "--threads", "2"]);
     let at = out.find(" bad samples (NaN/inf/negative, set to 0; first by sample index: ").unwrap_or_else(|| panic!("{out}"));
     let count: u64 = out[..at].rsplit(' ').next().unwrap().parse().unwrap();
     assert!(count > 0);
@@ -135,12 +128,12 @@ fn summary_names_bad_samples_and_debug_sample_shows_the_path() {
         .collect();
     assert!(!first.is_empty() && first.len() <= 8, "{out}");
     // the colour stays finite (the variance layer, in f32, may not: squares of 3.4e38)
-    let img = mcrt::image::read_exr_channels(&dir.path().join("hot.exr")).unwrap();
+    let img = mcrt::image::read_exr_channels(&dir.file("hot.exr")).unwrap();
     for c in ["R", "G", "B"] {
         assert!(img.get(c).unwrap().iter().all(|x| x.is_finite()), "channel {c}");
     }
     // one thread names the same ones
-    let (_, out1, _) = mcrt(dir.path(), &["render", "hot.toml", "--spp", "16", "-o", "hot1.exr", "--threads", "1"]);
+    let out1 = dir.ok(&["render", "hot.toml", "--spp", "16", "-o", "hot1.exr", "--threads", "1"]);
     assert_eq!(
         out1[out1.find(" bad samples").unwrap()..out1.find(" -> ").unwrap()],
         out[out.find(" bad samples").unwrap()..out.find(" -> ").unwrap()]
@@ -148,8 +141,7 @@ fn summary_names_bad_samples_and_debug_sample_shows_the_path() {
 
     let (x, y, i) = first[0];
     let spec = format!("{x},{y},{i}");
-    let (code, text, err) = mcrt(dir.path(), &["render", "hot.toml", "--spp", "16", "--debug-sample", &spec]);
-    assert_eq!(code, 0, "{err}");
+    let text = dir.ok(&["render", "hot.toml", "--spp", "16", "--debug-sample", &spec]);
     assert!(text.starts_with(&format!("sample {i} of pixel ({x}, {y}) of cornell, seed 0, independent sampler\n")), "{text}");
     for needle in
         ["camera ray", "vertex 1: shape", "emission of light 0", "bsdf sample: direction", "pdf = ", "roulette q = ", "path ends: "]
@@ -160,8 +152,7 @@ fn summary_names_bad_samples_and_debug_sample_shows_the_path() {
     assert!(text.contains("MIS weight = "), "{text}");
     assert!(text.trim_end().ends_with("is a bad sample (NaN, infinite or negative): the film gets 0 instead"), "{text}");
     // no file is written
-    let names: Vec<String> =
-        std::fs::read_dir(dir.path()).unwrap().flatten().map(|e| e.file_name().to_string_lossy().into_owned()).collect();
+    let names = dir.names();
     assert_eq!(names.len(), 3, "{names:?}");
 
     // out of range
@@ -171,16 +162,14 @@ fn summary_names_bad_samples_and_debug_sample_shows_the_path() {
         ("1,2", "expected X,Y,I"),
         ("a,b,c", "expected X,Y,I"),
     ] {
-        let (code, out, err) = mcrt(dir.path(), &["render", "hot.toml", "--spp", "16", "--debug-sample", bad]);
-        assert_eq!(code, 2, "{bad}: {out}{err}");
-        assert!(err.starts_with("error: --debug-sample: ") && err.contains(needle) && err.lines().count() == 1, "{bad}: {err}");
+        let msg = dir.fails(&["render", "hot.toml", "--spp", "16", "--debug-sample", bad], &[needle]);
+        assert!(msg.starts_with("--debug-sample: "), "{bad}: {msg}");
     }
 }
 
 #[test]
 fn debug_sample_of_other_integrators_prints_the_value() {
-    let dir = tempfile::tempdir().unwrap();
-    let (code, text, err) = mcrt(dir.path(), &["render", "cornell", "--spp", "4", "-i", "direct", "--debug-sample", "128,128,2"]);
-    assert_eq!(code, 0, "{err}");
+    let dir = Dir::new();
+    let text = dir.ok(&["render", "cornell", "--spp", "4", "-i", "direct", "--debug-sample", "128,128,2"]);
     assert!(text.contains("vertex by vertex only for the path integrator") && text.contains("(added to the film)"), "{text}");
 }

@@ -6,123 +6,19 @@
 //! The scene is the Cornell box at 64x64; at 384 spp a render takes one to three seconds on
 //! two cores, long enough to be stopped early, half-way and near its end.
 
-use std::path::{Path, PathBuf};
-use std::process::{Child, Command, Output, Stdio};
+mod common;
+
+use common::{checkpoint_spp, signal, wait_for_spp, Dir};
+use std::path::Path;
 use std::time::{Duration, Instant};
 
 const SPP: u32 = 384;
 
-fn mcrt() -> Command {
-    let mut c = Command::new(env!("CARGO_BIN_EXE_mcrt"));
-    c.env_remove("RUST_BACKTRACE");
-    c
-}
-
-struct Dir {
-    tmp: tempfile::TempDir,
-}
-
-impl Dir {
-    fn new() -> Self {
-        let d = Dir { tmp: tempfile::tempdir().expect("temp dir") };
-        d.write("s.toml", &cornell(64));
-        d
-    }
-
-    fn path(&self) -> &Path {
-        self.tmp.path()
-    }
-
-    fn file(&self, name: &str) -> PathBuf {
-        self.path().join(name)
-    }
-
-    fn write(&self, name: &str, text: &str) {
-        std::fs::write(self.file(name), text).expect("write");
-    }
-
-    fn run(&self, args: &[&str]) -> Output {
-        mcrt().args(args).current_dir(self.path()).output().expect("run mcrt")
-    }
-
-    /// Runs `mcrt`, which must succeed; returns its stdout.
-    fn ok(&self, args: &[&str]) -> String {
-        let out = self.run(args);
-        let stderr = String::from_utf8_lossy(&out.stderr);
-        assert!(out.status.success(), "mcrt {}: {:?}\n{stderr}", args.join(" "), out.status);
-        String::from_utf8_lossy(&out.stdout).into_owned()
-    }
-
-    fn names(&self) -> Vec<String> {
-        let mut v: Vec<String> =
-            std::fs::read_dir(self.path()).unwrap().flatten().map(|e| e.file_name().to_string_lossy().into_owned()).collect();
-        v.sort();
-        v
-    }
-
-    /// Runs `mcrt` expecting a clean refusal: exit code 2, one line `error: …` containing
-    /// each of `needles`, nothing on stdout, and no file created, removed or changed.
-    fn fails(&self, args: &[&str], needles: &[&str]) -> String {
-        let contents = || -> Vec<(String, Vec<u8>)> {
-            self.names().into_iter().map(|n| (n.clone(), std::fs::read(self.file(&n)).unwrap_or_default())).collect()
-        };
-        let before = contents();
-        let out = self.run(args);
-        let after = contents();
-        let stderr = String::from_utf8_lossy(&out.stderr).into_owned();
-        let ctx = format!("mcrt {}\nstderr: {stderr:?}", args.join(" "));
-        assert_eq!(out.status.code(), Some(2), "{ctx}");
-        assert!(out.stdout.is_empty(), "{ctx}");
-        assert!(!stderr.contains("panicked") && !stderr.contains("internal error"), "{ctx}");
-        let lines: Vec<&str> = stderr.lines().collect();
-        assert_eq!(lines.len(), 1, "one line: {ctx}");
-        let msg = lines[0].strip_prefix("error: ").unwrap_or_else(|| panic!("`error: `: {ctx}"));
-        for n in needles {
-            assert!(msg.contains(n), "expected `{n}`: {ctx}");
-        }
-        assert!(before == after, "files changed: {ctx}");
-        msg.to_string()
-    }
-
-    fn spawn(&self, args: &[&str]) -> Child {
-        mcrt().args(args).current_dir(self.path()).stdout(Stdio::piped()).stderr(Stdio::piped()).spawn().expect("spawn mcrt")
-    }
-}
-
-/// The Cornell box with a `size × size` film.
-fn cornell(size: u32) -> String {
-    let text = include_str!("../../../scenes/cornell.toml");
-    text.replace("width = 256", &format!("width = {size}")).replace("height = 256", &format!("height = {size}"))
-}
-
-/// The spp field of a checkpoint (see crates/mcrt/src/checkpoint.rs): after the 24-byte
-/// header, width, height, seed (8 bytes), sampler and sample plan.
-fn checkpoint_spp(path: &Path) -> Option<u32> {
-    let b = std::fs::read(path).ok()?;
-    let at = 24 + 4 + 4 + 8 + 4 + 4;
-    Some(u32::from_le_bytes(b.get(at..at + 4)?.try_into().ok()?))
-}
-
-fn signal(child: &Child, sig: i32) {
-    // SAFETY: kill with the pid of a child process that has not been waited for
-    let r = unsafe { libc::kill(child.id() as libc::pid_t, sig) };
-    assert_eq!(r, 0, "kill");
-}
-
-/// Waits until the checkpoint `path` holds at least `spp` samples per pixel (or the
-/// process ends).
-fn wait_for_spp(child: &mut Child, path: &Path, spp: u32) {
-    let t0 = Instant::now();
-    loop {
-        if checkpoint_spp(path).is_some_and(|s| s >= spp) {
-            return;
-        }
-        if child.try_wait().expect("try_wait").is_some() {
-            return;
-        }
-        assert!(t0.elapsed() < Duration::from_secs(60), "no checkpoint with {spp} spp after 60 s");
-        std::thread::sleep(Duration::from_millis(5));
-    }
+/// A temporary folder holding `s.toml`, the Cornell box at 64x64.
+fn new_dir() -> Dir {
+    let d = Dir::new();
+    d.small_cornell("s.toml", 64);
+    d
 }
 
 /// Colour, variance and count of an EXR render, as bits.
@@ -211,7 +107,7 @@ fn resume_and_compare(d: &Dir, from: u32) {
 
 #[test]
 fn stopped_and_resumed_renders_equal_one_render() {
-    let d = Dir::new();
+    let d = new_dir();
     reference(&d);
     // early (just after the first pass), half-way (mid-pass: passes last a quarter of a
     // second and the signal comes at a random point of one), and near the end
@@ -224,7 +120,7 @@ fn stopped_and_resumed_renders_equal_one_render() {
 
 #[test]
 fn stopped_twice_by_sigterm_and_sigint() {
-    let d = Dir::new();
+    let d = new_dir();
     reference(&d);
     let first = stop_at(&d, SPP / 4, Duration::ZERO, libc::SIGTERM, false);
     // the resumed render is stopped again and resumed again
@@ -235,7 +131,7 @@ fn stopped_twice_by_sigterm_and_sigint() {
 
 #[test]
 fn a_finished_checkpoint_grows_by_more_spp() {
-    let d = Dir::new();
+    let d = new_dir();
     reference(&d);
     d.ok(&["render", "s.toml", "--spp", "100", "--seed", "3", "-o", "run.exr", "--checkpoint", "run.ckpt"]);
     assert_eq!(checkpoint_spp(&d.file("run.ckpt")), Some(100));
@@ -253,8 +149,8 @@ fn a_finished_checkpoint_grows_by_more_spp() {
 
 #[test]
 fn checkpoints_of_other_renders_are_refused() {
-    let d = Dir::new();
-    d.write("small.toml", &cornell(16));
+    let d = new_dir();
+    d.write("small.toml", common::cornell_toml(16));
     d.ok(&["render", "small.toml", "--spp", "4", "--seed", "1", "-o", "a.exr", "--checkpoint", "a.ckpt"]);
     let resume = |args: &[&str], needles: &[&str]| {
         let mut all = vec!["render", "small.toml", "-o", "b.exr", "--resume", "a.ckpt"];
@@ -276,7 +172,7 @@ fn checkpoints_of_other_renders_are_refused() {
         &["--resume: s.ckpt: sample plan differs", "plans 4", "this render 9"],
     );
     // another scene: other text (a changed colour) or another resolution
-    d.write("other.toml", &cornell(16).replace("reflectance = [0.885809", "reflectance = [0.885808"));
+    d.write("other.toml", common::cornell_toml(16).replace("reflectance = [0.885809", "reflectance = [0.885808"));
     let msg = d.fails(&["render", "other.toml", "--spp", "8", "--seed", "1", "-o", "b.exr", "--resume", "a.ckpt"], &["scene differs"]);
     assert!(msg.starts_with("--resume: a.ckpt: scene differs"), "{msg}");
     d.fails(
@@ -308,13 +204,13 @@ fn checkpoints_of_other_renders_are_refused() {
 
 #[test]
 fn a_changed_mesh_file_makes_another_scene() {
-    let d = Dir::new();
+    let d = new_dir();
     let tri = "v -0.5 -0.5 0\nv 0.5 -0.5 0\nv 0 0.5 0\nf 1 2 3\n";
     d.write("tri.obj", tri);
-    let scene = cornell(8) + "\n[[shapes]]\ntype = \"obj\"\nfile = \"tri.obj\"\nmaterial = \"white\"\n";
+    let scene = common::cornell_toml(8) + "\n[[shapes]]\ntype = \"obj\"\nfile = \"tri.obj\"\nmaterial = \"white\"\n";
     d.write("m.toml", &scene);
     d.ok(&["render", "m.toml", "--spp", "2", "-o", "m.exr", "--checkpoint", "m.ckpt"]);
-    d.write("tri.obj", &tri.replace("v 0 0.5 0", "v 0 0.6 0"));
+    d.write("tri.obj", tri.replace("v 0 0.5 0", "v 0 0.6 0"));
     d.fails(&["render", "m.toml", "--spp", "4", "-o", "m.exr", "--resume", "m.ckpt"], &["scene differs"]);
     d.write("tri.obj", tri);
     d.ok(&["render", "m.toml", "--spp", "4", "-o", "m.exr", "--resume", "m.ckpt"]);
@@ -322,8 +218,8 @@ fn a_changed_mesh_file_makes_another_scene() {
 
 #[test]
 fn damaged_checkpoints_are_refused() {
-    let d = Dir::new();
-    d.write("small.toml", &cornell(16));
+    let d = new_dir();
+    d.write("small.toml", common::cornell_toml(16));
     d.ok(&["render", "small.toml", "--spp", "2", "-o", "a.exr", "--checkpoint", "a.ckpt"]);
     let good = std::fs::read(d.file("a.ckpt")).unwrap();
     let args = ["render", "small.toml", "--spp", "4", "-o", "a.exr", "--resume", "bad.ckpt"];
@@ -357,7 +253,7 @@ fn damaged_checkpoints_are_refused() {
 
 #[test]
 fn checkpoint_flags_are_checked_first() {
-    let d = Dir::new();
+    let d = new_dir();
     d.fails(&["render", "s.toml", "--checkpoint", "nowhere/a.ckpt"], &["--checkpoint: nowhere/a.ckpt", "does not exist"]);
     std::fs::create_dir(d.file("folder")).unwrap();
     d.fails(&["render", "s.toml", "--checkpoint", "folder"], &["--checkpoint: folder", "is a folder"]);

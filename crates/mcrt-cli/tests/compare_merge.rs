@@ -13,6 +13,9 @@
 //! - Bad input fails with exit code 2, one line `error: …` naming the file and field, and
 //!   writes nothing.
 
+mod common;
+
+use common::Dir;
 use mcrt::film::{Film, PixelSums};
 use mcrt::image::{read_exr_channels, write_image, ImageLayers};
 use mcrt::integrator::{Integrator, IntegratorSpec};
@@ -20,80 +23,9 @@ use mcrt::render::{render, Budget, RenderControl, RenderSettings};
 use mcrt::scene::{load_scene, SceneSource};
 use std::collections::BTreeSet;
 use std::path::{Path, PathBuf};
-use std::process::Command;
 
 const SPP: u32 = 8;
 const SIZE: u32 = 32;
-
-struct Run {
-    code: Option<i32>,
-    stdout: String,
-    stderr: String,
-}
-
-struct Dir {
-    tmp: tempfile::TempDir,
-}
-
-impl Dir {
-    fn new() -> Self {
-        Dir { tmp: tempfile::tempdir().expect("temp dir") }
-    }
-
-    fn path(&self) -> &Path {
-        self.tmp.path()
-    }
-
-    fn file(&self, name: &str) -> PathBuf {
-        self.path().join(name)
-    }
-
-    fn listing(&self) -> BTreeSet<PathBuf> {
-        std::fs::read_dir(self.path()).expect("read folder").flatten().map(|e| e.path()).collect()
-    }
-
-    fn run(&self, args: &[&str]) -> Run {
-        let out = Command::new(env!("CARGO_BIN_EXE_mcrt"))
-            .args(args)
-            .current_dir(self.path())
-            .env_remove("RUST_BACKTRACE")
-            .output()
-            .expect("run mcrt");
-        Run {
-            code: out.status.code(),
-            stdout: String::from_utf8_lossy(&out.stdout).into_owned(),
-            stderr: String::from_utf8_lossy(&out.stderr).into_owned(),
-        }
-    }
-
-    /// Runs `mcrt`, expecting success; returns stdout.
-    fn ok(&self, args: &[&str]) -> String {
-        let r = self.run(args);
-        assert_eq!(r.code, Some(0), "mcrt {}\nstderr: {}", args.join(" "), r.stderr);
-        assert!(r.stderr.is_empty(), "mcrt {}: stderr: {}", args.join(" "), r.stderr);
-        r.stdout
-    }
-
-    /// Runs `mcrt` expecting a clean failure: exit code 2, exactly one line `error: …` on
-    /// stderr containing every needle, nothing on stdout, no file created or removed.
-    fn fails(&self, args: &[&str], needles: &[&str]) -> String {
-        let before = self.listing();
-        let r = self.run(args);
-        let after = self.listing();
-        let ctx = format!("mcrt {}\nstderr: {:?}\nstdout: {:?}", args.join(" "), r.stderr, r.stdout);
-        assert!(!r.stderr.contains("panicked") && !r.stderr.contains("internal error"), "panic: {ctx}");
-        assert_eq!(r.code, Some(2), "exit code: {ctx}");
-        let lines: Vec<&str> = r.stderr.lines().collect();
-        assert_eq!(lines.len(), 1, "stderr must be one line: {ctx}");
-        let msg = lines[0].strip_prefix("error: ").unwrap_or_else(|| panic!("must start with `error: `: {ctx}"));
-        assert!(r.stdout.is_empty(), "nothing on stdout: {ctx}");
-        assert_eq!(before, after, "files created or removed: {ctx}");
-        for n in needles {
-            assert!(msg.contains(n), "expected `{n}` in the message: {ctx}");
-        }
-        msg.to_string()
-    }
-}
 
 /// Writes an EXR with the given layers; `var` and `count` are left out when `None`.
 fn write_exr(path: &Path, w: u32, h: u32, rgb: &[f32], var: Option<&[f32]>, count: Option<&[f32]>) {
@@ -108,31 +40,9 @@ fn write_exr(path: &Path, w: u32, h: u32, rgb: &[f32], var: Option<&[f32]>, coun
     write_image(path, &img).expect("write test image");
 }
 
-/// The built-in `cornell` at SIZE x SIZE pixels: its TOML with the `[film]` width and height
-/// replaced, written to `small.toml`.
+/// The built-in `cornell` at SIZE x SIZE pixels, written to `small.toml`.
 fn small_cornell(dir: &Dir) -> PathBuf {
-    let text = mcrt::scene::builtin::find("cornell").expect("built-in cornell").toml;
-    let mut section = String::new();
-    let mut replaced = 0;
-    let mut out = String::new();
-    for line in text.lines() {
-        let t = line.trim_start();
-        if t.starts_with('[') {
-            section = t.to_string();
-        }
-        if section == "[film]" && (t.starts_with("width") || t.starts_with("height")) {
-            let key = if t.starts_with("width") { "width" } else { "height" };
-            out += &format!("{key} = {SIZE}\n");
-            replaced += 1;
-        } else {
-            out += line;
-            out += "\n";
-        }
-    }
-    assert_eq!(replaced, 2, "the cornell scene's [film] no longer has a width and a height line");
-    let p = dir.file("small.toml");
-    std::fs::write(&p, out).expect("write scene");
-    p
+    dir.write("small.toml", common::cornell_toml(SIZE))
 }
 
 /// Renders `scene` in-process exactly as `mcrt render SCENE --spp SPP --seed SEED` does.
@@ -173,7 +83,7 @@ fn render_cli(dir: &Dir, name: &str, seed: u64, spp: u32) -> PathBuf {
         small_cornell(dir);
     }
     let out = format!("{name}.exr");
-    dir.ok(&["render", scene.to_str().unwrap(), "--spp", &spp.to_string(), "--seed", &seed.to_string(), "-o", &out, "-q"]);
+    dir.ok_quiet(&["render", scene.to_str().unwrap(), "--spp", &spp.to_string(), "--seed", &seed.to_string(), "-o", &out, "-q"]);
     dir.file(&out)
 }
 
@@ -283,7 +193,7 @@ fn check_merge(inputs: &[Layers], merged: &Layers, films: Option<&[&Film]>) -> f
 fn merge_of_two_seeds_is_the_film_of_their_union() {
     let dir = Dir::new();
     let (a, b) = (render_cli(&dir, "a", 1, SPP), render_cli(&dir, "b", 2, SPP));
-    let out = dir.ok(&["merge", "a.exr", "b.exr", "-o", "ab.exr"]);
+    let out = dir.ok_quiet(&["merge", "a.exr", "b.exr", "-o", "ab.exr"]);
     assert!(out.contains(&format!("merged 2 renders: {SIZE}x{SIZE}, {} spp -> ab.exr", 2 * SPP)), "{out}");
     let (la, lb) = (read_layers(&a), read_layers(&b));
     let scene = dir.file("small.toml");
@@ -294,7 +204,7 @@ fn merge_of_two_seeds_is_the_film_of_their_union() {
     eprintln!("merge of seeds 1 and 2: worst error {ratio:.2} of the f32 rounding bound");
 
     // the order of the inputs does not matter (to rounding)
-    dir.ok(&["merge", "b.exr", "a.exr", "-o", "ba.exr", "-q"]);
+    dir.ok_quiet(&["merge", "b.exr", "a.exr", "-o", "ba.exr", "-q"]);
     let (ab, ba) = (read_layers(&dir.file("ab.exr")), read_layers(&dir.file("ba.exr")));
     assert_eq!(ab.count, ba.count);
     for (x, y) in ab.mean.iter().zip(&ba.mean) {
@@ -311,14 +221,14 @@ fn merge_weights_each_render_by_its_count() {
     render_cli(&dir, "a", 1, SPP);
     render_cli(&dir, "c", 3, 3);
     render_cli(&dir, "d", 4, 1);
-    dir.ok(&["merge", "c.exr", "d.exr", "-o", "cd.exr", "-q"]);
-    dir.ok(&["merge", "a.exr", "cd.exr", "-o", "a_cd.exr", "-q"]);
+    dir.ok_quiet(&["merge", "c.exr", "d.exr", "-o", "cd.exr", "-q"]);
+    dir.ok_quiet(&["merge", "a.exr", "cd.exr", "-o", "a_cd.exr", "-q"]);
     let inputs = [read_layers(&dir.file("a.exr")), read_layers(&dir.file("c.exr")), read_layers(&dir.file("d.exr"))];
     let films = [film_of(&scene, 1, SPP), film_of(&scene, 3, 3), film_of(&scene, 4, 1)];
     for (l, f) in inputs.iter().zip(&films) {
         assert_eq!(l.mean, f.mean_rgb(), "each file is its film");
     }
-    dir.ok(&["merge", "a.exr", "c.exr", "d.exr", "-o", "acd.exr", "-q"]);
+    dir.ok_quiet(&["merge", "a.exr", "c.exr", "d.exr", "-o", "acd.exr", "-q"]);
     let merged = read_layers(&dir.file("acd.exr"));
     assert!(merged.count.iter().all(|&n| n == (SPP + 4) as f32));
     let ratio = check_merge(&inputs, &merged, Some(&[&films[0], &films[1], &films[2]]));
@@ -348,7 +258,7 @@ fn close(got: f64, want: f64) -> bool {
 fn compare_reports_the_hand_computed_metrics() {
     let dir = Dir::new();
     write_pair(&dir);
-    let out = dir.ok(&["compare", "i.exr", "r.exr", "--json"]);
+    let out = dir.ok_quiet(&["compare", "i.exr", "r.exr", "--json"]);
     assert_eq!(out.lines().count(), 1, "one JSON object on one line: {out}");
     let v: serde_json::Value = serde_json::from_str(&out).expect("valid JSON");
     let keys: BTreeSet<&str> = v.as_object().unwrap().keys().map(String::as_str).collect();
@@ -367,17 +277,17 @@ fn compare_reports_the_hand_computed_metrics() {
     assert_eq!(v["pixels"].as_u64(), Some(4));
 
     // a PFM image reads the same
-    let pfm: serde_json::Value = serde_json::from_str(&dir.ok(&["compare", "i.pfm", "r.exr", "--json"])).unwrap();
+    let pfm: serde_json::Value = serde_json::from_str(&dir.ok_quiet(&["compare", "i.pfm", "r.exr", "--json"])).unwrap();
     assert_eq!(pfm, v);
 
     // plain output: one line per metric
-    let plain = dir.ok(&["compare", "i.exr", "r.exr"]);
+    let plain = dir.ok_quiet(&["compare", "i.exr", "r.exr"]);
     let names: Vec<&str> = plain.lines().map(|l| l.split_whitespace().next().unwrap()).collect();
     assert_eq!(names, ["pixels", "mse", "rmse", "relmse", "mae", "smape", "mean", "ref_mean"], "{plain}");
     assert!(plain.contains("epsilon 0.01"), "{plain}");
 
     // an image against itself
-    let same: serde_json::Value = serde_json::from_str(&dir.ok(&["compare", "r.exr", "r.exr", "--json"])).unwrap();
+    let same: serde_json::Value = serde_json::from_str(&dir.ok_quiet(&["compare", "r.exr", "r.exr", "--json"])).unwrap();
     for k in ["mse", "rmse", "relmse", "mae", "smape"] {
         assert_eq!(same[k].as_f64(), Some(0.0), "{k}");
     }
@@ -395,7 +305,7 @@ fn compare_crop_and_error_maps() {
     let dir = Dir::new();
     write_pair(&dir);
     // crop x=1, y=0, w=1, h=2: pixels (1,0) and (1,1); MSE (0.01 + 0.25 + 0.25)/6 = 0.085
-    let out = dir.ok(&["compare", "i.exr", "r.exr", "--crop", "1,0,1,2", "--json", "--diff", "d.png", "--diff-abs", "a.png"]);
+    let out = dir.ok_quiet(&["compare", "i.exr", "r.exr", "--crop", "1,0,1,2", "--json", "--diff", "d.png", "--diff-abs", "a.png"]);
     let v: serde_json::Value = serde_json::from_str(&out).unwrap();
     assert_eq!(v["pixels"].as_u64(), Some(2));
     assert!(close(v["mse"].as_f64().unwrap(), 0.085), "{v}");
@@ -405,7 +315,7 @@ fn compare_crop_and_error_maps() {
     assert_eq!(png_size(&dir.file("d.png")), (1, 2));
     assert_eq!(png_size(&dir.file("a.png")), (1, 2));
 
-    let plain = dir.ok(&["compare", "i.exr", "r.exr", "--diff", "full.png"]);
+    let plain = dir.ok_quiet(&["compare", "i.exr", "r.exr", "--diff", "full.png"]);
     assert!(plain.lines().any(|l| l.starts_with("diff ") && l.contains("full.png")), "{plain}");
     assert_eq!(png_size(&dir.file("full.png")), (2, 2));
 }
@@ -465,7 +375,7 @@ fn merge_bad_input() {
 
     // and the good pair merges: 4 + 4 samples of the same mean, each with s² = 4·0.01
     // pooled s² = (3·0.04 + 3·0.04 + 0)/7 = 0.24/7, variance of the mean 0.24/56
-    dir.ok(&["merge", "a.exr", "b.exr", "-o", "m.exr", "-q"]);
+    dir.ok_quiet(&["merge", "a.exr", "b.exr", "-o", "m.exr", "-q"]);
     let m = read_exr_channels(&dir.file("m.exr")).unwrap();
     assert!(m.get("count").unwrap().iter().all(|&n| n == 8.0));
     assert!(m.get("R").unwrap().iter().all(|&v| v == 0.5));

@@ -30,14 +30,15 @@
 //! against the very same reference shows that the flattening does not come from the
 //! reference.
 
+mod common;
+
+use common::Dir;
 use mcrt::film::Film;
 use mcrt::image::{write_image, RenderLayers};
 use mcrt::integrator::{Integrator, IntegratorSpec};
 use mcrt::render::{render, Budget, RenderControl, RenderSettings};
 use mcrt::scene::{load_scene, SceneSource};
-use std::collections::BTreeSet;
-use std::path::{Path, PathBuf};
-use std::process::Command;
+use std::path::Path;
 
 const SIZE: u32 = 32;
 /// Samples per pixel of the reference: 16 times the last step.
@@ -49,101 +50,6 @@ const CROP: &str = "0,7,32,25";
 /// Half-width of the band around the expected slope: five standard deviations of the
 /// slope over seeds (see the module documentation).
 const BAND: f64 = 0.10;
-
-struct Run {
-    code: Option<i32>,
-    stdout: String,
-    stderr: String,
-}
-
-struct Dir {
-    tmp: tempfile::TempDir,
-}
-
-impl Dir {
-    fn new() -> Self {
-        Dir { tmp: tempfile::tempdir().expect("temp dir") }
-    }
-
-    fn path(&self) -> &Path {
-        self.tmp.path()
-    }
-
-    fn file(&self, name: &str) -> PathBuf {
-        self.path().join(name)
-    }
-
-    /// Every file and folder under the temporary folder, recursively.
-    fn listing(&self) -> BTreeSet<PathBuf> {
-        fn walk(d: &Path, out: &mut BTreeSet<PathBuf>) {
-            for e in std::fs::read_dir(d).expect("read folder").flatten() {
-                let p = e.path();
-                if p.is_dir() {
-                    walk(&p, out);
-                }
-                out.insert(p);
-            }
-        }
-        let mut out = BTreeSet::new();
-        walk(self.path(), &mut out);
-        out
-    }
-
-    fn run(&self, args: &[&str]) -> Run {
-        let out = Command::new(env!("CARGO_BIN_EXE_mcrt")).args(args).current_dir(self.path()).output().expect("run mcrt");
-        Run {
-            code: out.status.code(),
-            stdout: String::from_utf8_lossy(&out.stdout).into_owned(),
-            stderr: String::from_utf8_lossy(&out.stderr).into_owned(),
-        }
-    }
-
-    fn ok(&self, args: &[&str]) -> String {
-        let r = self.run(args);
-        assert_eq!(r.code, Some(0), "mcrt {}\nstderr: {}", args.join(" "), r.stderr);
-        r.stdout
-    }
-
-    /// Expects exit code 2, one line `error: …` holding `needle`, nothing on stdout, and no
-    /// file created or removed.
-    fn fails(&self, args: &[&str], needle: &str) {
-        let before = self.listing();
-        let r = self.run(args);
-        let ctx = format!("mcrt {}\nstderr: {:?}\nstdout: {:?}", args.join(" "), r.stderr, r.stdout);
-        assert_eq!(r.code, Some(2), "exit code: {ctx}");
-        let lines: Vec<&str> = r.stderr.lines().collect();
-        assert_eq!(lines.len(), 1, "one line: {ctx}");
-        assert!(lines[0].starts_with("error: ") && lines[0].contains(needle), "expected `{needle}`: {ctx}");
-        assert!(!lines[0].contains("internal error"), "panic: {ctx}");
-        assert!(r.stdout.is_empty(), "stdout: {ctx}");
-        assert_eq!(before, self.listing(), "files created or removed: {ctx}");
-    }
-
-    /// The built-in `cornell` with a `size`×`size` film, written to `name`.
-    fn small_cornell(&self, name: &str, size: u32) -> PathBuf {
-        let text = mcrt::scene::builtin::find("cornell").expect("built-in cornell").toml;
-        let mut out = String::new();
-        let mut section = "";
-        let mut replaced = 0;
-        for line in text.lines() {
-            let t = line.trim_start();
-            if t.starts_with('[') {
-                section = t;
-            }
-            if section == "[film]" && (t.starts_with("width") || t.starts_with("height")) {
-                out += &format!("{} = {size}\n", if t.starts_with("width") { "width" } else { "height" });
-                replaced += 1;
-            } else {
-                out += line;
-                out += "\n";
-            }
-        }
-        assert_eq!(replaced, 2, "cornell's [film] has no width and height lines any more");
-        let p = self.file(name);
-        std::fs::write(&p, out).expect("write scene");
-        p
-    }
-}
 
 /// Renders `scene` in-process with its own integrator and writes the film (colour, variance
 /// of the mean, count) to `out`.
@@ -302,6 +208,28 @@ fn a_growing_film_equals_renders_from_scratch_and_time_steps_add_up() {
 }
 
 #[test]
+fn size_renders_a_built_in_scene_at_another_film_size() {
+    // the 9x9 reference fits `other.toml` (a 9x9 cornell) and `cornell --size 9x9` alike, and
+    // the two runs measure the same images: the same scene at the same size
+    let dir = Dir::new();
+    let other = dir.small_cornell("other.toml", 9);
+    let reference = dir.file("ref9.exr");
+    render_reference(&other, 16, 3, &reference);
+    let r = reference.to_str().unwrap();
+    dir.ok(&["converge", "cornell", "--size", "9x9", "--reference", r, "--spp", "1,2", "--out", "sized", "-q"]);
+    dir.ok(&["converge", other.to_str().unwrap(), "--reference", r, "--spp", "1,2", "--out", "file", "-q"]);
+    let (sized, file) = (read_csv(&dir.file("sized/convergence.csv")), read_csv(&dir.file("file/convergence.csv")));
+    assert_eq!(sized.len(), 2);
+    for (a, b) in sized.iter().zip(&file) {
+        assert_eq!((a.spp, a.rmse, a.relmse), (b.spp, b.rmse, b.relmse), "the same renders");
+    }
+    dir.fails(
+        &["converge", "cornell", "--size", "9x8", "--reference", r, "--spp", "1,2", "--out", "o"],
+        &["size: 9x9, but the scene renders 9x8"],
+    );
+}
+
+#[test]
 fn bad_input_is_one_line_and_writes_nothing() {
     let dir = Dir::new();
     let scene = dir.small_cornell("tiny.toml", 8);
@@ -320,7 +248,7 @@ fn bad_input_is_one_line_and_writes_nothing() {
     };
     let check = |args: Vec<String>, needle: &str| {
         let a: Vec<&str> = args.iter().map(String::as_str).collect();
-        dir.fails(&a, needle);
+        dir.fails(&a, &[needle]);
     };
     check(base(&["--spp", "1,x"]), "--spp: `x`: expected a whole number");
     check(base(&["--spp", "0,2"]), "--spp: 0: must be in 1..=");

@@ -4,69 +4,26 @@
 //! half-written under its own name (temporary `.NAME.tmp-PID` files excepted, which the next
 //! run removes).
 
-use std::path::{Path, PathBuf};
-use std::process::{Child, Command, Stdio};
-use std::time::{Duration, Instant};
+mod common;
+
+use common::{checkpoint_spp, signal, wait_for_spp, Dir};
+use std::path::Path;
+use std::time::Duration;
 
 const SPP: u32 = 256;
 
-struct Dir {
-    tmp: tempfile::TempDir,
+/// A temporary folder holding `s.toml`, the Cornell box at 64x64.
+fn new_dir() -> Dir {
+    let d = Dir::new();
+    d.small_cornell("s.toml", 64);
+    d
 }
 
-impl Dir {
-    fn new() -> Self {
-        let d = Dir { tmp: tempfile::tempdir().expect("temp dir") };
-        let text = include_str!("../../../scenes/cornell.toml").replace("width = 256", "width = 64").replace("height = 256", "height = 64");
-        std::fs::write(d.file("s.toml"), text).unwrap();
-        d
-    }
-
-    fn file(&self, name: &str) -> PathBuf {
-        self.tmp.path().join(name)
-    }
-
-    fn cmd(&self, args: &[&str]) -> Command {
-        let mut c = Command::new(env!("CARGO_BIN_EXE_mcrt"));
-        c.args(args).current_dir(self.tmp.path()).env_remove("RUST_BACKTRACE");
-        c
-    }
-
-    fn ok(&self, args: &[&str]) -> String {
-        let out = self.cmd(args).output().unwrap();
-        assert!(out.status.success(), "mcrt {}: {}", args.join(" "), String::from_utf8_lossy(&out.stderr));
-        String::from_utf8_lossy(&out.stdout).into_owned()
-    }
-
-    fn spawn(&self, args: &[&str]) -> Child {
-        self.cmd(args).stdout(Stdio::piped()).stderr(Stdio::piped()).spawn().unwrap()
-    }
-}
-
+/// The names in `dir`, in order.
 fn names(dir: &Path) -> Vec<String> {
     let mut v: Vec<String> = std::fs::read_dir(dir).unwrap().flatten().map(|e| e.file_name().to_string_lossy().into_owned()).collect();
     v.sort();
     v
-}
-
-/// The spp field of a checkpoint (24-byte header, then width, height, seed, sampler, plan).
-fn checkpoint_spp(path: &Path) -> Option<u32> {
-    let b = std::fs::read(path).ok()?;
-    Some(u32::from_le_bytes(b.get(48..52)?.try_into().ok()?))
-}
-
-fn wait_for_spp(child: &mut Child, path: &Path, spp: u32) {
-    let t0 = Instant::now();
-    while checkpoint_spp(path).is_none_or(|s| s < spp) {
-        assert!(child.try_wait().unwrap().is_none(), "the render ended before its checkpoint held {spp} spp");
-        assert!(t0.elapsed() < Duration::from_secs(60), "no checkpoint with {spp} spp after 60 s");
-        std::thread::sleep(Duration::from_millis(2));
-    }
-}
-
-fn signal(child: &Child, sig: i32) {
-    // SAFETY: kill with the pid of a child that has not been waited for
-    assert_eq!(unsafe { libc::kill(child.id() as libc::pid_t, sig) }, 0);
 }
 
 fn reference(d: &Dir) -> Vec<u8> {
@@ -102,13 +59,13 @@ fn writes_in_read_only_folders(d: &Dir) -> bool {
 #[test]
 fn output_folder_that_stops_taking_files() {
     use std::os::unix::fs::PermissionsExt;
-    let d = Dir::new();
+    let d = new_dir();
     let reference = reference(&d);
     std::fs::create_dir(d.file("out")).unwrap();
     let spp = SPP.to_string();
     let mut child =
         d.spawn(&["render", "s.toml", "--spp", &spp, "-o", "out/img.exr", "--checkpoint", "out/run.ckpt", "--checkpoint-every", "0.01"]);
-    wait_for_spp(&mut child, &d.file("out/run.ckpt"), SPP / 4);
+    assert!(wait_for_spp(&mut child, &d.file("out/run.ckpt"), SPP / 4), "the render ended before its checkpoint held {} spp", SPP / 4);
     // the folder where the last whole checkpoint stays
     let kept = if writes_in_read_only_folders(&d) {
         // root writes in read-only folders: take the folder away and put a file in its place
@@ -151,7 +108,7 @@ fn output_folder_that_stops_taking_files() {
 
 #[test]
 fn killed_at_any_moment() {
-    let d = Dir::new();
+    let d = new_dir();
     let reference = reference(&d);
     let spp = SPP.to_string();
     // killed early, half-way and late; checkpoints after every pass, so some kills may land
@@ -160,7 +117,7 @@ fn killed_at_any_moment() {
         let ckpt = format!("k{k}.ckpt");
         let img = format!("k{k}.exr");
         let mut child = d.spawn(&["render", "s.toml", "--spp", &spp, "-o", &img, "--checkpoint", &ckpt, "--checkpoint-every", "0.01"]);
-        wait_for_spp(&mut child, &d.file(&ckpt), at);
+        assert!(wait_for_spp(&mut child, &d.file(&ckpt), at), "the render ended before its checkpoint held {at} spp");
         std::thread::sleep(Duration::from_millis(if k == 1 { 40 } else { 0 }));
         signal(&child, libc::SIGKILL);
         let status = child.wait().unwrap();
@@ -171,7 +128,7 @@ fn killed_at_any_moment() {
         // killed, or (rarely: a last pass can jump to the end) done just before the kill
         let killed = std::os::unix::process::ExitStatusExt::signal(&status) == Some(libc::SIGKILL);
         assert!(killed || (status.success() && had == SPP), "{status:?}");
-        let left: Vec<String> = names(d.tmp.path()).into_iter().filter(|n| n.contains(&format!("k{k}."))).collect();
+        let left: Vec<String> = names(d.path()).into_iter().filter(|n| n.contains(&format!("k{k}."))).collect();
         for n in &left {
             let temp = n.starts_with(&format!(".{ckpt}.tmp-")) || (had == SPP && n.starts_with(&format!(".{img}.tmp-")));
             assert!(*n == ckpt || temp || (had == SPP && *n == img), "{n} in {left:?}");
@@ -182,6 +139,6 @@ fn killed_at_any_moment() {
         }
         assert!(resume(&d, &ckpt) == reference, "kill {k}: the resumed checkpoint differs from the reference");
         // the resumed run removed the killed process's temporary file
-        assert!(names(d.tmp.path()).iter().all(|n| !n.contains(".tmp-")), "{:?}", names(d.tmp.path()));
+        assert!(names(d.path()).iter().all(|n| !n.contains(".tmp-")), "{:?}", names(d.path()));
     }
 }

@@ -1,31 +1,10 @@
 //! `mcrt integrate` through the binary: JSON output, the SVG plot, the integrand list, and
 //! one-line errors with exit code 2 for bad arguments.
 
-use std::path::Path;
-use std::process::Command;
+mod common;
 
-struct Run {
-    code: Option<i32>,
-    stdout: String,
-    stderr: String,
-}
-
-fn mcrt(dir: &Path, args: &[&str]) -> Run {
-    let out = Command::new(env!("CARGO_BIN_EXE_mcrt")).current_dir(dir).args(args).output().expect("run mcrt");
-    Run {
-        code: out.status.code(),
-        stdout: String::from_utf8_lossy(&out.stdout).into_owned(),
-        stderr: String::from_utf8_lossy(&out.stderr).into_owned(),
-    }
-}
-
-/// Every file in `dir`.
-fn files(dir: &Path) -> Vec<String> {
-    let mut v: Vec<String> =
-        std::fs::read_dir(dir).expect("read folder").flatten().map(|e| e.file_name().to_string_lossy().into_owned()).collect();
-    v.sort();
-    v
-}
+use common::Dir;
+use std::collections::BTreeSet;
 
 const ESTIMATORS: [&str; 11] = [
     "uniform",
@@ -43,8 +22,8 @@ const ESTIMATORS: [&str; 11] = [
 
 #[test]
 fn json_lists_every_estimator() {
-    let tmp = tempfile::tempdir().unwrap();
-    let r = mcrt(tmp.path(), &["integrate", "--json", "--samples", "100000", "--seed", "3"]);
+    let dir = Dir::new();
+    let r = dir.run(&["integrate", "--json", "--samples", "100000", "--seed", "3"]);
     assert_eq!(r.code, Some(0), "stderr: {}", r.stderr);
     let doc: serde_json::Value = serde_json::from_str(&r.stdout).expect("stdout is JSON");
     assert_eq!(doc["integrand"], "bimodal");
@@ -63,14 +42,14 @@ fn json_lists_every_estimator() {
         assert!((e["error_over_se"].as_f64().unwrap() - (est - exact).abs() / se).abs() < 1e-9);
     }
     // the same seed gives the same output
-    let again = mcrt(tmp.path(), &["integrate", "--json", "--samples", "100000", "--seed", "3"]);
+    let again = dir.run(&["integrate", "--json", "--samples", "100000", "--seed", "3"]);
     assert_eq!(again.stdout, r.stdout);
 }
 
 #[test]
 fn json_of_the_zero_variance_case() {
-    let tmp = tempfile::tempdir().unwrap();
-    let r = mcrt(tmp.path(), &["integrate", "--integrand", "power", "--estimator", "p1,uniform", "--json", "--samples", "1000"]);
+    let dir = Dir::new();
+    let r = dir.run(&["integrate", "--integrand", "power", "--estimator", "p1,uniform", "--json", "--samples", "1000"]);
     assert_eq!(r.code, Some(0), "stderr: {}", r.stderr);
     let doc: serde_json::Value = serde_json::from_str(&r.stdout).unwrap();
     let p1 = &doc["estimators"][0];
@@ -83,14 +62,14 @@ fn json_of_the_zero_variance_case() {
 
 #[test]
 fn table_and_list() {
-    let tmp = tempfile::tempdir().unwrap();
-    let r = mcrt(tmp.path(), &["integrate", "--integrand", "step", "--samples", "10000", "--n1", "2", "--n2", "3"]);
+    let dir = Dir::new();
+    let r = dir.run(&["integrate", "--integrand", "step", "--samples", "10000", "--n1", "2", "--n2", "3"]);
     assert_eq!(r.code, Some(0), "stderr: {}", r.stderr);
     for name in ESTIMATORS {
         assert!(r.stdout.lines().any(|l| l.starts_with(&format!("{name} "))), "no row {name}:\n{}", r.stdout);
     }
     assert!(r.stdout.contains("n1 = 2, n2 = 3"));
-    let l = mcrt(tmp.path(), &["integrate", "--list"]);
+    let l = dir.run(&["integrate", "--list"]);
     assert_eq!(l.code, Some(0));
     for name in ["bimodal", "power", "step"] {
         assert!(l.stdout.lines().any(|s| s.starts_with(name)), "{}", l.stdout);
@@ -100,10 +79,10 @@ fn table_and_list() {
 
 #[test]
 fn plot_writes_an_svg_atomically() {
-    let tmp = tempfile::tempdir().unwrap();
-    let r = mcrt(tmp.path(), &["integrate", "--samples", "1000", "--plot", "w.svg", "--n1", "3", "--estimator", "mis-balance"]);
+    let dir = Dir::new();
+    let r = dir.run(&["integrate", "--samples", "1000", "--plot", "w.svg", "--n1", "3", "--estimator", "mis-balance"]);
     assert_eq!(r.code, Some(0), "stderr: {}", r.stderr);
-    let svg = std::fs::read_to_string(tmp.path().join("w.svg")).unwrap();
+    let svg = std::fs::read_to_string(dir.file("w.svg")).unwrap();
     let head = svg.trim_start();
     assert!(head.starts_with("<svg") || head.starts_with("<?xml"), "{}", &svg[..svg.len().min(100)]);
     assert!(svg.trim_end().ends_with("</svg>"));
@@ -114,12 +93,12 @@ fn plot_writes_an_svg_atomically() {
         assert!(svg.contains(label), "no `{label}` in the plot");
     }
     // no temporary file is left behind
-    assert_eq!(files(tmp.path()), ["w.svg"]);
+    assert_eq!(dir.names(), BTreeSet::from(["w.svg".to_string()]));
 }
 
 #[test]
 fn bad_arguments_give_one_line_and_exit_code_2() {
-    let tmp = tempfile::tempdir().unwrap();
+    let dir = Dir::new();
     let cases: &[(&[&str], &str)] = &[
         (&["--samples", "0"], "error: --samples: "),
         (&["--samples", "1", "--estimator", "mis-balance"], "error: --samples: "),
@@ -137,11 +116,9 @@ fn bad_arguments_give_one_line_and_exit_code_2() {
     for (args, prefix) in cases {
         let mut all = vec!["integrate"];
         all.extend_from_slice(args);
-        let r = mcrt(tmp.path(), &all);
-        assert_eq!(r.code, Some(2), "{args:?}: stderr {}", r.stderr);
-        assert_eq!(r.stderr.lines().count(), 1, "{args:?}: not one line: {}", r.stderr);
-        assert!(r.stderr.starts_with(prefix), "{args:?}: {}", r.stderr);
-        assert!(r.stdout.is_empty(), "{args:?}: printed {}", r.stdout);
+        // one line, exit code 2, nothing written
+        let msg = dir.fails(&all, &[]);
+        assert!(format!("error: {msg}").starts_with(prefix), "{args:?}: {msg}");
     }
-    assert!(files(tmp.path()).is_empty(), "files left: {:?}", files(tmp.path()));
+    assert!(dir.names().is_empty(), "files left: {:?}", dir.names());
 }

@@ -3,71 +3,26 @@
 //! states the limit, nothing written. Files "over the size limit" are sparse: they take no
 //! disk space.
 
-use std::collections::BTreeSet;
-use std::path::{Path, PathBuf};
-use std::process::Command;
+mod common;
 
-struct Dir {
-    tmp: tempfile::TempDir,
-}
+use common::Dir;
+use std::path::Path;
 
 /// A tiny valid scene, 8x8 at 1 spp.
 const BASE: &str = "[camera]\norigin = [0, 0, 4]\ntarget = [0, 0, 0]\nup = [0, 1, 0]\nfov = 40\n\n\
 [film]\nwidth = 8\nheight = 8\n\n[sampler]\nspp = 1\n\n[materials.white]\ntype = \"diffuse\"\nreflectance = 0.8\n\n\
 [[shapes]]\ntype = \"sphere\"\nradius = 1\nmaterial = \"white\"\n";
 
-impl Dir {
-    fn new() -> Self {
-        let d = Dir { tmp: tempfile::tempdir().expect("temp dir") };
-        d.write("s.toml", BASE);
-        d
-    }
+/// A temporary folder holding `s.toml`, the scene [`BASE`].
+fn new_dir() -> Dir {
+    let d = Dir::new();
+    d.write("s.toml", BASE);
+    d
+}
 
-    fn file(&self, name: &str) -> PathBuf {
-        self.tmp.path().join(name)
-    }
-
-    fn write(&self, name: &str, text: impl AsRef<[u8]>) {
-        std::fs::write(self.file(name), text).expect("write");
-    }
-
-    /// A file of `len` bytes that holds none: its size is all there is to it.
-    fn sparse(&self, name: &str, len: u64) {
-        std::fs::File::create(self.file(name)).and_then(|f| f.set_len(len)).expect("sparse file");
-    }
-
-    fn listing(&self) -> BTreeSet<String> {
-        std::fs::read_dir(self.tmp.path()).unwrap().flatten().map(|e| e.file_name().to_string_lossy().into_owned()).collect()
-    }
-
-    /// Runs `mcrt` expecting a clean failure with a message that contains `needles`.
-    fn fails(&self, args: &[&str], needles: &[&str]) -> String {
-        let before = self.listing();
-        let out = Command::new(env!("CARGO_BIN_EXE_mcrt"))
-            .args(args)
-            .current_dir(self.tmp.path())
-            .env_remove("RUST_BACKTRACE")
-            .output()
-            .expect("run mcrt");
-        let stderr = String::from_utf8_lossy(&out.stderr).into_owned();
-        let ctx = format!("mcrt {}\nstderr: {stderr:?}", args.join(" "));
-        assert_eq!(out.status.code(), Some(2), "{ctx}");
-        assert!(out.stdout.is_empty(), "{ctx}");
-        assert!(!stderr.contains("panicked") && !stderr.contains("internal error") && !stderr.contains("memory allocation"), "{ctx}");
-        let lines: Vec<&str> = stderr.lines().collect();
-        assert_eq!(lines.len(), 1, "one line: {ctx}");
-        let msg = lines[0].strip_prefix("error: ").unwrap_or_else(|| panic!("`error: `: {ctx}"));
-        for n in needles {
-            assert!(msg.contains(n), "expected `{n}`: {ctx}");
-        }
-        assert_eq!(before, self.listing(), "files created or removed: {ctx}");
-        msg.to_string()
-    }
-
-    fn ok(&self, args: &[&str]) {
-        let out = Command::new(env!("CARGO_BIN_EXE_mcrt")).args(args).current_dir(self.tmp.path()).output().unwrap();
-        assert!(out.status.success(), "mcrt {}: {}", args.join(" "), String::from_utf8_lossy(&out.stderr));
-    }
+/// A file of `len` bytes in `d` that holds none: its size is all there is to it.
+fn sparse(d: &Dir, name: &str, len: u64) {
+    std::fs::File::create(d.file(name)).and_then(|f| f.set_len(len)).expect("sparse file");
 }
 
 fn line_of(text: &str, needle: &str) -> usize {
@@ -76,7 +31,7 @@ fn line_of(text: &str, needle: &str) -> usize {
 
 #[test]
 fn film_memory_is_estimated_before_rendering() {
-    let d = Dir::new();
+    let d = new_dir();
     // 256x256 at 168 bytes per pixel (two films of 56 bytes, the images and their copies)
     d.fails(
         &["render", "cornell", "-o", "out.exr", "--max-memory", "1M"],
@@ -104,7 +59,7 @@ fn film_memory_is_estimated_before_rendering() {
 
 #[test]
 fn counts_are_limited() {
-    let d = Dir::new();
+    let d = new_dir();
     d.fails(&["render", "s.toml", "--spp", "16777217"], &["--spp: must be in 1..=16777216, got 16777217"]);
     let text = BASE.replace("spp = 1", "spp = 16777217");
     d.write("spp.toml", &text);
@@ -117,17 +72,17 @@ fn counts_are_limited() {
 
 #[test]
 fn input_files_are_limited_by_size() {
-    let d = Dir::new();
+    let d = new_dir();
     // a scene file one byte over 64 MiB
-    d.sparse("huge.toml", (64 << 20) + 1);
+    sparse(&d, "huge.toml", (64 << 20) + 1);
     d.fails(&["render", "huge.toml"], &["huge.toml:1: file: scene file is 67108865 bytes; the limit is 67108864"]);
     // a mesh one byte over 4 GiB
-    d.sparse("huge.obj", (4 << 30) + 1);
+    sparse(&d, "huge.obj", (4 << 30) + 1);
     let text = format!("{BASE}\n[[shapes]]\ntype = \"obj\"\nfile = \"huge.obj\"\n");
     d.write("mesh.toml", &text);
     d.fails(&["render", "mesh.toml"], &["huge.obj", "4294967297 bytes", "limit is 4294967296"]);
     // an environment map one byte over 4 GiB
-    d.sparse("huge.exr", (4 << 30) + 1);
+    sparse(&d, "huge.exr", (4 << 30) + 1);
     let text = BASE.replace("[camera]", "background = { type = \"envmap\", file = \"huge.exr\" }\n\n[camera]");
     d.write("env.toml", &text);
     d.fails(&["render", "env.toml"], &["huge.exr", "4294967297 bytes", "limit is 4294967296"]);
@@ -154,7 +109,7 @@ fn degenerate_obj(path: &Path, faces: u64, corners: usize, tail: &str) -> u64 {
 
 #[test]
 fn meshes_over_the_triangle_limit_are_refused_before_parsing() {
-    let d = Dir::new();
+    let d = new_dir();
     let text = format!("{BASE}\n[[shapes]]\ntype = \"obj\"\nfile = \"huge.obj\"\n");
     d.write("mesh.toml", &text);
     // 998 triangles per face of 1000 corners: the face that goes over 64 Mi triangles, then
@@ -236,7 +191,7 @@ fn exr_header(w: i32, h: i32, channels: usize, extra: usize) -> Vec<u8> {
 
 #[test]
 fn exr_headers_announcing_huge_images_are_refused_before_decoding() {
-    let d = Dir::new();
+    let d = new_dir();
     let text = BASE.replace("[camera]", "background = { type = \"envmap\", file = \"map.exr\" }\n\n[camera]");
     d.write("env.toml", &text);
     // a million pixels a side: decoding would ask for terabytes
@@ -250,7 +205,7 @@ fn exr_headers_announcing_huge_images_are_refused_before_decoding() {
 
 #[test]
 fn deep_nesting_is_refused() {
-    let d = Dir::new();
+    let d = new_dir();
     let text = format!("{BASE}x = {}{}\n", "[".repeat(10_000), "]".repeat(10_000));
     d.write("deep.toml", &text);
     let line = text.lines().count();
@@ -266,7 +221,7 @@ fn deep_nesting_is_refused() {
 
 #[test]
 fn outputs_that_cannot_be_written_are_found_first() {
-    let d = Dir::new();
+    let d = new_dir();
     d.fails(&["render", "s.toml", "-o", "missing/out.exr"], &["missing/out.exr", "does not exist"]);
     d.write("file", "a file, not a folder");
     d.fails(&["render", "s.toml", "-o", "file/out.exr"], &["file/out.exr", "is not a folder"]);
@@ -299,7 +254,7 @@ fn set_mode(p: &Path, mode: u32) {
 /// with 64 MB.
 #[test]
 fn meshes_are_held_against_max_memory() {
-    let d = Dir::new();
+    let d = new_dir();
     let n = 100usize;
     let mut obj = String::new();
     for j in 0..=n {

@@ -11,105 +11,12 @@
 //!   can be had).
 //! - Bad input: one line `error: …`, exit code 2, nothing written.
 
-use std::collections::BTreeSet;
+mod common;
+
+use common::Dir;
 use std::io::Write as _;
-use std::path::{Path, PathBuf};
+use std::path::Path;
 use std::process::Command;
-
-struct Run {
-    code: Option<i32>,
-    stdout: String,
-    stderr: String,
-}
-
-struct Dir {
-    tmp: tempfile::TempDir,
-}
-
-impl Dir {
-    fn new() -> Self {
-        Dir { tmp: tempfile::tempdir().expect("temp dir") }
-    }
-
-    fn path(&self) -> &Path {
-        self.tmp.path()
-    }
-
-    fn file(&self, name: &str) -> PathBuf {
-        self.path().join(name)
-    }
-
-    /// Every file and folder under the temporary folder, recursively.
-    fn listing(&self) -> BTreeSet<PathBuf> {
-        fn walk(d: &Path, out: &mut BTreeSet<PathBuf>) {
-            for e in std::fs::read_dir(d).expect("read folder").flatten() {
-                let p = e.path();
-                if p.is_dir() {
-                    walk(&p, out);
-                }
-                out.insert(p);
-            }
-        }
-        let mut out = BTreeSet::new();
-        walk(self.path(), &mut out);
-        out
-    }
-
-    fn run(&self, args: &[&str]) -> Run {
-        let out = Command::new(env!("CARGO_BIN_EXE_mcrt")).args(args).current_dir(self.path()).output().expect("run mcrt");
-        Run {
-            code: out.status.code(),
-            stdout: String::from_utf8_lossy(&out.stdout).into_owned(),
-            stderr: String::from_utf8_lossy(&out.stderr).into_owned(),
-        }
-    }
-
-    fn ok(&self, args: &[&str]) -> String {
-        let r = self.run(args);
-        assert_eq!(r.code, Some(0), "mcrt {}\nstderr: {}", args.join(" "), r.stderr);
-        assert!(r.stderr.is_empty(), "stderr: {}", r.stderr);
-        r.stdout
-    }
-
-    /// Expects exit code 2, one line `error: …` holding `needle`, nothing on stdout, and no
-    /// file created or removed.
-    fn fails(&self, args: &[&str], needle: &str) {
-        let before = self.listing();
-        let r = self.run(args);
-        let ctx = format!("mcrt {}\nstderr: {:?}\nstdout: {:?}", args.join(" "), r.stderr, r.stdout);
-        assert_eq!(r.code, Some(2), "exit code: {ctx}");
-        let lines: Vec<&str> = r.stderr.lines().collect();
-        assert_eq!(lines.len(), 1, "one line: {ctx}");
-        assert!(lines[0].starts_with("error: ") && lines[0].contains(needle), "expected `{needle}`: {ctx}");
-        assert!(!lines[0].contains("internal error"), "panic: {ctx}");
-        assert!(r.stdout.is_empty(), "stdout: {ctx}");
-        assert_eq!(before, self.listing(), "files created or removed: {ctx}");
-    }
-
-    /// The built-in `cornell` with a `size`×`size` film, written to `name`.
-    fn small_cornell(&self, name: &str, size: u32) -> PathBuf {
-        let text = mcrt::scene::builtin::find("cornell").expect("built-in cornell").toml;
-        let mut out = String::new();
-        let mut section = "";
-        for line in text.lines() {
-            let t = line.trim_start();
-            if t.starts_with('[') {
-                section = t;
-            }
-            if section == "[film]" && t.starts_with("width") {
-                out += &format!("width = {size}\n");
-            } else if section == "[film]" && t.starts_with("height") {
-                out += &format!("height = {size}\n");
-            } else {
-                out += line;
-                out += "\n";
-            }
-        }
-        let p = self.file(name);
-        std::fs::write(&p, out).expect("write scene");
-        p
-    }
-}
 
 /// The rows of results.csv as (field name → value) maps; fields in quotes may hold commas.
 fn read_results(p: &Path) -> Vec<std::collections::HashMap<String, String>> {
@@ -165,7 +72,7 @@ fn the_page_shows_every_estimator_and_its_numbers() {
         args.extend(["-i", s]);
     }
     args.extend(["--spp", "16", "--out", "page"]);
-    let out = dir.ok(&args);
+    let out = dir.ok_quiet(&args);
     // the reference's budget is stated in the terminal and on the page: 16 × 16 spp, seed 1
     assert!(out.contains("reference: rendering path:max_depth=8,rr_depth=5 for 256 spp with seed 1"), "{out}");
     let page = dir.file("page");
@@ -203,7 +110,7 @@ fn the_page_shows_every_estimator_and_its_numbers() {
         assert!(rel > 0.0 && secs > 0.0);
         // the file holds seconds to 1e-6 and the others to six digits
         assert!((eff * rel * secs - 1.0).abs() < 1e-5 + 5e-7 / secs, "efficiency {eff} vs 1/({rel}·{secs})");
-        let json = dir.ok(&["compare", &format!("page/estimator-{}.exr", k + 1), "page/reference.exr", "--json"]);
+        let json = dir.ok_quiet(&["compare", &format!("page/estimator-{}.exr", k + 1), "page/reference.exr", "--json"]);
         let v: serde_json::Value = serde_json::from_str(&json).unwrap();
         let (c_rmse, c_rel) = (v["rmse"].as_f64().unwrap(), v["relmse"].as_f64().unwrap());
         assert!((c_rel - rel).abs() <= 1e-6 * rel, "relmse {rel} vs compare {c_rel}");
@@ -229,9 +136,21 @@ fn a_given_reference_and_equal_time() {
     let dir = Dir::new();
     let scene = dir.small_cornell("small.toml", 16);
     let s = scene.to_str().unwrap();
-    dir.ok(&["render", s, "--spp", "64", "--seed", "9", "-o", "ref.exr", "-q"]);
-    let out =
-        dir.ok(&["study", s, "-i", "path", "-i", "path:lighting=implicit", "--time", "0.2", "--reference", "ref.exr", "--out", "timed"]);
+    dir.ok_quiet(&["render", s, "--spp", "64", "--seed", "9", "-o", "ref.exr", "-q"]);
+    let out = dir.ok_quiet(&[
+        "study",
+        s,
+        "-i",
+        "path",
+        "-i",
+        "path:lighting=implicit",
+        "--time",
+        "0.2",
+        "--reference",
+        "ref.exr",
+        "--out",
+        "timed",
+    ]);
     assert!(!out.contains("rendering"), "nothing but the estimators is rendered: {out}");
     let page = dir.file("timed");
     assert!(!page.join("reference.exr").exists());
@@ -244,10 +163,27 @@ fn a_given_reference_and_equal_time() {
 }
 
 #[test]
+fn size_sets_the_film_of_every_render() {
+    // a built-in scene at another size: the rendered reference and each estimator's image
+    // have that size, and a reference of the scene's own size is refused
+    let dir = Dir::new();
+    dir.ok_quiet(&["study", "cornell", "--size", "10x6", "-i", "path", "-i", "path:lighting=nee", "--spp", "2", "--out", "page", "-q"]);
+    for name in ["reference.exr", "estimator-1.exr", "estimator-2.exr"] {
+        let img = mcrt::image::read_exr_channels(&dir.file("page").join(name)).unwrap_or_else(|e| panic!("{name}: {e}"));
+        assert_eq!((img.width, img.height), (10, 6), "{name}");
+    }
+    dir.fails(
+        &["study", "cornell", "--size", "12x6", "-i", "path", "--spp", "2", "--reference", "page/reference.exr", "--out", "other"],
+        &["page/reference.exr: size: 10x6, but the scene renders 12x6"],
+    );
+    dir.fails(&["study", "cornell", "--size", "0x6", "-i", "path", "--spp", "2", "--out", "other"], &["--size"]);
+}
+
+#[test]
 fn every_image_of_the_page_loads_in_chromium() {
     let dir = Dir::new();
     let scene = dir.small_cornell("tiny.toml", 12);
-    dir.ok(&["study", scene.to_str().unwrap(), "-i", "path", "-i", "direct:strategy=bsdf", "--spp", "4", "--out", "page", "-q"]);
+    dir.ok_quiet(&["study", scene.to_str().unwrap(), "-i", "path", "-i", "direct:strategy=bsdf", "--spp", "4", "--out", "page", "-q"]);
     let script = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../scripts/check_study_page.sh");
     let marker = Path::new(env!("CARGO_TARGET_TMPDIR")).join("chromium-install-tried");
     let check = |page: &Path| {
@@ -280,8 +216,8 @@ fn bad_input_is_one_line_and_writes_nothing() {
     let scene = dir.small_cornell("tiny.toml", 8);
     let other = dir.small_cornell("other.toml", 9);
     let s = scene.to_str().unwrap();
-    dir.ok(&["render", other.to_str().unwrap(), "--spp", "2", "-o", "ref9.exr", "-q"]);
-    dir.ok(&["render", s, "--spp", "2", "-o", "ref8.exr", "-q"]);
+    dir.ok_quiet(&["render", other.to_str().unwrap(), "--spp", "2", "-o", "ref9.exr", "-q"]);
+    dir.ok_quiet(&["render", s, "--spp", "2", "-o", "ref8.exr", "-q"]);
     std::fs::write(dir.file("a-file"), "x").unwrap();
     let with = |extra: &[&str]| -> Vec<String> {
         let mut v: Vec<String> = ["study", s, "-i", "path"].iter().map(|x| x.to_string()).collect();
@@ -290,7 +226,7 @@ fn bad_input_is_one_line_and_writes_nothing() {
     };
     let check = |args: Vec<String>, needle: &str| {
         let a: Vec<&str> = args.iter().map(String::as_str).collect();
-        dir.fails(&a, needle);
+        dir.fails(&a, &[needle]);
     };
     check(with(&["--spp", "2", "--out", "o", "-i", "path:max_depth=x"]), "max_depth");
     check(with(&["--spp", "2", "--out", "o", "-i", "bogus"]), "unknown integrator `bogus`");
