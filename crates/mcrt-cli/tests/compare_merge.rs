@@ -18,9 +18,6 @@ mod common;
 use common::Dir;
 use mcrt::film::{Film, PixelSums};
 use mcrt::image::{read_exr_channels, write_image, ImageLayers};
-use mcrt::integrator::{Integrator, IntegratorSpec};
-use mcrt::render::{render, Budget, RenderControl, RenderSettings};
-use mcrt::scene::{load_scene, SceneSource};
 use std::collections::BTreeSet;
 use std::path::{Path, PathBuf};
 
@@ -43,17 +40,6 @@ fn write_exr(path: &Path, w: u32, h: u32, rgb: &[f32], var: Option<&[f32]>, coun
 /// The built-in `cornell` at SIZE x SIZE pixels, written to `small.toml`.
 fn small_cornell(dir: &Dir) -> PathBuf {
     dir.write("small.toml", common::cornell_toml(SIZE))
-}
-
-/// Renders `scene` in-process exactly as `mcrt render SCENE --spp SPP --seed SEED` does.
-fn film_of(scene: &Path, seed: u64, spp: u32) -> Film {
-    let scene = load_scene(&SceneSource::File(scene.to_path_buf())).expect("scene");
-    let spec = scene.integrator.clone().unwrap_or_else(|| IntegratorSpec::parse_cli("path").unwrap());
-    let integrator = Integrator::from_spec(&spec).expect("integrator");
-    let settings = RenderSettings { budget: Budget::Spp(spp), threads: 0, seed, sampler: scene.sampler };
-    let mut film = Film::new(scene.width, scene.height);
-    render(&scene, &integrator, &settings, &mut film, 0, &RenderControl::default()).expect("render");
-    film
 }
 
 /// A render's layers, read back from its EXR.
@@ -91,7 +77,7 @@ fn render_cli(dir: &Dir, name: &str, seed: u64, spp: u32) -> PathBuf {
 fn render_writes_count_and_the_variance_of_the_mean() {
     let dir = Dir::new();
     let a = render_cli(&dir, "a", 1, SPP);
-    let film = film_of(&dir.file("small.toml"), 1, SPP);
+    let film = common::film_of(&dir.file("small.toml"), 1, SPP);
     let l = read_layers(&a);
     // the binary's image is the in-process film's, bit for bit
     assert_eq!(l.mean, film.mean_rgb());
@@ -197,7 +183,7 @@ fn merge_of_two_seeds_is_the_film_of_their_union() {
     assert!(out.contains(&format!("merged 2 renders: {SIZE}x{SIZE}, {} spp -> ab.exr", 2 * SPP)), "{out}");
     let (la, lb) = (read_layers(&a), read_layers(&b));
     let scene = dir.file("small.toml");
-    let (fa, fb) = (film_of(&scene, 1, SPP), film_of(&scene, 2, SPP));
+    let (fa, fb) = (common::film_of(&scene, 1, SPP), common::film_of(&scene, 2, SPP));
     assert_eq!(la.mean, fa.mean_rgb(), "a.exr is the seed-1 film");
     assert_eq!(lb.mean, fb.mean_rgb(), "b.exr is the seed-2 film");
     let ratio = check_merge(&[la, lb], &read_layers(&dir.file("ab.exr")), Some(&[&fa, &fb]));
@@ -224,7 +210,7 @@ fn merge_weights_each_render_by_its_count() {
     dir.ok_quiet(&["merge", "c.exr", "d.exr", "-o", "cd.exr", "-q"]);
     dir.ok_quiet(&["merge", "a.exr", "cd.exr", "-o", "a_cd.exr", "-q"]);
     let inputs = [read_layers(&dir.file("a.exr")), read_layers(&dir.file("c.exr")), read_layers(&dir.file("d.exr"))];
-    let films = [film_of(&scene, 1, SPP), film_of(&scene, 3, 3), film_of(&scene, 4, 1)];
+    let films = [common::film_of(&scene, 1, SPP), common::film_of(&scene, 3, 3), common::film_of(&scene, 4, 1)];
     for (l, f) in inputs.iter().zip(&films) {
         assert_eq!(l.mean, f.mean_rgb(), "each file is its film");
     }

@@ -33,11 +33,7 @@
 mod common;
 
 use common::Dir;
-use mcrt::film::Film;
 use mcrt::image::{write_image, RenderLayers};
-use mcrt::integrator::{Integrator, IntegratorSpec};
-use mcrt::render::{render, Budget, RenderControl, RenderSettings};
-use mcrt::scene::{load_scene, SceneSource};
 use std::path::Path;
 
 const SIZE: u32 = 32;
@@ -54,13 +50,7 @@ const BAND: f64 = 0.10;
 /// Renders `scene` in-process with its own integrator and writes the film (colour, variance
 /// of the mean, count) to `out`.
 fn render_reference(scene: &Path, spp: u32, seed: u64, out: &Path) {
-    let scene = load_scene(&SceneSource::File(scene.to_path_buf())).expect("scene");
-    let spec = scene.integrator.clone().unwrap_or_else(|| IntegratorSpec::parse_cli("path").unwrap());
-    let integrator = Integrator::from_spec(&spec).expect("integrator");
-    let settings = RenderSettings { budget: Budget::Spp(spp), threads: 0, seed, sampler: scene.sampler };
-    let mut film = Film::new(scene.width, scene.height);
-    render(&scene, &integrator, &settings, &mut film, 0, &RenderControl::default()).expect("render");
-    write_image(out, &RenderLayers::from_film(&film).layers(0.0)).expect("write reference");
+    write_image(out, &RenderLayers::from_film(&common::film_of(scene, seed, spp)).layers(0.0)).expect("write reference");
 }
 
 /// One row of convergence.csv.

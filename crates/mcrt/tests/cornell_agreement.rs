@@ -12,28 +12,9 @@ use mcrt::scene::{load_scene, SceneSource};
 
 const BLOCKS: usize = 4;
 
-/// Block means and standard errors, block by block, each block's three channels in turn.
+/// Block means and standard errors, channel by channel, each channel's blocks row by row.
 fn regions(film: &Film) -> Vec<(f64, f64)> {
-    let (w, h) = (film.width as usize, film.height as usize);
-    let (bw, bh) = (w / BLOCKS, h / BLOCKS);
-    let mut out = Vec::new();
-    for by in 0..BLOCKS {
-        for bx in 0..BLOCKS {
-            for c in 0..3 {
-                let (mut m, mut v) = (0.0, 0.0);
-                for y in by * bh..(by + 1) * bh {
-                    for x in bx * bw..(bx + 1) * bw {
-                        let p = &film.pixels[y * w + x];
-                        m += p.mean()[c];
-                        v += p.variance_of_mean()[c];
-                    }
-                }
-                let n = (bw * bh) as f64;
-                out.push((m / n, v.sqrt() / n));
-            }
-        }
-    }
-    out
+    (0..3).flat_map(|c| block_means(film, BLOCKS, c)).collect()
 }
 
 #[test]
@@ -74,8 +55,8 @@ fn unbiased_estimators_agree_on_the_cornell_box() {
                 assert!(
                     z.abs() < z_max,
                     "{spec} vs {reference}, block {}, channel {}: {a} vs {b}, z = {z:.2} (limit {z_max:.2})",
-                    i / 3,
-                    i % 3
+                    i % (BLOCKS * BLOCKS),
+                    i / (BLOCKS * BLOCKS)
                 );
             }
         }

@@ -12,32 +12,9 @@
 
 mod common;
 use common::*;
-use mcrt::film::Film;
 use mcrt::scene::builtin;
 
 const BLOCKS: usize = 4;
-
-/// Block means and standard errors of channel `c`.
-fn blocks(film: &Film, c: usize) -> Vec<(f64, f64)> {
-    let (w, h) = (film.width as usize, film.height as usize);
-    let (bw, bh) = (w / BLOCKS, h / BLOCKS);
-    let mut out = Vec::new();
-    for by in 0..BLOCKS {
-        for bx in 0..BLOCKS {
-            let (mut m, mut v) = (0.0, 0.0);
-            for y in by * bh..(by + 1) * bh {
-                for x in bx * bw..(bx + 1) * bw {
-                    let p = &film.pixels[y * w + x];
-                    m += p.mean()[c];
-                    v += p.variance_of_mean()[c];
-                }
-            }
-            let n = (bw * bh) as f64;
-            out.push((m / n, v.sqrt() / n));
-        }
-    }
-    out
-}
 
 #[test]
 fn one_sample_and_multi_sample_mis_agree_on_the_veach_scene() {
@@ -55,7 +32,7 @@ fn one_sample_and_multi_sample_mis_agree_on_the_veach_scene() {
             render_film(&s, &format!("direct:strategy=mis,mis=multi,heuristic={h},light_samples=2,bsdf_samples=2"), 32, 70 + i as u64);
         let one = render_film(&s, &format!("direct:strategy=mis,mis=one,heuristic={h},light_samples=1,bsdf_samples=1"), 128, 80 + i as u64);
         for c in 0..3 {
-            for (k, ((a, sa), (b, sb))) in blocks(&multi, c).iter().zip(&blocks(&one, c)).enumerate() {
+            for (k, ((a, sa), (b, sb))) in block_means(&multi, BLOCKS, c).iter().zip(&block_means(&one, BLOCKS, c)).enumerate() {
                 let z = (a - b) / (sa * sa + sb * sb).sqrt();
                 worst = worst.max(z.abs());
                 assert!(

@@ -3,6 +3,10 @@
 //! Each test file uses a part of it.
 #![allow(dead_code)]
 
+use mcrt::film::Film;
+use mcrt::integrator::{Integrator, IntegratorSpec};
+use mcrt::render::{render, Budget, RenderControl, RenderSettings};
+use mcrt::scene::{load_scene, SceneSource};
 use std::collections::{BTreeMap, BTreeSet};
 use std::path::{Path, PathBuf};
 use std::process::{Child, Command, Stdio};
@@ -199,4 +203,15 @@ pub fn wait_for_spp(child: &mut Child, path: &Path, spp: u32) -> bool {
 pub fn signal(child: &Child, sig: i32) {
     // SAFETY: kill with the pid of a child process that has not been waited for
     assert_eq!(unsafe { libc::kill(child.id() as libc::pid_t, sig) }, 0, "kill");
+}
+
+/// Renders `scene` in-process exactly as `mcrt render SCENE --spp SPP --seed SEED` does.
+pub fn film_of(scene: &Path, seed: u64, spp: u32) -> Film {
+    let scene = load_scene(&SceneSource::File(scene.to_path_buf())).expect("scene");
+    let spec = scene.integrator.clone().unwrap_or_else(|| IntegratorSpec::parse_cli("path").unwrap());
+    let integrator = Integrator::from_spec(&spec).expect("integrator");
+    let settings = RenderSettings { budget: Budget::Spp(spp), threads: 0, seed, sampler: scene.sampler };
+    let mut film = Film::new(scene.width, scene.height);
+    render(&scene, &integrator, &settings, &mut film, 0, &RenderControl::default()).expect("render");
+    film
 }

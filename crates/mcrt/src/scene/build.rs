@@ -114,6 +114,24 @@ impl Builder<'_> {
         Err(Error::scene(&self.src.name, self.src.line_of_span(&span), field, reason))
     }
 
+    /// Refuses the first parameter given (`Some(span)`) that `kind` does not take, naming
+    /// `field.key` and the parameters `kind` allows.
+    fn only_params(
+        &self,
+        field: &str,
+        kind: &str,
+        allowed: &[&str],
+        given: impl IntoIterator<Item = (&'static str, Option<std::ops::Range<usize>>)>,
+    ) -> Result<(), Error> {
+        for (k, sp) in given {
+            if let (Some(sp), false) = (sp, allowed.contains(&k)) {
+                let list = if allowed.is_empty() { String::new() } else { format!("; allowed: {}", allowed.join(", ")) };
+                return self.err(sp, format!("{field}.{k}"), format!("not a parameter of `{kind}`{list}"));
+            }
+        }
+        Ok(())
+    }
+
     fn finite3(&self, v: &Spanned<[f32; 3]>, field: &str) -> Result<Vec3, Error> {
         let a = *v.get_ref();
         if a.iter().any(|x| !x.is_finite()) {
@@ -323,17 +341,7 @@ impl Builder<'_> {
                 ("specular_transmittance", md.specular_transmittance.as_ref().map(|v| v.span())),
                 ("alpha", md.alpha.as_ref().map(|v| v.span())),
             ];
-            for (k, sp) in given {
-                if let Some(sp) = sp {
-                    if !allowed.contains(&k) {
-                        return self.err(
-                            sp,
-                            format!("{field}.{k}"),
-                            format!("not a parameter of `{kind}`; allowed: {}", allowed.join(", ")),
-                        );
-                    }
-                }
-            }
+            self.only_params(&field, kind, allowed, given)?;
             // a reflectance-like colour: each channel in [0, 1]
             let colour = |v: &Option<Spanned<Value>>, key: &str, default: f32| -> Result<Rgb, Error> {
                 match v {
@@ -726,20 +734,7 @@ impl Builder<'_> {
             ("indices", sd.indices.as_ref().map(|v| v.span())),
             ("normals", sd.normals.as_ref().map(|v| v.span())),
         ];
-        for (k, sp) in given {
-            if let Some(sp) = sp {
-                if !allowed.contains(&k) {
-                    return self.err(
-                        sp,
-                        format!("{field}.{k}"),
-                        format!(
-                            "not a parameter of `{kind}`{}",
-                            if allowed.is_empty() { String::new() } else { format!("; allowed: {}", allowed.join(", ")) }
-                        ),
-                    );
-                }
-            }
-        }
+        self.only_params(field, kind, allowed, given)?;
         let mesh_shape = |mesh: Mesh, prims: &mut Vec<Prim>, meshes: &mut Vec<Mesh>| -> Result<AreaShape, Error> {
             let mut tris = Vec::with_capacity(mesh.indices.len());
             for i in 0..mesh.indices.len() {

@@ -41,4 +41,27 @@ pub fn assert_mean(case: &str, mean: f64, se: f64, expected: f64, z_max: f64) {
     assert!(ok, "{case}: mean {mean} vs expected {expected}, se {se}, z = {:.2}", (mean - expected) / se.max(1e-300));
 }
 
+/// Means of channel `c` over `blocks` x `blocks` equal blocks of the film (row by row), each
+/// with its standard error from the pixels' variances of the mean (pixels are independent).
+pub fn block_means(film: &Film, blocks: usize, c: usize) -> Vec<(f64, f64)> {
+    let (w, h) = (film.width as usize, film.height as usize);
+    let (bw, bh) = (w / blocks, h / blocks);
+    let mut out = Vec::new();
+    for by in 0..blocks {
+        for bx in 0..blocks {
+            let (mut m, mut v) = (0.0, 0.0);
+            for y in by * bh..(by + 1) * bh {
+                for x in bx * bw..(bx + 1) * bw {
+                    let p = &film.pixels[y * w + x];
+                    m += p.mean()[c];
+                    v += p.variance_of_mean()[c];
+                }
+            }
+            let n = (bw * bh) as f64;
+            out.push((m / n, v.sqrt() / n));
+        }
+    }
+    out
+}
+
 pub use testkit::z_sidak;
