@@ -292,15 +292,7 @@ pub fn run(a: StudyArgs) -> Result<()> {
 
 /// Writes colour, `variance.*` and (when known) `count` layers to an EXR file.
 fn write_render(p: &Path, w: u32, h: u32, rgb: &[f32], var: Option<&[f32]>, count: Option<&[f32]>) -> Result<(), Error> {
-    let img = ImageLayers {
-        width: w,
-        height: h,
-        rgb,
-        extra: var.map(|v| vec![("variance", v)]).unwrap_or_default(),
-        mono: count.map(|c| vec![("count", c)]).unwrap_or_default(),
-        exposure: 0.0,
-    };
-    write_image(p, &img)
+    write_image(p, &ImageLayers::render(w, h, rgb, var, count))
 }
 
 /// A CSV field: quoted when it holds a comma or a quote.

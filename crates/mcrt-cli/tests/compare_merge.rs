@@ -26,15 +26,7 @@ const SIZE: u32 = 32;
 
 /// Writes an EXR with the given layers; `var` and `count` are left out when `None`.
 fn write_exr(path: &Path, w: u32, h: u32, rgb: &[f32], var: Option<&[f32]>, count: Option<&[f32]>) {
-    let img = ImageLayers {
-        width: w,
-        height: h,
-        rgb,
-        extra: var.map(|v| vec![("variance", v)]).unwrap_or_default(),
-        mono: count.map(|c| vec![("count", c)]).unwrap_or_default(),
-        exposure: 0.0,
-    };
-    write_image(path, &img).expect("write test image");
+    write_image(path, &ImageLayers::render(w, h, rgb, var, count)).expect("write test image");
 }
 
 /// The built-in `cornell` at SIZE x SIZE pixels, written to `small.toml`.

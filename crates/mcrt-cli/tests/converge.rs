@@ -102,24 +102,13 @@ fn unbiased_path_falls_as_one_over_root_n_and_a_truncated_one_flattens() {
     render_reference(&scene, REF_SPP, REF_SEED, &reference);
     let (scene_s, ref_s) = (scene.to_str().unwrap(), reference.to_str().unwrap());
     let list = spp_list();
+    // one estimator over the steps, measured on the crop, into the folder `out`
+    let converge = |spec: &str, out: &str| {
+        dir.ok(&["converge", scene_s, "-i", spec, "--reference", ref_s, "--spp", &list, "--crop", CROP, "--seed", "1", "--out", out])
+    };
 
     // the scene's own estimator: path tracing, max_depth 8
-    let out = dir.ok(&[
-        "converge",
-        scene_s,
-        "-i",
-        "path",
-        "--reference",
-        ref_s,
-        "--spp",
-        &list,
-        "--crop",
-        CROP,
-        "--seed",
-        "1",
-        "--out",
-        "unbiased",
-    ]);
+    let out = converge("path", "unbiased");
     let rows = read_csv(&dir.file("unbiased/convergence.csv"));
     assert_eq!(rows.iter().map(|r| r.spp).collect::<Vec<_>>(), STEPS);
     // one film, growing: the seconds add up
@@ -135,22 +124,7 @@ fn unbiased_path_falls_as_one_over_root_n_and_a_truncated_one_flattens() {
     assert!(svg.starts_with("<svg") && svg.contains("RMSE against spp") && svg.contains("relMSE against time"));
 
     // direct light only, against the same full reference: the bias takes over
-    let out = dir.ok(&[
-        "converge",
-        scene_s,
-        "-i",
-        "path:max_depth=2",
-        "--reference",
-        ref_s,
-        "--spp",
-        &list,
-        "--crop",
-        CROP,
-        "--seed",
-        "1",
-        "--out",
-        "biased",
-    ]);
+    let out = converge("path:max_depth=2", "biased");
     let rows = read_csv(&dir.file("biased/convergence.csv"));
     let tail: Vec<(f64, f64)> = rows[4..].iter().map(|r| (r.spp as f64, r.rmse)).collect();
     let tail_slope = slope(&tail);

@@ -37,6 +37,21 @@ pub struct ImageLayers<'a> {
     pub exposure: f32,
 }
 
+impl<'a> ImageLayers<'a> {
+    /// A render's layers ([`RenderLayers`]) from borrowed data, leaving out the variance or the
+    /// count where it is not known (an image made elsewhere, say).
+    pub fn render(width: u32, height: u32, rgb: &'a [f32], variance: Option<&'a [f32]>, count: Option<&'a [f32]>) -> Self {
+        ImageLayers {
+            width,
+            height,
+            rgb,
+            extra: variance.map(|v| vec![("variance", v)]).unwrap_or_default(),
+            mono: count.map(|c| vec![("count", c)]).unwrap_or_default(),
+            exposure: 0.0,
+        }
+    }
+}
+
 /// The layers every render writes, owned: colour, the variance of each pixel mean (written
 /// as `variance.R/G/B`) and the samples per pixel (`count`, exact in `f32` up to 2^24, the
 /// largest spp; `mcrt merge` pools renders by it).
@@ -61,14 +76,7 @@ impl RenderLayers {
 
     /// The layers to write, with `exposure` for PNG output.
     pub fn layers(&self, exposure: f32) -> ImageLayers<'_> {
-        ImageLayers {
-            width: self.width,
-            height: self.height,
-            rgb: &self.rgb,
-            extra: vec![("variance", &self.variance)],
-            mono: vec![("count", &self.count)],
-            exposure,
-        }
+        ImageLayers { exposure, ..ImageLayers::render(self.width, self.height, &self.rgb, Some(&self.variance), Some(&self.count)) }
     }
 }
 
