@@ -3,9 +3,15 @@
 //! primitive test = 1), a leaf when no split is cheaper than testing the node's primitives
 //! (at most [`MAX_LEAF`]). The top levels are built in parallel (rayon), the subtrees serially,
 //! into a depth-first array (first child of node `i` at `i + 1`), which
-//! [`super::wide`] then collapses into 4-wide nodes.
+//! [`super::wide`] then collapses into 8-wide nodes.
+//!
+//! Per node, one pass over its references bins all three axes at once (SIMD boxes, two sets
+//! of bins taking every other reference), the sweep skips empty bins, and the partition
+//! measures both sides' bounds as it goes, so a child never makes a pass of its own to find
+//! them. The tree is the same as that of the plain three-pass build, bit for bit.
 
 use crate::math::{Aabb, Vec3};
+use glam::Vec4;
 
 /// Number of centroid bins per axis in the SAH build.
 pub const BINS: usize = 16;
@@ -62,80 +68,222 @@ impl Node {
     }
 }
 
-/// A primitive as the build sees it.
+/// A primitive as the build sees it: its box as two SIMD rows, the primitive's index in the
+/// `w` lanes (32 bytes). The index is stored as the bits of a normal float (bit 30 set, so
+/// the exponent is neither 0 nor all ones; every index below 2^30 fits), `+` in `lo` and `-`
+/// in `hi`: the centroid's `w` is then an exact 0, and no lane ever holds a denormal, which
+/// would slow the arithmetic down (the index's bits read as a float would be one).
 #[derive(Clone, Copy)]
+#[repr(C, align(16))]
 pub struct BuildRef {
-    pub bounds: Aabb,
-    pub centroid: Vec3,
-    pub index: u32,
+    lo: Vec4,
+    hi: Vec4,
 }
 
-fn bounds_of(refs: &[BuildRef]) -> (Aabb, Aabb) {
-    let mut b = Aabb::EMPTY;
-    let mut c = Aabb::EMPTY;
-    for r in refs {
-        b = b.union(&r.bounds);
-        c.grow(r.centroid);
+/// The bit that makes an index's bits a normal float.
+const INDEX_TAG: u32 = 1 << 30;
+/// Indices from here on would set all the exponent bits (with the tag: infinity or NaN).
+const MAX_INDEX: u32 = 0x3f80_0000;
+
+impl BuildRef {
+    pub fn new(b: &Aabb, index: u32) -> Self {
+        assert!(index < MAX_INDEX, "more primitives than a BVH holds");
+        let w = f32::from_bits(index | INDEX_TAG);
+        BuildRef { lo: b.min.extend(w), hi: b.max.extend(-w) }
     }
-    (b, c)
+
+    #[inline(always)]
+    pub fn index(&self) -> u32 {
+        self.lo.w.to_bits() & !INDEX_TAG
+    }
+
+    /// The box's centre (`w` is meaningless).
+    #[inline(always)]
+    fn centroid(&self) -> Vec4 {
+        0.5 * (self.lo + self.hi)
+    }
+}
+
+/// Bounds of boxes and of their centroids, accumulated in SIMD rows.
+#[derive(Clone, Copy)]
+struct Bounds {
+    lo: Vec4,
+    hi: Vec4,
+    c_lo: Vec4,
+    c_hi: Vec4,
+}
+
+impl Bounds {
+    const EMPTY: Bounds = Bounds { lo: Vec4::INFINITY, hi: Vec4::NEG_INFINITY, c_lo: Vec4::INFINITY, c_hi: Vec4::NEG_INFINITY };
+
+    #[inline(always)]
+    fn add(&mut self, r: &BuildRef) {
+        let c = r.centroid();
+        self.lo = self.lo.min(r.lo);
+        self.hi = self.hi.max(r.hi);
+        self.c_lo = self.c_lo.min(c);
+        self.c_hi = self.c_hi.max(c);
+    }
+
+    fn of(refs: &[BuildRef]) -> Bounds {
+        let mut b = Bounds::EMPTY;
+        for r in refs {
+            b.add(r);
+        }
+        b
+    }
+
+    fn boxes(&self) -> Aabb {
+        Aabb { min: Vec3::from_vec4(self.lo), max: Vec3::from_vec4(self.hi) }
+    }
+
+    fn centroids(&self) -> Aabb {
+        Aabb { min: Vec3::from_vec4(self.c_lo), max: Vec3::from_vec4(self.c_hi) }
+    }
 }
 
 enum Split {
     Leaf,
-    /// Partition point within the node's references.
-    At(usize),
+    /// Partition point within the node's references, and the bounds of the two sides.
+    At(usize, [Bounds; 2]),
 }
 
-/// Decides how to split `refs` (and partitions them in place).
-fn split(refs: &mut [BuildRef], bounds: &Aabb, cbounds: &Aabb, depth: usize) -> Split {
+/// The bins of a centroid `c` on the three axes, for bins starting at `lo` with `scale` bins
+/// per unit: `min(max((c - lo) scale, 0), BINS - 1)` truncated, so the last bin takes the
+/// upper end and a NaN (a degenerate scale) gives bin 0.
+#[inline(always)]
+fn bins_of(c: Vec4, lo: Vec4, scale: Vec4) -> [usize; 3] {
+    let x = ((c - lo) * scale).max(Vec4::ZERO).min(Vec4::splat((BINS - 1) as f32));
+    #[cfg(target_arch = "x86_64")]
+    let k: [i32; 4] = {
+        use std::arch::x86_64::{__m128, __m128i, _mm_cvttps_epi32};
+        // SAFETY: SSE2 is part of x86-64; the conversion is defined for every input
+        let v: __m128i = unsafe { _mm_cvttps_epi32(__m128::from(x)) };
+        // SAFETY: __m128i and [i32; 4] have the same size, and every bit pattern is an i32
+        unsafe { std::mem::transmute::<__m128i, [i32; 4]>(v) }
+    };
+    #[cfg(not(target_arch = "x86_64"))]
+    let k = [x.x as i32, x.y as i32, x.z as i32, 0];
+    // the mask keeps any index in range (the clamp already has: BINS is a power of two)
+    [k[0] as usize & (BINS - 1), k[1] as usize & (BINS - 1), k[2] as usize & (BINS - 1)]
+}
+
+/// Counts and boxes of the references in each bin of each axis.
+struct Bins {
+    counts: [[u32; BINS]; 3],
+    lo: [[Vec4; BINS]; 3],
+    hi: [[Vec4; BINS]; 3],
+}
+
+impl Bins {
+    const EMPTY: Bins = Bins { counts: [[0; BINS]; 3], lo: [[Vec4::INFINITY; BINS]; 3], hi: [[Vec4::NEG_INFINITY; BINS]; 3] };
+
+    #[inline(always)]
+    fn add(&mut self, r: &BuildRef, k: [usize; 3]) {
+        for (axis, &k) in k.iter().enumerate() {
+            self.counts[axis][k] += 1;
+            self.lo[axis][k] = self.lo[axis][k].min(r.lo);
+            self.hi[axis][k] = self.hi[axis][k].max(r.hi);
+        }
+    }
+
+    fn merge(&mut self, o: &Bins) {
+        for axis in 0..3 {
+            for k in 0..BINS {
+                self.counts[axis][k] += o.counts[axis][k];
+                self.lo[axis][k] = self.lo[axis][k].min(o.lo[axis][k]);
+                self.hi[axis][k] = self.hi[axis][k].max(o.hi[axis][k]);
+            }
+        }
+    }
+
+    /// Bins `refs`. References next to each other often fall into the same bins; two sets
+    /// of bins, taking every other reference, keep one bin's updates from waiting on the
+    /// last (min and max are exact, so the merged bins are the same either way).
+    fn of(refs: &[BuildRef], lo: Vec4, scale: Vec4) -> Bins {
+        let mut a = Bins::EMPTY;
+        if refs.len() < 64 {
+            for r in refs {
+                a.add(r, bins_of(r.centroid(), lo, scale));
+            }
+            return a;
+        }
+        let mut b = Bins::EMPTY;
+        let pairs = refs.chunks_exact(2);
+        if let [r] = pairs.remainder() {
+            a.add(r, bins_of(r.centroid(), lo, scale));
+        }
+        for p in pairs {
+            a.add(&p[0], bins_of(p[0].centroid(), lo, scale));
+            b.add(&p[1], bins_of(p[1].centroid(), lo, scale));
+        }
+        a.merge(&b);
+        a
+    }
+
+    fn bin_box(&self, axis: usize, k: usize) -> Aabb {
+        Aabb { min: Vec3::from_vec4(self.lo[axis][k]), max: Vec3::from_vec4(self.hi[axis][k]) }
+    }
+}
+
+/// Decides how to split the references of a node with bounds `b` (and partitions them in
+/// place, measuring the two sides on the way).
+fn split(refs: &mut [BuildRef], b: &Bounds, depth: usize) -> Split {
     let n = refs.len();
     if n == 1 {
         return Split::Leaf;
     }
+    let (bounds, cbounds) = (b.boxes(), b.centroids());
     let ext = cbounds.extent();
     let median = |refs: &mut [BuildRef]| {
         let axis = cbounds.max_axis();
         let mid = n / 2;
-        refs.select_nth_unstable_by(mid, |a, b| a.centroid[axis].total_cmp(&b.centroid[axis]));
-        Split::At(mid)
+        refs.select_nth_unstable_by(mid, |a, b| a.centroid()[axis].total_cmp(&b.centroid()[axis]));
+        let (l, r) = refs.split_at(mid);
+        Split::At(mid, [Bounds::of(l), Bounds::of(r)])
     };
     if ext.max_element() <= 0.0 {
         // all centroids coincide: no plane separates them
-        return if n <= MAX_LEAF { Split::Leaf } else { Split::At(n / 2) };
+        return if n <= MAX_LEAF { Split::Leaf } else { median(refs) };
     }
     if depth >= MAX_SAH_DEPTH {
         return median(refs);
     }
-    // binned SAH over the three axes
+    // binned SAH over the three axes, all binned in one pass over the references
+    let lo = cbounds.min.extend(0.0);
+    let scale = Vec4::new(BINS as f32 / ext.x, BINS as f32 / ext.y, BINS as f32 / ext.z, 0.0);
+    let bins = Bins::of(refs, lo, scale);
     let mut best = (f32::INFINITY, 0usize, 0usize); // (cost, axis, first bin of the right side)
     for axis in 0..3 {
         if ext[axis] <= 0.0 {
             continue;
         }
-        let lo = cbounds.min[axis];
-        let scale = BINS as f32 / ext[axis];
-        let mut counts = [0u32; BINS];
-        let mut boxes = [Aabb::EMPTY; BINS];
-        for r in refs.iter() {
-            let b = (((r.centroid[axis] - lo) * scale) as usize).min(BINS - 1);
-            counts[b] += 1;
-            boxes[b] = boxes[b].union(&r.bounds);
-        }
-        // right-to-left sweep of the costs of the right sides
+        let counts = &bins.counts[axis];
+        // right-to-left sweep of the costs of the right sides. An empty bin changes neither
+        // side, so its cost is that of its neighbour, bit for bit, and is copied
         let mut right_cost = [0f32; BINS];
         let mut acc = Aabb::EMPTY;
         let mut cnt = 0u32;
         for i in (1..BINS).rev() {
-            acc = acc.union(&boxes[i]);
+            if counts[i] == 0 {
+                right_cost[i] = if i + 1 < BINS { right_cost[i + 1] } else { 0.0 };
+                continue;
+            }
+            acc = acc.union(&bins.bin_box(axis, i));
             cnt += counts[i];
             right_cost[i] = cnt as f32 * acc.surface_area();
         }
         let mut acc = Aabb::EMPTY;
         let mut cnt = 0u32;
         for i in 1..BINS {
-            acc = acc.union(&boxes[i - 1]);
+            // a split after an empty bin costs what the split before it did, and the first
+            // of equal costs is kept
+            if counts[i - 1] == 0 {
+                continue;
+            }
+            acc = acc.union(&bins.bin_box(axis, i - 1));
             cnt += counts[i - 1];
-            if cnt == 0 || cnt as usize == n {
+            if cnt as usize == n {
                 continue;
             }
             let c = cnt as f32 * acc.surface_area() + right_cost[i];
@@ -153,14 +301,15 @@ fn split(refs: &mut [BuildRef], bounds: &Aabb, cbounds: &Aabb, depth: usize) -> 
         return Split::Leaf;
     }
     let (_, axis, bin) = best;
-    let lo = cbounds.min[axis];
-    let scale = BINS as f32 / ext[axis];
-    let goes_left = |r: &BuildRef| ((((r.centroid[axis] - lo) * scale) as usize).min(BINS - 1)) < bin;
+    let mut sides = [Bounds::EMPTY; 2];
     let (mut i, mut j) = (0usize, n);
     while i < j {
-        if goes_left(&refs[i]) {
+        let r = refs[i];
+        if bins_of(r.centroid(), lo, scale)[axis] < bin {
+            sides[0].add(&r);
             i += 1;
         } else {
+            sides[1].add(&r);
             j -= 1;
             refs.swap(i, j);
         }
@@ -168,48 +317,54 @@ fn split(refs: &mut [BuildRef], bounds: &Aabb, cbounds: &Aabb, depth: usize) -> 
     if i == 0 || i == n {
         return median(refs);
     }
-    Split::At(i)
+    Split::At(i, sides)
 }
 
-/// Builds the subtree over `refs` (which start at primitive `first`) serially, appending its
-/// nodes to `nodes`; interior offsets are indices into `nodes`.
-fn build_into(nodes: &mut Vec<Node>, refs: &mut [BuildRef], first: usize, depth: usize) {
-    let (bounds, cbounds) = bounds_of(refs);
+/// Builds the subtree over `refs` (which start at primitive `first`, with bounds `b`)
+/// serially, appending its nodes to `nodes`; interior offsets are indices into `nodes`.
+fn build_into(nodes: &mut Vec<Node>, refs: &mut [BuildRef], b: &Bounds, first: usize, depth: usize) {
     let me = nodes.len();
     let mut node = Node::default();
-    node.set_bounds(&bounds);
+    node.set_bounds(&b.boxes());
     nodes.push(node);
-    match split(refs, &bounds, &cbounds, depth) {
+    match split(refs, b, depth) {
         Split::Leaf => nodes[me].set_leaf(first, refs.len()),
-        Split::At(mid) => {
+        Split::At(mid, sides) => {
             let (l, r) = refs.split_at_mut(mid);
-            build_into(nodes, l, first, depth + 1);
+            build_into(nodes, l, &sides[0], first, depth + 1);
             let second = nodes.len();
             nodes[me].set_interior(second);
-            build_into(nodes, r, first + mid, depth + 1);
+            build_into(nodes, r, &sides[1], first + mid, depth + 1);
         }
     }
+}
+
+/// Builds the tree over `refs` (the whole primitive array, in any order, which it
+/// reorders): the depth-first node array with node 0 the root.
+pub fn build_tree(refs: &mut [BuildRef]) -> Vec<Node> {
+    let b = Bounds::of(refs);
+    build_par(refs, &b, 0, 0)
 }
 
 /// Builds the subtree over `refs` with the two halves of large nodes in parallel; returns
 /// its nodes with interior offsets relative to the returned vector.
-pub fn build_par(refs: &mut [BuildRef], first: usize, depth: usize) -> Vec<Node> {
+fn build_par(refs: &mut [BuildRef], b: &Bounds, first: usize, depth: usize) -> Vec<Node> {
     if refs.len() < PARALLEL_MIN {
         let mut nodes = Vec::with_capacity(2 * refs.len() / 2 + 1);
-        build_into(&mut nodes, refs, first, depth);
+        build_into(&mut nodes, refs, b, first, depth);
         return nodes;
     }
-    let (bounds, cbounds) = bounds_of(refs);
     let mut node = Node::default();
-    node.set_bounds(&bounds);
-    match split(refs, &bounds, &cbounds, depth) {
+    node.set_bounds(&b.boxes());
+    match split(refs, b, depth) {
         Split::Leaf => {
             node.set_leaf(first, refs.len());
             vec![node]
         }
-        Split::At(mid) => {
+        Split::At(mid, sides) => {
             let (l, r) = refs.split_at_mut(mid);
-            let (left, right) = rayon::join(|| build_par(l, first, depth + 1), || build_par(r, first + mid, depth + 1));
+            let (left, right) =
+                rayon::join(|| build_par(l, &sides[0], first, depth + 1), || build_par(r, &sides[1], first + mid, depth + 1));
             let mut nodes = Vec::with_capacity(1 + left.len() + right.len());
             node.set_interior(1 + left.len());
             nodes.push(node);
@@ -226,5 +381,33 @@ pub fn build_par(refs: &mut [BuildRef], first: usize, depth: usize) -> Vec<Node>
             shift(base, right, &mut nodes);
             nodes
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn references_keep_their_index_and_centre() {
+        let b = Aabb { min: Vec3::new(-1.0, 2.0, 0.5), max: Vec3::new(3.0, 2.0, 4.5) };
+        for i in [0, 1, 7, 1 << 23, (1 << 23) + 5, 64 << 20, MAX_INDEX - 1] {
+            let r = BuildRef::new(&b, i);
+            assert_eq!(r.index(), i);
+            let c = r.centroid();
+            assert_eq!(Vec3::from_vec4(c), b.center());
+            // the index lanes cancel: no denormal or NaN reaches the box arithmetic
+            assert_eq!(c.w, 0.0);
+            assert!(r.lo.w.is_normal() && r.hi.w.is_normal());
+        }
+    }
+
+    #[test]
+    fn bins_clamp_to_the_range_and_send_nan_to_the_first() {
+        let lo = Vec4::ZERO;
+        let scale = Vec4::new(BINS as f32, BINS as f32, f32::INFINITY, 0.0);
+        // x: inside; y: the upper end goes to the last bin; z: 0 · ∞ = NaN goes to bin 0
+        assert_eq!(bins_of(Vec4::new(0.3, 1.0, 0.0, 0.0), lo, scale), [4, BINS - 1, 0]);
+        assert_eq!(bins_of(Vec4::new(-0.5, 7.0, 1.0, 0.0), lo, scale), [0, BINS - 1, BINS - 1]);
     }
 }

@@ -15,7 +15,7 @@ pub mod wide;
 use super::{Accel, Hit};
 use crate::geometry::{Primitive, RayPre};
 use crate::math::{Aabb, Ray};
-use build::{build_par, BuildRef};
+use build::{build_tree, BuildRef};
 use glam::Vec4;
 use wide::{WideNode, WIDTH};
 
@@ -53,17 +53,10 @@ impl<P: Primitive> Bvh<P> {
         if prims.is_empty() {
             return Bvh { nodes: Vec::new(), prims, bounds: Aabb::EMPTY };
         }
-        let mut refs: Vec<BuildRef> = prims
-            .par_iter()
-            .enumerate()
-            .map(|(i, p)| {
-                let b = p.bounds();
-                BuildRef { bounds: b, centroid: b.center(), index: i as u32 }
-            })
-            .collect();
-        let binary = build_par(&mut refs, 0, 0);
+        let mut refs: Vec<BuildRef> = prims.par_iter().enumerate().map(|(i, p)| BuildRef::new(&p.bounds(), i as u32)).collect();
+        let binary = build_tree(&mut refs);
         // position i of the final order holds primitive order[i]
-        let mut order: Vec<u32> = refs.iter().map(|r| r.index).collect();
+        let mut order: Vec<u32> = refs.iter().map(|r| r.index()).collect();
         drop(refs);
         let bounds = binary[0].aabb();
         let nodes = wide::collapse(&binary);
