@@ -343,43 +343,85 @@ fn build_into(nodes: &mut Vec<Node>, refs: &mut [BuildRef], b: &Bounds, first: u
 /// reorders): the depth-first node array with node 0 the root.
 pub fn build_tree(refs: &mut [BuildRef]) -> Vec<Node> {
     let b = Bounds::of(refs);
-    build_par(refs, &b, 0, 0)
+    let mut pieces = Vec::new();
+    build_par(refs, &b, 0, 0, &mut pieces);
+    // where each piece starts in the final array, then one pass that places the pieces and
+    // turns their offsets into indices of that array
+    let mut starts = Vec::with_capacity(pieces.len());
+    let mut total = 0;
+    for p in &pieces {
+        starts.push(total);
+        total += match p {
+            Piece::Top { .. } => 1,
+            Piece::Sub(v) => v.len(),
+        };
+    }
+    let mut nodes = Vec::with_capacity(total);
+    for (p, &start) in pieces.into_iter().zip(&starts) {
+        match p {
+            Piece::Top { mut node, right } => {
+                node.set_interior(starts[right]);
+                nodes.push(node);
+            }
+            Piece::Sub(v) => nodes.extend(v.into_iter().map(|mut n| {
+                if n.count() == 0 {
+                    n.set_interior(n.offset() as usize + start);
+                }
+                n
+            })),
+        }
+    }
+    nodes
 }
 
-/// Builds the subtree over `refs` with the two halves of large nodes in parallel; returns
-/// its nodes with interior offsets relative to the returned vector.
-fn build_par(refs: &mut [BuildRef], b: &Bounds, first: usize, depth: usize) -> Vec<Node> {
+/// A part of the depth-first node array, made by one task of the parallel build.
+enum Piece {
+    /// A node of the top levels, built in parallel: its first child is the next piece, its
+    /// second child the first node of piece `right`.
+    Top { node: Node, right: usize },
+    /// A subtree built serially; interior offsets count from its first node.
+    Sub(Vec<Node>),
+}
+
+/// Builds the subtree over `refs` (bounds `b`, starting at primitive `first`), the two
+/// halves of large nodes in parallel, appending its pieces in depth-first order to `out`
+/// (piece indices count from `out`'s start).
+fn build_par(refs: &mut [BuildRef], b: &Bounds, first: usize, depth: usize, out: &mut Vec<Piece>) {
     if refs.len() < PARALLEL_MIN {
-        let mut nodes = Vec::with_capacity(2 * refs.len() / 2 + 1);
+        // a binary tree over at most n leaves has fewer than 2n nodes
+        let mut nodes = Vec::with_capacity(2 * refs.len());
         build_into(&mut nodes, refs, b, first, depth);
-        return nodes;
+        out.push(Piece::Sub(nodes));
+        return;
     }
     let mut node = Node::default();
     node.set_bounds(&b.boxes());
     match split(refs, b, depth) {
         Split::Leaf => {
             node.set_leaf(first, refs.len());
-            vec![node]
+            out.push(Piece::Sub(vec![node]));
         }
         Split::At(mid, sides) => {
             let (l, r) = refs.split_at_mut(mid);
-            let (left, right) =
-                rayon::join(|| build_par(l, &sides[0], first, depth + 1), || build_par(r, &sides[1], first + mid, depth + 1));
-            let mut nodes = Vec::with_capacity(1 + left.len() + right.len());
-            node.set_interior(1 + left.len());
-            nodes.push(node);
-            let shift = |base: usize, v: Vec<Node>, out: &mut Vec<Node>| {
-                out.extend(v.into_iter().map(|mut n| {
-                    if n.count() == 0 {
-                        n.set_interior(n.offset() as usize + base);
+            let (mut left, mut right) = (Vec::new(), Vec::new());
+            rayon::join(
+                || build_par(l, &sides[0], first, depth + 1, &mut left),
+                || build_par(r, &sides[1], first + mid, depth + 1, &mut right),
+            );
+            let me = out.len();
+            let shift = |v: &mut Vec<Piece>, base: usize| {
+                for p in v.iter_mut() {
+                    if let Piece::Top { right, .. } = p {
+                        *right += base;
                     }
-                    n
-                }));
+                }
             };
-            shift(1, left, &mut nodes);
-            let base = nodes.len();
-            shift(base, right, &mut nodes);
-            nodes
+            shift(&mut left, me + 1);
+            let second = me + 1 + left.len();
+            shift(&mut right, second);
+            out.push(Piece::Top { node, right: second });
+            out.append(&mut left);
+            out.append(&mut right);
         }
     }
 }

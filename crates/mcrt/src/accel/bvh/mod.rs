@@ -56,13 +56,13 @@ impl<P: Primitive> Bvh<P> {
         let mut refs: Vec<BuildRef> = prims.par_iter().enumerate().map(|(i, p)| BuildRef::new(&p.bounds(), i as u32)).collect();
         let binary = build_tree(&mut refs);
         // position i of the final order holds primitive order[i]
-        let mut order: Vec<u32> = refs.iter().map(|r| r.index()).collect();
+        let order: Vec<u32> = refs.iter().map(|r| r.index()).collect();
         drop(refs);
         let bounds = binary[0].aabb();
         let nodes = wide::collapse(&binary);
         drop(binary);
-        let mut prims = prims;
-        permute_in_place(&mut prims, &mut order);
+        // (with the build's arrays gone, the two copies take less than the build did)
+        let prims = permute(prims, &order);
         let bvh = Bvh { nodes, prims, bounds };
         // the traversal stack holds at most WIDTH - 1 pending entries per level, plus one
         assert!(bvh.stats().max_depth * (WIDTH - 1) < STACK, "BVH deeper than the traversal stack allows");
@@ -210,19 +210,38 @@ impl<P: Primitive> Bvh<P> {
     }
 }
 
-/// Reorders `v` so that `v_new[i] = v_old[order[i]]`, following the permutation's cycles
-/// with swaps (no second copy of the primitives). `order` is consumed (overwritten).
-fn permute_in_place<T>(v: &mut [T], order: &mut [u32]) {
-    for i in 0..v.len() {
-        let mut j = i;
-        while order[j] as usize != i {
-            let k = order[j] as usize;
-            v.swap(j, k);
-            order[j] = j as u32;
-            j = k;
-        }
-        order[j] = j as u32;
+/// Reorders `v` so that `v_new[i] = v_old[order[i]]`: a gather into a new array, in
+/// parallel (sequential writes; the reads are independent, so their cache misses overlap,
+/// where following the permutation's cycles in place waits on one miss after another).
+/// Panics unless `order` is a permutation of `0..v.len()`.
+fn permute<T: Send>(v: Vec<T>, order: &[u32]) -> Vec<T> {
+    use rayon::prelude::*;
+    let n = v.len();
+    assert_eq!(order.len(), n, "not a permutation");
+    let mut seen = vec![0u64; n.div_ceil(64)];
+    for &i in order {
+        let (w, bit) = (i as usize / 64, 1u64 << (i % 64));
+        assert!(i < n as u32 && seen[w] & bit == 0, "not a permutation");
+        seen[w] |= bit;
     }
+    // the elements move out of `v`, which then frees its buffer without dropping them
+    let mut v = std::mem::ManuallyDrop::new(v);
+    let src = v.as_ptr() as usize;
+    let mut out: Vec<T> = Vec::with_capacity(n);
+    out.spare_capacity_mut()[..n].par_iter_mut().zip(order.par_iter()).for_each(|(slot, &i)| {
+        // SAFETY: `order` is a permutation of 0..n (checked above): every element of `v` is
+        // in bounds and read exactly once, so each is moved once and never dropped twice
+        slot.write(unsafe { std::ptr::read((src as *const T).add(i as usize)) });
+    });
+    // SAFETY: the first n slots were all written above
+    unsafe { out.set_len(n) };
+    // SAFETY: every element of `v` was moved out; with its length 0, dropping `v` frees its
+    // buffer and drops nothing
+    unsafe {
+        v.set_len(0);
+        std::mem::ManuallyDrop::drop(&mut v);
+    }
+    out
 }
 
 /// Hints the processor to fetch the cache lines of `v` (a no-op elsewhere).
@@ -305,5 +324,46 @@ impl<P: Primitive> Accel for Bvh<P> {
     #[inline(always)]
     fn occluded(&self, ray: &Ray) -> bool {
         self.traverse::<true>(ray).is_some()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::permute;
+    use std::sync::atomic::{AtomicUsize, Ordering};
+    use std::sync::Arc;
+
+    /// Counts its drops, to see that every element is moved once and dropped once.
+    struct Counted(u32, Arc<AtomicUsize>);
+    impl Drop for Counted {
+        fn drop(&mut self) {
+            self.1.fetch_add(1, Ordering::Relaxed);
+        }
+    }
+
+    #[test]
+    fn permute_moves_every_element_once() {
+        let drops = Arc::new(AtomicUsize::new(0));
+        let n = 1000u32;
+        let v: Vec<Counted> = (0..n).map(|i| Counted(i, drops.clone())).collect();
+        // a permutation with long cycles: i -> 7i + 3 mod n (7 is prime to 1000)
+        let order: Vec<u32> = (0..n).map(|i| (7 * i + 3) % n).collect();
+        let out = permute(v, &order);
+        assert_eq!(drops.load(Ordering::Relaxed), 0, "nothing dropped while moving");
+        assert!(out.iter().zip(&order).all(|(c, &o)| c.0 == o));
+        drop(out);
+        assert_eq!(drops.load(Ordering::Relaxed), n as usize, "each dropped once");
+    }
+
+    #[test]
+    #[should_panic(expected = "not a permutation")]
+    fn permute_refuses_a_repeated_index() {
+        let _ = permute(vec![1, 2, 3], &[0, 2, 2]);
+    }
+
+    #[test]
+    #[should_panic(expected = "not a permutation")]
+    fn permute_refuses_an_index_out_of_range() {
+        let _ = permute(vec![1, 2, 3], &[0, 1, 3]);
     }
 }

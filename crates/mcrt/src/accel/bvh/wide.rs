@@ -82,28 +82,38 @@ pub fn collapse(bin: &[Node]) -> Vec<WideNode> {
 
 fn collapse_node(bin: &[Node], i: usize, out: &mut Vec<WideNode>) -> u32 {
     let children_of = |i: usize| [i + 1, bin[i].offset() as usize];
-    let mut kids: Vec<usize> = children_of(i).to_vec();
-    while kids.len() < WIDTH {
-        let best = kids
-            .iter()
-            .enumerate()
-            .filter(|(_, &c)| bin[c].count() == 0)
-            .max_by(|a, b| bin[*a.1].aabb().surface_area().total_cmp(&bin[*b.1].aabb().surface_area()));
-        let Some((k, &c)) = best else { break };
-        kids.swap_remove(k);
-        kids.extend(children_of(c));
+    // the children in a fixed array (no allocation per node), with the area of each interior
+    // one (a leaf's is -1: never chosen to open)
+    let mut kids = [(0usize, 0f32); WIDTH];
+    let entry = |c: usize| (c, if bin[c].count() == 0 { bin[c].aabb().surface_area() } else { -1.0 });
+    let [a, b] = children_of(i);
+    kids[0] = entry(a);
+    kids[1] = entry(b);
+    let mut len = 2;
+    while len < WIDTH {
+        // the interior child of largest area (the last of equal ones), if any
+        let mut best: Option<usize> = None;
+        for k in 0..len {
+            if kids[k].1 >= 0.0 && best.is_none_or(|b| kids[k].1 >= kids[b].1) {
+                best = Some(k);
+            }
+        }
+        let Some(k) = best else { break };
+        let [a, b] = children_of(kids[k].0);
+        // as `swap_remove` then two pushes: the last child takes the opened one's place
+        kids[k] = kids[len - 1];
+        kids[len - 1] = entry(a);
+        kids[len] = entry(b);
+        len += 1;
     }
     let me = out.len();
     out.push(WideNode::EMPTY);
-    for (k, &c) in kids.iter().enumerate() {
-        let mut n = out[me];
-        n.set_box(k, &bin[c].aabb());
+    for (k, &(c, _)) in kids[..len].iter().enumerate() {
+        out[me].set_box(k, &bin[c].aabb());
         if bin[c].count() > 0 {
-            n.child[k] = bin[c].offset();
-            n.count[k] = bin[c].count();
-            out[me] = n;
+            out[me].child[k] = bin[c].offset();
+            out[me].count[k] = bin[c].count();
         } else {
-            out[me] = n;
             let idx = collapse_node(bin, c, out);
             out[me].child[k] = idx;
             out[me].count[k] = 0;
