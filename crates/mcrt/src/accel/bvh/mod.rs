@@ -228,6 +228,8 @@ fn permute<T: Send>(v: Vec<T>, order: &[u32]) -> Vec<T> {
     let mut v = std::mem::ManuallyDrop::new(v);
     let src = v.as_ptr() as usize;
     let mut out: Vec<T> = Vec::with_capacity(n);
+    // traversal reads the primitives at random, as it does the nodes
+    advise_huge_pages(&out);
     out.spare_capacity_mut()[..n].par_iter_mut().zip(order.par_iter()).for_each(|(slot, &i)| {
         // SAFETY: `order` is a permutation of 0..n (checked above): every element of `v` is
         // in bounds and read exactly once, so each is moved once and never dropped twice
