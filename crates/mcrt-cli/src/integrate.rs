@@ -216,14 +216,7 @@ pub fn run(a: IntegrateArgs) -> Result<()> {
 fn write_plot(path: &Path, ig: &Integrand, params: &MisParams) -> Result<()> {
     let svg =
         draw_svg(ig, params).map_err(|e| Error::Io { path: path.display().to_string(), reason: format!("cannot draw the plot: {e}") })?;
-    let name = path.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_else(|| "plot.svg".into());
-    let tmp = path.with_file_name(format!(".{name}.tmp-{}", std::process::id()));
-    let io = |e: std::io::Error| Error::Io { path: path.display().to_string(), reason: e.to_string() };
-    if let Err(e) = std::fs::write(&tmp, svg.as_bytes()).and_then(|()| std::fs::rename(&tmp, path)) {
-        let _ = std::fs::remove_file(&tmp);
-        return Err(io(e).into());
-    }
-    Ok(())
+    Ok(mcrt::atomic::write_bytes(path, svg.as_bytes())?)
 }
 
 /// A labelled curve of the plot.

@@ -161,13 +161,7 @@ fn draw_into(svg: &mut String, size: (u32, u32), title: &str, cols: usize, panel
 /// Writes `bytes` to `path` through a temporary file beside it and a rename, so `path` is
 /// either untouched or complete.
 pub fn write_file(path: &Path, bytes: &[u8]) -> Result<(), Error> {
-    let name = path.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_else(|| "out".into());
-    let tmp = path.with_file_name(format!(".{name}.tmp-{}", std::process::id()));
-    let res = std::fs::write(&tmp, bytes).and_then(|()| std::fs::rename(&tmp, path));
-    res.map_err(|e| {
-        let _ = std::fs::remove_file(&tmp);
-        Error::Io { path: path.display().to_string(), reason: e.to_string() }
-    })
+    mcrt::atomic::write_bytes(path, bytes)
 }
 
 /// Checks, without creating anything, that the folder `dir` can receive the files `names`:

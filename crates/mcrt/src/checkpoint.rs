@@ -40,7 +40,7 @@ use crate::sampling::SamplerKind;
 use crate::scene::{Scene, SceneSource};
 use std::fs::File;
 use std::io::{BufReader, BufWriter, Read, Write};
-use std::path::{Path, PathBuf};
+use std::path::Path;
 
 /// The first eight bytes of every checkpoint.
 pub const MAGIC: [u8; 8] = *b"MCRTCKPT";
@@ -278,12 +278,7 @@ fn io_err(path: &Path, e: impl std::fmt::Display) -> Error {
     Error::Io { path: path.display().to_string(), reason: e.to_string() }
 }
 
-/// The temporary name a file is written under before it is renamed to `path`:
-/// `.NAME.tmp-PID` in the same folder (the scheme the image writers use too).
-pub fn temp_path(path: &Path) -> PathBuf {
-    let name = path.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
-    path.with_file_name(format!(".{name}.tmp-{}", std::process::id()))
-}
+pub use crate::atomic::temp_path;
 
 /// Removes temporary files of `path` (see [`temp_path`]) left by processes that no longer
 /// run (killed while writing). Returns how many were removed. Does nothing where running

@@ -23,6 +23,7 @@
 
 pub mod accel;
 pub mod aov;
+pub mod atomic;
 pub mod bsdf;
 pub mod camera;
 pub mod checkpoint;

@@ -1,8 +1,9 @@
 //! Reading and writing image files.
 
+use crate::atomic::write_through_temp;
 use crate::error::Error;
 use std::io::Write;
-use std::path::{Path, PathBuf};
+use std::path::Path;
 
 /// Output format, chosen by file extension.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -80,11 +81,6 @@ impl RenderLayers {
     }
 }
 
-fn temp_path(path: &Path) -> PathBuf {
-    let name = path.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
-    path.with_file_name(format!(".{name}.tmp-{}", std::process::id()))
-}
-
 fn io_err(path: &Path, e: impl std::fmt::Display) -> Error {
     Error::Io { path: path.display().to_string(), reason: e.to_string() }
 }
@@ -118,21 +114,6 @@ pub fn write_png_rgb8(path: &Path, width: u32, height: u32, rgb8: Vec<u8>) -> Re
     write_through_temp(path, |tmp| {
         let buf = image::RgbImage::from_raw(width, height, rgb8).ok_or("image size mismatch")?;
         buf.save_with_format(tmp, image::ImageFormat::Png).map_err(|e| e.to_string())
-    })
-}
-
-/// Runs `write` on a temporary path beside `path`, then renames the result into place; on
-/// any failure the temporary file is removed and `path` is left untouched.
-fn write_through_temp(path: &Path, write: impl FnOnce(&Path) -> Result<(), String>) -> Result<(), Error> {
-    let tmp = temp_path(path);
-    let res = write(&tmp);
-    if let Err(e) = res {
-        let _ = std::fs::remove_file(&tmp);
-        return Err(io_err(path, e));
-    }
-    std::fs::rename(&tmp, path).map_err(|e| {
-        let _ = std::fs::remove_file(&tmp);
-        io_err(path, e)
     })
 }
 
