@@ -57,33 +57,39 @@ impl AreaShape {
                 };
                 (p.point(uv), p.n)
             }
-            _ => self.sample_area_other(u),
+            AreaShape::Sphere(s) => sample_sphere(s, u),
+            AreaShape::Mesh { triangles, by_area } => sample_mesh(triangles, by_area.as_ref(), u),
+            AreaShape::Faces { faces, by_area } => sample_faces(faces, by_area, u),
         }
     }
+}
 
-    #[inline(never)]
-    fn sample_area_other(&self, u: Vec2) -> (Vec3, Vec3) {
-        match self {
-            AreaShape::Planar(_) => unreachable!("sampled inline by sample_area"),
-            AreaShape::Sphere(s) => {
-                let d = warp::square_to_uniform_sphere(u);
-                (s.center + d * s.radius, d)
-            }
-            AreaShape::Mesh { triangles, by_area } => {
-                let Some(by_area) = by_area else { return (Vec3::ZERO, Vec3::Z) };
-                let (i, _, ux) = by_area.sample(u.x);
-                let t = &triangles[i];
-                let b = warp::square_to_uniform_triangle(Vec2::new(ux, u.y));
-                let p = t.point(b.x, b.y);
-                (p, t.normal_unnormalized().normalize())
-            }
-            AreaShape::Faces { faces, by_area } => {
-                let (i, _, ux) = by_area.sample(u.x);
-                let f = &faces[i];
-                (f.point(2.0 * Vec2::new(ux, u.y) - Vec2::ONE), f.n)
-            }
-        }
-    }
+// The shapes other than planar ones are sampled out of line, keeping the planar path (the
+// common one: rectangles and disks) short where it is inlined.
+
+#[inline(never)]
+fn sample_sphere(s: &Sphere, u: Vec2) -> (Vec3, Vec3) {
+    let d = warp::square_to_uniform_sphere(u);
+    (s.center + d * s.radius, d)
+}
+
+/// A triangle chosen by area, then a point uniform on it; an all-degenerate mesh (no
+/// distribution, zero area) gives the origin, which its zero area never lets contribute.
+#[inline(never)]
+fn sample_mesh(triangles: &[Triangle], by_area: Option<&Distribution1D>, u: Vec2) -> (Vec3, Vec3) {
+    let Some(by_area) = by_area else { return (Vec3::ZERO, Vec3::Z) };
+    let (i, _, ux) = by_area.sample(u.x);
+    let t = &triangles[i];
+    let b = warp::square_to_uniform_triangle(Vec2::new(ux, u.y));
+    let p = t.point(b.x, b.y);
+    (p, t.normal_unnormalized().normalize())
+}
+
+#[inline(never)]
+fn sample_faces(faces: &[Planar], by_area: &Distribution1D, u: Vec2) -> (Vec3, Vec3) {
+    let (i, _, ux) = by_area.sample(u.x);
+    let f = &faces[i];
+    (f.point(2.0 * Vec2::new(ux, u.y) - Vec2::ONE), f.n)
 }
 
 /// How an area light picks its sample points.
