@@ -1,7 +1,8 @@
 //! `mcrt merge`: pools independent renders of one scene (different seeds, or runs on several
 //! machines) into the EXR the film would have produced for all of their samples together:
-//! the count-weighted mean, the pooled variance of the mean and the total count. The formulas
-//! are in `mcrt::image::merge` and `docs/study-tools.md`.
+//! the count-weighted mean, the pooled variance of the mean and the total count. AOV layers
+//! that every input has are pooled as count-weighted means too. The formulas are in
+//! `mcrt::image::merge` and `docs/study-tools.md`.
 
 use crate::render::check_outputs_raw;
 use anyhow::Result;
@@ -35,13 +36,16 @@ pub fn run(a: MergeArgs) -> Result<()> {
     }
     check_outputs_raw(&a.output)?;
     let inputs: Vec<&Path> = a.inputs.iter().map(PathBuf::as_path).collect();
-    let pooled = merge_files(&inputs)?;
+    let (pooled, dropped) = merge_files(&inputs)?;
     write_render(&a.output, &pooled)?;
     if !a.quiet {
         let min = pooled.count.iter().copied().fold(f64::INFINITY, f64::min);
         let max = pooled.max_count();
         let spp = if min == max { format!("{max} spp") } else { format!("{min}..{max} spp") };
-        println!("merged {} renders: {}x{}, {spp} -> {}", inputs.len(), pooled.width, pooled.height, a.output.display());
+        let names: Vec<&str> = pooled.aovs.iter().map(|l| l.name).collect();
+        let kept = if names.is_empty() { String::new() } else { format!(", AOV layers {}", names.join(", ")) };
+        let left = if dropped.is_empty() { String::new() } else { format!(" (left out, not in every input: {})", dropped.join(", ")) };
+        println!("merged {} renders: {}x{}, {spp}{kept}{left} -> {}", inputs.len(), pooled.width, pooled.height, a.output.display());
     }
     Ok(())
 }

@@ -160,3 +160,46 @@ fn a_stopped_render_skips_the_aovs() {
         assert!(a.get("albedo.R").is_none() && a.get("mis_share.Y").is_none(), "{}", a.names());
     }
 }
+
+/// `mcrt merge` pools the AOV layers every input has as means weighted by the inputs' counts
+/// (the AOVs are pixel means over the colour's samples), derives the light share from the
+/// pooled parts as a render does, and leaves out (and names) layers some inputs lack.
+#[test]
+fn merge_pools_the_aov_layers_by_count() {
+    let d = new_dir();
+    let render = |spp: &str, seed: &str, aov: &str, out: &str| {
+        d.ok(&["render", "s.toml", "--spp", spp, "--seed", seed, "-i", "direct:strategy=mis", "--aov", aov, "-o", out, "-q"]);
+    };
+    render("4", "1", "albedo,normal,depth,mis", "a.exr");
+    render("12", "2", "albedo,normal,depth,mis", "b.exr");
+    render("4", "3", "albedo", "c.exr");
+    let out = d.ok(&["merge", "a.exr", "b.exr", "-o", "ab.exr"]);
+    assert!(out.contains("AOV layers albedo, normal, depth, mis_light, mis_bsdf -> ab.exr"), "{out}");
+    let (a, b, ab) = (exr(&d.file("a.exr")), exr(&d.file("b.exr")), exr(&d.file("ab.exr")));
+    for name in AOV_CHANNELS.iter().filter(|n| !n.starts_with("mis_share")) {
+        let (va, vb, v) = (a.get(name).unwrap(), b.get(name).unwrap(), ab.get(name).unwrap());
+        for p in 0..v.len() {
+            // counts 4 and 12 in every pixel; f32 rounding of the inputs and the result
+            let want = (4.0 * va[p] as f64 + 12.0 * vb[p] as f64) / 16.0;
+            assert!((v[p] as f64 - want).abs() <= 1e-6 * want.abs().max(1.0), "{name} pixel {p}: {} vs {want}", v[p]);
+        }
+    }
+    let y = |rgb: [f32; 3]| 0.212671 * rgb[0] as f64 + 0.715160 * rgb[1] as f64 + 0.072169 * rgb[2] as f64;
+    let chan = |prefix: &str, p: usize| [".R", ".G", ".B"].map(|c| ab.get(&format!("{prefix}{c}")).unwrap()[p]);
+    let share = ab.get("mis_share.Y").unwrap();
+    let mut mixed = 0;
+    for (p, &s) in share.iter().enumerate() {
+        let (l, t) = (y(chan("mis_light", p)), y(chan("mis_light", p)) + y(chan("mis_bsdf", p)));
+        let want = if t > 0.0 { (l / t).clamp(0.0, 1.0) } else { 0.0 };
+        assert!((s as f64 - want).abs() < 1e-5, "pixel {p}: share {s} vs {want}");
+        mixed += (want > 0.01 && want < 0.99) as usize;
+    }
+    assert!(mixed > 0, "some pixels take light from both techniques");
+    // the colour is pooled as before: its count is the sum
+    assert!(ab.get("count").unwrap().iter().all(|&n| n == 16.0));
+
+    let out = d.ok(&["merge", "a.exr", "b.exr", "c.exr", "-o", "abc.exr"]);
+    assert!(out.contains("AOV layers albedo (left out, not in every input: normal, depth, mis_light, mis_bsdf)"), "{out}");
+    let abc = exr(&d.file("abc.exr"));
+    assert!(abc.get("albedo.R").is_some() && abc.get("depth.Z").is_none() && abc.get("mis_share.Y").is_none(), "{}", abc.names());
+}

@@ -14,6 +14,7 @@
 //! `m`, `v = D/((n − 1)·n)` (0 when `n < 2`) and `n`.
 
 use super::io::{read_exr_channels, RenderLayers};
+use crate::aov::Aovs;
 use crate::error::Error;
 use crate::film::to_f32;
 use std::path::Path;
@@ -32,13 +33,35 @@ pub struct Moments {
     pub mean: Vec<f64>,
     /// Interleaved RGB sums of squared deviations from the mean, `D = Σ (L − m)²`.
     pub dev2: Vec<f64>,
+    /// The AOV layers (see [`crate::aov`]) the inputs all have, as pixel means over the same
+    /// samples as the colour; each pools as a mean weighted by the counts.
+    pub aovs: Vec<AovLayer>,
 }
+
+/// One AOV of a render: its kind and its pixel means, interleaved by component (three for
+/// `albedo`, `normal` and the two `mis` parts, one for `depth`). The `mis` kind is two
+/// layers, `mis_light` and `mis_bsdf`; the light share is derived from them when written.
+#[derive(Clone, Debug, PartialEq)]
+pub struct AovLayer {
+    pub name: &'static str,
+    pub values: Vec<f64>,
+}
+
+/// The AOV layers a render's EXR file may hold: (name, its channels). `mis_share.Y` is not
+/// among them: it is a ratio of two pooled layers, computed again.
+const AOV_LAYERS: [(&str, &[&str]); 5] = [
+    ("albedo", &["albedo.R", "albedo.G", "albedo.B"]),
+    ("normal", &["normal.X", "normal.Y", "normal.Z"]),
+    ("depth", &["depth.Z"]),
+    ("mis_light", &["mis_light.R", "mis_light.G", "mis_light.B"]),
+    ("mis_bsdf", &["mis_bsdf.R", "mis_bsdf.G", "mis_bsdf.B"]),
+];
 
 impl Moments {
     /// No samples anywhere.
     pub fn empty(width: u32, height: u32) -> Self {
         let n = width as usize * height as usize;
-        Moments { width, height, count: vec![0.0; n], mean: vec![0.0; 3 * n], dev2: vec![0.0; 3 * n] }
+        Moments { width, height, count: vec![0.0; n], mean: vec![0.0; 3 * n], dev2: vec![0.0; 3 * n], aovs: Vec::new() }
     }
 
     /// From the layers a render writes: interleaved mean and variance of the mean, and one
@@ -74,6 +97,21 @@ impl Moments {
     /// Adds the samples described by `o` (same size).
     pub fn add(&mut self, o: &Moments) {
         assert_eq!((self.width, self.height), (o.width, o.height), "sizes");
+        // AOVs first, while the counts are still those of `self`; a layer `o` lacks is dropped
+        self.aovs.retain(|a| o.aovs.iter().any(|b| b.name == a.name));
+        for a in &mut self.aovs {
+            let b = o.aovs.iter().find(|b| b.name == a.name).expect("retained");
+            let k = a.values.len() / self.count.len();
+            for p in 0..self.count.len() {
+                let (na, nb) = (self.count[p], o.count[p]);
+                if nb == 0.0 {
+                    continue;
+                }
+                for c in k * p..k * p + k {
+                    a.values[c] += (b.values[c] - a.values[c]) * nb / (na + nb);
+                }
+            }
+        }
         for p in 0..self.count.len() {
             let (na, nb) = (self.count[p], o.count[p]);
             let n = na + nb;
@@ -114,13 +152,37 @@ impl Moments {
         self.count.iter().map(|&n| n as f32).collect()
     }
 
+    /// The pooled AOVs as the images a render writes (`None` without any), so that they are
+    /// written, and the light share derived, as a render does.
+    pub fn aov_images(&self) -> Option<Aovs> {
+        if self.aovs.is_empty() {
+            return None;
+        }
+        let layer = |name: &str| self.aovs.iter().find(|a| a.name == name).map(|a| a.values.iter().map(|&v| to_f32(v)).collect());
+        let (mis_light, mis_bsdf) = match (layer("mis_light"), layer("mis_bsdf")) {
+            (Some(l), Some(b)) => (Some(l), Some(b)),
+            _ => (None, None),
+        };
+        Some(Aovs {
+            width: self.width,
+            height: self.height,
+            spp: self.max_count() as u32,
+            albedo: layer("albedo"),
+            normal: layer("normal"),
+            depth: layer("depth"),
+            mis_light,
+            mis_bsdf,
+        })
+    }
+
     /// The largest count of any pixel.
     pub fn max_count(&self) -> f64 {
         self.count.iter().copied().fold(0.0, f64::max)
     }
 }
 
-/// Reads a render's EXR file (`R, G, B`, `variance.R/G/B`, `count`) into moments.
+/// Reads a render's EXR file (`R, G, B`, `variance.R/G/B`, `count`, and any AOV layers) into
+/// moments.
 pub fn read_render(path: &Path) -> Result<Moments, Error> {
     let io = |reason: String| Error::Io { path: path.display().to_string(), reason };
     let need = "; merge needs the R, G, B, variance.R/G/B and count channels that `mcrt render` writes to EXR";
@@ -136,16 +198,46 @@ pub fn read_render(path: &Path) -> Result<Moments, Error> {
     let mean = ch.interleaved_rgb(path, "").map_err(with_hint)?;
     let var = ch.interleaved_rgb(path, "variance.").map_err(with_hint)?;
     let count = ch.require(path, "count").map_err(with_hint)?;
-    Moments::from_layers(ch.width, ch.height, &mean, &var, count).map_err(io)
+    let mut m = Moments::from_layers(ch.width, ch.height, &mean, &var, count).map_err(io)?;
+    for (name, channels) in AOV_LAYERS {
+        let found: Vec<&[f32]> = channels.iter().filter_map(|c| ch.get(c)).collect();
+        if found.is_empty() {
+            continue;
+        }
+        if found.len() < channels.len() {
+            return Err(io(format!("layer `{name}`: has only some of the channels {}", channels.join(", "))));
+        }
+        let pixels = m.count.len();
+        let mut values = Vec::with_capacity(pixels * channels.len());
+        for p in 0..pixels {
+            for (c, chan) in found.iter().enumerate() {
+                let v = chan[p];
+                if !v.is_finite() {
+                    return Err(io(format!(
+                        "channel `{}`: pixel ({},{}): {v} is not a finite number",
+                        channels[c],
+                        p % ch.width as usize,
+                        p / ch.width as usize
+                    )));
+                }
+                values.push(v as f64);
+            }
+        }
+        m.aovs.push(AovLayer { name, values });
+    }
+    Ok(m)
 }
 
 /// Pools renders read from `paths` (at least one). Errors name the file: unreadable, missing
 /// layers, bad values, or a size different from the first file's.
-pub fn merge_files(paths: &[&Path]) -> Result<Moments, Error> {
+/// AOV layers that some inputs have and others lack are left out, and their names returned.
+pub fn merge_files(paths: &[&Path]) -> Result<(Moments, Vec<&'static str>), Error> {
     let first = paths.first().expect("at least one input");
     let mut pooled = read_render(first)?;
+    let mut seen: Vec<&'static str> = pooled.aovs.iter().map(|a| a.name).collect();
     for p in &paths[1..] {
         let m = read_render(p)?;
+        seen.extend(m.aovs.iter().map(|a| a.name).filter(|n| !seen.contains(n)).collect::<Vec<_>>());
         if (m.width, m.height) != (pooled.width, pooled.height) {
             return Err(Error::Io {
                 path: p.display().to_string(),
@@ -160,13 +252,19 @@ pub fn merge_files(paths: &[&Path]) -> Result<Moments, Error> {
             "merge: count: the pooled count reaches {max} samples per pixel, more than f32 holds exactly ({MAX_EXACT_COUNT})"
         )));
     }
-    Ok(pooled)
+    let dropped = seen.into_iter().filter(|n| !pooled.aovs.iter().any(|a| a.name == *n)).collect();
+    Ok((pooled, dropped))
 }
 
-/// Writes pooled moments as a render's EXR layers (`R, G, B`, `variance.*`, `count`).
+/// Writes pooled moments as a render's EXR layers (`R, G, B`, `variance.*`, `count`, and the
+/// AOV layers with the light share derived from the pooled `mis` parts).
 pub fn write_render(path: &Path, m: &Moments) -> Result<(), Error> {
     let r = RenderLayers { width: m.width, height: m.height, rgb: m.mean_rgb(), variance: m.variance_rgb(), count: m.count_f32() };
-    super::io::write_image(path, &r.layers(0.0))
+    let mut img = r.layers(0.0);
+    let channels = m.aov_images().map(|a| a.exr_channels()).unwrap_or_default();
+    img.extra.extend(channels.rgb.iter().map(|(n, v)| (*n, v.as_slice())));
+    img.mono.extend(channels.mono.iter().map(|(n, v)| (*n, v.as_slice())));
+    super::io::write_image(path, &img)
 }
 
 #[cfg(test)]
@@ -254,5 +352,28 @@ mod tests {
         assert!(e.contains("channel `variance.G`: pixel (0,0)"), "{e}");
         let e = Moments::from_layers(1, 1, &[0.0, 0.0, f32::INFINITY], &[0.0; 3], &[1.0]).unwrap_err();
         assert!(e.contains("channel `B`: pixel (0,0)"), "{e}");
+    }
+
+    #[test]
+    fn aov_layers_must_be_whole_and_finite() {
+        let dir = tempfile::tempdir().unwrap();
+        let write = |name: &str, mono: Vec<(&str, &[f32])>| {
+            let p = dir.path().join(name);
+            let img = super::super::io::ImageLayers {
+                mono,
+                ..super::super::io::ImageLayers::render(1, 1, &[0.5; 3], Some(&[0.0; 3]), Some(&[4.0]))
+            };
+            super::super::io::write_image(&p, &img).unwrap();
+            p
+        };
+        let part = write("part.exr", vec![("count", &[4.0]), ("albedo.R", &[0.5]), ("albedo.G", &[0.5])]);
+        let e = read_render(&part).unwrap_err().to_string();
+        assert!(e.contains("part.exr") && e.contains("layer `albedo`: has only some of the channels"), "{e}");
+        let nan = write("nan.exr", vec![("count", &[4.0]), ("depth.Z", &[f32::NAN])]);
+        let e = read_render(&nan).unwrap_err().to_string();
+        assert!(e.contains("channel `depth.Z`: pixel (0,0): NaN is not a finite number"), "{e}");
+        let ok = write("ok.exr", vec![("count", &[4.0]), ("depth.Z", &[2.0])]);
+        let m = read_render(&ok).unwrap();
+        assert_eq!(m.aovs, vec![AovLayer { name: "depth", values: vec![2.0] }]);
     }
 }
