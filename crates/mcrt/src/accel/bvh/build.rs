@@ -70,9 +70,10 @@ impl Node {
 
 /// A primitive as the build sees it: its box as two SIMD rows, the primitive's index in the
 /// `w` lanes (32 bytes). The index is stored as the bits of a normal float (bit 30 set, so
-/// the exponent is neither 0 nor all ones; every index below 2^30 fits), `+` in `lo` and `-`
-/// in `hi`: the centroid's `w` is then an exact 0, and no lane ever holds a denormal, which
-/// would slow the arithmetic down (the index's bits read as a float would be one).
+/// the exponent is not 0, and the index below [`MAX_INDEX`], so it is not all ones), `+` in
+/// `lo` and `-` in `hi`: the centroid's `w` is then an exact 0, and no lane ever holds a
+/// denormal, which would slow the arithmetic down (the index's bits read as a float would be
+/// one).
 #[derive(Clone, Copy)]
 #[repr(C, align(16))]
 pub struct BuildRef {
@@ -97,7 +98,7 @@ impl BuildRef {
         self.lo.w.to_bits() & !INDEX_TAG
     }
 
-    /// The box's centre (`w` is meaningless).
+    /// The box's centre (`w` is 0).
     #[inline(always)]
     fn centroid(&self) -> Vec4 {
         0.5 * (self.lo + self.hi)
