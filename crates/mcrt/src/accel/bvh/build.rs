@@ -70,7 +70,7 @@ impl Node {
 
 /// A primitive as the build sees it: its box as two SIMD rows, the primitive's index in the
 /// `w` lanes (32 bytes). The index is stored as the bits of a normal float (bit 30 set, so
-/// the exponent is not 0, and the index below [`MAX_INDEX`], so it is not all ones), `+` in
+/// the exponent is not 0, and the index below `MAX_INDEX`, so it is not all ones), `+` in
 /// `lo` and `-` in `hi`: the centroid's `w` is then an exact 0, and no lane ever holds a
 /// denormal, which would slow the arithmetic down (the index's bits read as a float would be
 /// one).
