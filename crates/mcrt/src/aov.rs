@@ -315,6 +315,17 @@ impl Aovs {
     }
 }
 
+/// The AOV layers of an EXR file as [`Aovs::exr_channels`] names them: (layer, its
+/// channels in component order). `mis` is two layers; the light share `mis_share.Y` is not
+/// among them, being derived from the two (readers such as `mcrt merge` compute it again).
+pub const EXR_LAYERS: [(&str, &[&str]); 5] = [
+    ("albedo", &["albedo.R", "albedo.G", "albedo.B"]),
+    ("normal", &["normal.X", "normal.Y", "normal.Z"]),
+    ("depth", &["depth.Z"]),
+    ("mis_light", &["mis_light.R", "mis_light.G", "mis_light.B"]),
+    ("mis_bsdf", &["mis_bsdf.R", "mis_bsdf.G", "mis_bsdf.B"]),
+];
+
 /// AOV channels ready for an EXR writer (see [`Aovs::exr_channels`]).
 #[derive(Clone, Debug, Default)]
 pub struct AovChannels {
@@ -444,5 +455,30 @@ mod tests {
         assert_eq!(names, ["mis_light", "mis_bsdf", "normal.X", "normal.Y", "normal.Z", "depth.Z", "mis_share.Y"]);
         assert_eq!(ch.mono[0].1, [0.0, -1.0, 0.0]);
         assert_eq!(png_path(Path::new("out/a.png"), AovKind::Mis), Path::new("out/a.mis.png"));
+    }
+
+    #[test]
+    fn exr_channels_are_the_listed_layers_and_the_share() {
+        let v3 = Some(vec![0.5; 3]);
+        let a = Aovs {
+            width: 1,
+            height: 1,
+            spp: 1,
+            albedo: v3.clone(),
+            normal: v3.clone(),
+            depth: Some(vec![1.0]),
+            mis_light: v3.clone(),
+            mis_bsdf: v3,
+        };
+        let ch = a.exr_channels();
+        let mut written: Vec<String> = ch.mono.iter().map(|(n, _)| n.to_string()).collect();
+        for (layer, _) in &ch.rgb {
+            written.extend(["R", "G", "B"].map(|c| format!("{layer}.{c}")));
+        }
+        let mut listed: Vec<String> = EXR_LAYERS.iter().flat_map(|(_, c)| c.iter().map(|c| c.to_string())).collect();
+        listed.push("mis_share.Y".into());
+        written.sort();
+        listed.sort();
+        assert_eq!(written, listed);
     }
 }

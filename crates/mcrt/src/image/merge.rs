@@ -14,7 +14,7 @@
 //! `m`, `v = D/((n − 1)·n)` (0 when `n < 2`) and `n`.
 
 use super::io::{read_exr_channels, RenderLayers};
-use crate::aov::Aovs;
+use crate::aov::{Aovs, EXR_LAYERS};
 use crate::error::Error;
 use crate::film::to_f32;
 use std::path::Path;
@@ -46,16 +46,6 @@ pub struct AovLayer {
     pub name: &'static str,
     pub values: Vec<f64>,
 }
-
-/// The AOV layers a render's EXR file may hold: (name, its channels). `mis_share.Y` is not
-/// among them: it is a ratio of two pooled layers, computed again.
-const AOV_LAYERS: [(&str, &[&str]); 5] = [
-    ("albedo", &["albedo.R", "albedo.G", "albedo.B"]),
-    ("normal", &["normal.X", "normal.Y", "normal.Z"]),
-    ("depth", &["depth.Z"]),
-    ("mis_light", &["mis_light.R", "mis_light.G", "mis_light.B"]),
-    ("mis_bsdf", &["mis_bsdf.R", "mis_bsdf.G", "mis_bsdf.B"]),
-];
 
 impl Moments {
     /// No samples anywhere.
@@ -199,7 +189,7 @@ pub fn read_render(path: &Path) -> Result<Moments, Error> {
     let var = ch.interleaved_rgb(path, "variance.").map_err(with_hint)?;
     let count = ch.require(path, "count").map_err(with_hint)?;
     let mut m = Moments::from_layers(ch.width, ch.height, &mean, &var, count).map_err(io)?;
-    for (name, channels) in AOV_LAYERS {
+    for (name, channels) in EXR_LAYERS {
         let found: Vec<&[f32]> = channels.iter().filter_map(|c| ch.get(c)).collect();
         if found.is_empty() {
             continue;

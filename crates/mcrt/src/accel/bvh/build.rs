@@ -203,6 +203,8 @@ impl Bins {
     /// last (min and max are exact, so the merged bins are the same either way).
     fn of(refs: &[BuildRef], lo: Vec4, scale: Vec4) -> Bins {
         let mut a = Bins::EMPTY;
+        // a small node clears one set of bins only: the second set's 1.7 kB would cost more
+        // than the stalls it saves on a few references
         if refs.len() < 64 {
             for r in refs {
                 a.add(r, bins_of(r.centroid(), lo, scale));
