@@ -3,54 +3,19 @@
 //! vertex by vertex.
 //!
 //! The path tracer reports what it does to a [`PathObserver`]. A render passes
-//! [`NoObserver`], whose methods are empty and always inlined, so the render's code is the
-//! same as without the hooks; `--debug-sample` passes a [`PathPrinter`].
+//! [`NoObserver`](crate::integrator::NoObserver), whose methods are empty and always inlined,
+//! so the render's code is the same as without the hooks; `--debug-sample` passes a
+//! [`PathPrinter`].
 
 use crate::bsdf::BsdfSample;
 use crate::error::Error;
 use crate::geometry::SurfaceInteraction;
 use crate::integrator::lighting::{DirectSample, Emission};
-use crate::integrator::{Integrator, TraceStats};
+use crate::integrator::{Integrator, PathObserver, TraceStats};
 use crate::math::{Rgb, Vec3};
 use crate::render::{camera_sample, planned_spp, sampler_for, RenderSettings};
 use crate::scene::Scene;
 use std::fmt::Write;
-
-/// What the path tracer tells about one path, in the order it happens.
-pub trait PathObserver {
-    /// The ray found a surface: vertex `depth` (1 = where the camera ray ends).
-    fn vertex(&mut self, depth: i64, si: &SurfaceInteraction);
-    /// The ray found emission `e`, counted with MIS weight `weight` under throughput `beta`.
-    fn emission(&mut self, e: &Emission, weight: f32, beta: Rgb);
-    /// Light sampling at the current vertex found nothing (no light, zero, or occluded).
-    fn no_light_sample(&mut self);
-    /// The light sample at the current vertex, its MIS weight and `f Le |cos| w / p`
-    /// (before the path throughput).
-    fn light_sample(&mut self, ds: &DirectSample, weight: f32, value: Rgb);
-    /// The BSDF sample that extends the path, the roulette survival probability divided out
-    /// (1 without roulette), and the throughput after it.
-    fn bsdf_sample(&mut self, bs: &BsdfSample, q: f32, beta: Rgb);
-    /// The path ends.
-    fn end(&mut self, why: &'static str);
-}
-
-/// The observer of a render: does nothing, costs nothing.
-pub struct NoObserver;
-
-impl PathObserver for NoObserver {
-    #[inline(always)]
-    fn vertex(&mut self, _: i64, _: &SurfaceInteraction) {}
-    #[inline(always)]
-    fn emission(&mut self, _: &Emission, _: f32, _: Rgb) {}
-    #[inline(always)]
-    fn no_light_sample(&mut self) {}
-    #[inline(always)]
-    fn light_sample(&mut self, _: &DirectSample, _: f32, _: Rgb) {}
-    #[inline(always)]
-    fn bsdf_sample(&mut self, _: &BsdfSample, _: f32, _: Rgb) {}
-    #[inline(always)]
-    fn end(&mut self, _: &'static str) {}
-}
 
 fn v3(v: Vec3) -> String {
     format!("({:?}, {:?}, {:?})", v.x, v.y, v.z)

@@ -16,11 +16,13 @@ mod direct;
 mod distribution;
 mod irradiance;
 pub mod lighting;
+mod observer;
 mod path;
 
 pub use direct::{DirectIntegrator, DirectOptions, DirectStrategy, MisModel};
 pub use distribution::{DistributionIntegrator, DistributionOptions};
 pub use irradiance::{IrradianceIntegrator, IrradianceOptions, IrradianceStrategy};
+pub use observer::{NoObserver, PathObserver};
 pub use path::{Lighting, PathIntegrator, PathOptions, RrMode};
 
 use crate::error::Error;

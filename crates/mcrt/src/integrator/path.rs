@@ -35,9 +35,8 @@
 //! light_selection = "uniform"  # uniform | power
 //! ```
 
-use super::{lighting, IntegratorSpec, TraceStats};
+use super::{lighting, IntegratorSpec, NoObserver, PathObserver, TraceStats};
 use crate::bsdf::{Bsdf, BsdfModel};
-use crate::debug::{NoObserver, PathObserver};
 use crate::error::Error;
 use crate::geometry::SurfaceInteraction;
 use crate::light::LightSelection;
