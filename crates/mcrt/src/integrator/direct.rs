@@ -34,7 +34,8 @@
 //! light_selection = "uniform"
 //! ```
 
-use super::{lighting, IntegratorSpec, TraceStats};
+use super::lighting::{self, LightEstimate};
+use super::{IntegratorSpec, TraceStats};
 use crate::bsdf::{Bsdf, BsdfModel};
 use crate::error::Error;
 use crate::geometry::SurfaceInteraction;
@@ -105,6 +106,34 @@ pub struct DirectIntegrator {
 enum Technique {
     Light,
     Bsdf,
+}
+
+/// A directional sample (uniform, cosine or BSDF) that found emission.
+#[derive(Clone, Copy)]
+struct DirectionSample {
+    /// `f · Le · |cos θ| / p_dir`: the sample's weight times the emission it found.
+    contribution: Rgb,
+    /// Solid-angle density with which light sampling would have drawn the same direction
+    /// (with the choice probability); 0 after a delta BSDF, whose directions it cannot reach.
+    light_pdf: f32,
+    /// Density of the direction under the technique that drew it (for a delta BSDF: the
+    /// probability of its lobe).
+    dir_pdf: f32,
+    /// The direction came from a delta lobe: it takes no MIS weight.
+    is_delta: bool,
+}
+
+/// `(1/count) Σ weigh(s)` over `count` samples `s` drawn by `draw` (a sample that finds
+/// nothing adds nothing).
+#[inline(always)]
+fn average<S>(count: u32, mut draw: impl FnMut() -> Option<S>, weigh: impl Fn(&S) -> Rgb) -> Rgb {
+    let mut acc = Rgb::BLACK;
+    for _ in 0..count {
+        if let Some(s) = draw() {
+            acc += weigh(&s);
+        }
+    }
+    acc * (1.0 / count as f32)
 }
 
 /// What the estimator accumulates into: a plain sum ([`Rgb`]) or the split
@@ -202,9 +231,10 @@ impl DirectIntegrator {
         }
     }
 
-    /// A light-sampling sample: `(f Le cos / p_light, p_light, p_bsdf)`; `delta` when the
-    /// light is a point (no MIS).
-    #[inline]
+    /// A light sample that reaches `si`, unweighted; `None` when none does. Kept out of line:
+    /// inlined into the loops of [`Self::estimate`] it made `strategy=mis` run 1% more
+    /// instructions (callgrind, cornell).
+    #[inline(never)]
     fn light_sample(
         &self,
         scene: &Scene,
@@ -213,20 +243,14 @@ impl DirectIntegrator {
         wo: Vec3,
         sampler: &mut Sampler,
         stats: &mut TraceStats,
-    ) -> Option<(Rgb, f32, f32, bool)> {
-        let u_sel = sampler.next_1d();
-        let u = sampler.next_2d();
-        let ds = lighting::sample_light(scene, si, self.opt.light_selection, u_sel, u)?;
-        let wi = si.frame.to_local(ds.wi);
-        let f = bsdf.eval(wo, wi);
-        // the BSDF first: a sample it gives zero needs no shadow ray
-        if f.is_black() || !lighting::unoccluded(scene, si, &ds, stats) {
-            return None;
-        }
-        Some((f * ds.li * (wi.z.abs() / ds.pdf), ds.pdf, bsdf.pdf(wo, wi), ds.is_delta))
+    ) -> Option<LightEstimate> {
+        // unweighted: the estimator applies its MIS weight to the contribution
+        let no_mis = |_, _| 1.0;
+        lighting::estimate_light(scene, si, bsdf, wo, self.opt.light_selection, sampler, no_mis, Some(stats)).map(|(est, _)| est)
     }
 
-    /// A directional sample (uniform, cosine or BSDF): `(f Le cos / p, p_light, p_dir, delta)`.
+    /// A directional sample (uniform, cosine or BSDF) and the emission it finds; `None` when
+    /// it finds none.
     #[inline]
     fn direction_sample(
         &self,
@@ -236,7 +260,7 @@ impl DirectIntegrator {
         wo: Vec3,
         sampler: &mut Sampler,
         stats: &mut TraceStats,
-    ) -> Option<(Rgb, f32, f32, bool)> {
+    ) -> Option<DirectionSample> {
         let u_lobe = sampler.next_1d();
         let u = sampler.next_2d();
         let (wi_local, weight, pdf, delta) = match self.opt.strategy {
@@ -265,8 +289,30 @@ impl DirectIntegrator {
         let ray = Ray::new(si.spawn_origin(wi), wi);
         let (_, emitted) = lighting::trace(scene, &ray, stats);
         let e = emitted?;
-        let p_light = if delta { 0.0 } else { lighting::light_pdf(scene, self.opt.light_selection, si.p, wi, &e) };
-        Some((weight * e.le, p_light, pdf, delta))
+        let light_pdf = if delta { 0.0 } else { lighting::light_pdf(scene, self.opt.light_selection, si.p, wi, &e) };
+        Some(DirectionSample { contribution: weight * e.le, light_pdf, dir_pdf: pdf, is_delta: delta })
+    }
+
+    /// The MIS weight of a light sample (1 for a delta light: a weight of exactly 1 leaves the
+    /// contribution's bits unchanged).
+    #[inline(always)]
+    fn light_weight(&self, est: &LightEstimate) -> f32 {
+        if est.is_delta {
+            1.0
+        } else {
+            self.mis_weight(Technique::Light, est.light_pdf, est.bsdf_pdf)
+        }
+    }
+
+    /// The MIS weight of a directional sample: 1 after a delta BSDF, without light samples,
+    /// or at a point the light technique cannot produce.
+    #[inline(always)]
+    fn direction_weight(&self, ds: &DirectionSample) -> f32 {
+        if ds.is_delta || self.opt.light_samples == 0 || ds.light_pdf == 0.0 {
+            1.0
+        } else {
+            self.mis_weight(Technique::Bsdf, ds.light_pdf, ds.dir_pdf)
+        }
     }
 
     /// One sample of the estimator of the module docs.
@@ -306,44 +352,25 @@ impl DirectIntegrator {
         let (n, m) = (o.light_samples, o.bsdf_samples);
         match o.strategy {
             DirectStrategy::Light => {
-                let mut acc = Rgb::BLACK;
-                for _ in 0..n {
-                    if let Some((c, ..)) = self.light_sample(scene, &si, bsdf, wo, sampler, stats) {
-                        acc += c;
-                    }
-                }
-                l = l.add(P::light(acc * (1.0 / n as f32)));
+                let draw = || self.light_sample(scene, &si, bsdf, wo, sampler, stats);
+                l = l.add(P::light(average(n, draw, |e| e.contribution)));
             }
             DirectStrategy::Uniform | DirectStrategy::Cosine | DirectStrategy::Bsdf => {
-                let mut acc = Rgb::BLACK;
-                for _ in 0..m {
-                    if let Some((c, ..)) = self.direction_sample(scene, &si, bsdf, wo, sampler, stats) {
-                        acc += c;
-                    }
-                }
-                l = l.add(P::bsdf(acc * (1.0 / m as f32)));
+                let draw = || self.direction_sample(scene, &si, bsdf, wo, sampler, stats);
+                l = l.add(P::bsdf(average(m, draw, |d| d.contribution)));
             }
             DirectStrategy::Mis => match o.mis {
                 MisModel::Multi => {
                     let mut acc = P::ZERO;
                     if n > 0 && !bsdf.is_delta() {
-                        let mut s = Rgb::BLACK;
-                        for _ in 0..n {
-                            if let Some((c, pl, pb, delta)) = self.light_sample(scene, &si, bsdf, wo, sampler, stats) {
-                                s += if delta { c } else { c * self.mis_weight(Technique::Light, pl, pb) };
-                            }
-                        }
-                        acc = acc.add(P::light(s * (1.0 / n as f32)));
+                        let draw = || self.light_sample(scene, &si, bsdf, wo, sampler, stats);
+                        let weigh = |e: &LightEstimate| e.contribution * self.light_weight(e);
+                        acc = acc.add(P::light(average(n, draw, weigh)));
                     }
                     if m > 0 {
-                        let mut s = Rgb::BLACK;
-                        for _ in 0..m {
-                            if let Some((c, pl, pb, delta)) = self.direction_sample(scene, &si, bsdf, wo, sampler, stats) {
-                                // a point the light technique cannot produce keeps weight 1
-                                s += if delta || n == 0 || pl == 0.0 { c } else { c * self.mis_weight(Technique::Bsdf, pl, pb) };
-                            }
-                        }
-                        acc = acc.add(P::bsdf(s * (1.0 / m as f32)));
+                        let draw = || self.direction_sample(scene, &si, bsdf, wo, sampler, stats);
+                        let weigh = |d: &DirectionSample| d.contribution * self.direction_weight(d);
+                        acc = acc.add(P::bsdf(average(m, draw, weigh)));
                     }
                     l = l.add(acc);
                 }
@@ -352,26 +379,13 @@ impl DirectIntegrator {
                     let c_light = n as f32 / total as f32;
                     let mut acc = P::ZERO;
                     for _ in 0..total {
-                        let pick_light = sampler.next_1d() < c_light;
-                        let s =
-                            if pick_light {
-                                self.light_sample(scene, &si, bsdf, wo, sampler, stats)
-                                    .map(|(c, pl, pb, delta)| {
-                                        if delta {
-                                            c * (1.0 / c_light)
-                                        } else {
-                                            c * (self.mis_weight(Technique::Light, pl, pb) / c_light)
-                                        }
-                                    })
-                                    .map(P::light)
-                            } else {
-                                self.direction_sample(scene, &si, bsdf, wo, sampler, stats)
-                                    .map(|(c, pl, pb, delta)| {
-                                        let w = if delta || n == 0 || pl == 0.0 { 1.0 } else { self.mis_weight(Technique::Bsdf, pl, pb) };
-                                        c * (w / (1.0 - c_light))
-                                    })
-                                    .map(P::bsdf)
-                            };
+                        let s = if sampler.next_1d() < c_light {
+                            self.light_sample(scene, &si, bsdf, wo, sampler, stats)
+                                .map(|e| P::light(e.contribution * (self.light_weight(&e) / c_light)))
+                        } else {
+                            self.direction_sample(scene, &si, bsdf, wo, sampler, stats)
+                                .map(|d| P::bsdf(d.contribution * (self.direction_weight(&d) / (1.0 - c_light))))
+                        };
                         if let Some(s) = s {
                             acc = acc.add(s);
                         }

@@ -116,11 +116,9 @@ impl DistributionIntegrator {
         let wo = si.frame.to_local(-ray.d);
         let delta = bsdf.is_delta();
         if !delta {
-            let u_sel = sampler.next_1d();
-            let u = sampler.next_2d();
-            if let Some(ds) = lighting::sample_direct(scene, &si, self.opt.light_selection, u_sel, u, stats) {
-                let wi = si.frame.to_local(ds.wi);
-                l += bsdf.eval(wo, wi) * ds.li * (wi.z.abs() / ds.pdf);
+            let no_mis = |_, _| 1.0;
+            if let Some((est, _)) = lighting::estimate_light(scene, &si, bsdf, wo, self.opt.light_selection, sampler, no_mis, Some(stats)) {
+                l += est.contribution;
             }
         }
         if depth + 1 >= self.opt.max_depth {

@@ -1,11 +1,14 @@
 //! Light transport steps that several integrators share: sampling a light from a surface
-//! point (with its shadow ray), the emission a ray finds where it ends, and the density with
-//! which light sampling would have produced that ray (for MIS).
+//! point (with its shadow ray), the light-sampling estimate of direct lighting
+//! ([`estimate_light`]), the emission a ray finds where it ends, and the density with which
+//! light sampling would have produced that ray (for MIS).
 
 use super::TraceStats;
+use crate::bsdf::{Bsdf, BsdfModel};
 use crate::geometry::SurfaceInteraction;
 use crate::light::LightSelection;
 use crate::math::{Ray, Rgb, Vec2, Vec3};
+use crate::sampling::Sampler;
 use crate::scene::Scene;
 
 /// A light sample seen from a surface point, before its visibility is tested.
@@ -58,6 +61,77 @@ pub fn sample_direct(
 ) -> Option<DirectSample> {
     let ds = sample_light(scene, si, how, u_sel, u)?;
     unoccluded(scene, si, &ds, stats).then_some(ds)
+}
+
+/// The light-sampling estimate of the direct lighting at a surface point, before its shadow
+/// ray is traced (see [`estimate_light`]). Small on purpose: the estimators pass it by value
+/// in their inner loops; the light sample it came from travels beside it.
+#[derive(Clone, Copy, Debug)]
+pub struct LightEstimate {
+    /// `f · Li · |cos θ| · w / p_light`: what the sample adds if the light is visible, with
+    /// `w` the MIS weight the caller asked for (1 for a delta light or without MIS). Black
+    /// when the BSDF is zero for the sampled direction: then no shadow ray is needed.
+    pub contribution: Rgb,
+    /// The MIS weight `w` inside `contribution` (0 when the BSDF is zero).
+    pub mis_weight: f32,
+    /// Solid-angle density of the direction under light sampling, with the probability of
+    /// choosing the light (for a delta light: the choice probability alone).
+    pub light_pdf: f32,
+    /// Solid-angle density with which sampling the BSDF would have drawn the same direction
+    /// (0 for a delta light, which BSDF sampling cannot reach, and when the BSDF is zero).
+    pub bsdf_pdf: f32,
+    /// The light is a delta light (a point): it takes no MIS weight.
+    pub is_delta: bool,
+}
+
+/// One light-sampling estimate at `si` seen from `wo` (local), drawing the light choice and
+/// then the point on the light from `sampler`, with the light sample it came from (the
+/// target of the shadow ray). `mis_weight(light_pdf, bsdf_pdf)` gives the weight that enters
+/// the contribution; it is asked only for a non-delta light the BSDF does not reject. The
+/// BSDF is evaluated first, so a zero BSDF costs neither its pdf nor a shadow ray.
+///
+/// `shadow_ray` says when the shadow ray is traced:
+/// - `None`: not here. The caller traces it with [`unoccluded`] and can compute with the
+///   estimate meanwhile; a zero BSDF gives a black contribution, which needs no ray.
+/// - `Some(stats)`: right after the BSDF test, before the pdf, the weight and the
+///   contribution, which are then computed for visible samples only; the result is `None`
+///   also for a zero BSDF or an occluded light.
+///
+/// `None` when no light sample was drawn.
+#[inline(always)]
+#[allow(clippy::too_many_arguments)]
+pub fn estimate_light(
+    scene: &Scene,
+    si: &SurfaceInteraction,
+    bsdf: &Bsdf,
+    wo: Vec3,
+    how: LightSelection,
+    sampler: &mut Sampler,
+    mis_weight: impl FnOnce(f32, f32) -> f32,
+    shadow_ray: Option<&mut TraceStats>,
+) -> Option<(LightEstimate, DirectSample)> {
+    let u_sel = sampler.next_1d();
+    let u = sampler.next_2d();
+    let ds = sample_light(scene, si, how, u_sel, u)?;
+    let wi = si.frame.to_local(ds.wi);
+    let f = bsdf.eval(wo, wi);
+    let mut est = LightEstimate { contribution: Rgb::BLACK, mis_weight: 0.0, light_pdf: ds.pdf, bsdf_pdf: 0.0, is_delta: ds.is_delta };
+    if let Some(stats) = shadow_ray {
+        if f.is_black() || !unoccluded(scene, si, &ds, stats) {
+            return None;
+        }
+    } else if f.is_black() {
+        return Some((est, ds));
+    }
+    let w = if ds.is_delta {
+        1.0
+    } else {
+        est.bsdf_pdf = bsdf.pdf(wo, wi);
+        mis_weight(ds.pdf, est.bsdf_pdf)
+    };
+    est.mis_weight = w;
+    est.contribution = f * ds.li * (wi.z.abs() * w / ds.pdf);
+    Some((est, ds))
 }
 
 /// What a ray found where it ended: emitted radiance towards the ray's origin, and the

@@ -172,33 +172,24 @@ impl PathIntegrator {
         stats: &mut TraceStats,
         obs: &mut O,
     ) -> Rgb {
-        let u_sel = sampler.next_1d();
-        let u = sampler.next_2d();
-        let Some(ds) = lighting::sample_light(scene, si, self.opt.light_selection, u_sel, u) else {
+        let o = &self.opt;
+        // the MIS weight and the contribution come before the shadow ray: they do not depend
+        // on it, and their arithmetic then overlaps with the traversal
+        let mis = |p_light, p_bsdf| if o.lighting == Lighting::Nee { 1.0 } else { o.heuristic.weight2(p_light, p_bsdf, o.beta) };
+        let Some((est, ds)) = lighting::estimate_light(scene, si, bsdf, wo, o.light_selection, sampler, mis, None) else {
             obs.no_light_sample();
             return Rgb::BLACK;
         };
-        let wi = si.frame.to_local(ds.wi);
-        let f = bsdf.eval(wo, wi);
-        // the BSDF first: a sample it gives zero needs no shadow ray
-        if f.is_black() {
-            obs.light_sample(&ds, 0.0, Rgb::BLACK);
+        if est.contribution.is_black() {
+            obs.light_sample(&ds, est.mis_weight, Rgb::BLACK);
             return Rgb::BLACK;
         }
-        // the contribution before the shadow ray: it does not depend on the ray, and its
-        // arithmetic then overlaps with the traversal
-        let w = if ds.is_delta || self.opt.lighting == Lighting::Nee {
-            1.0
-        } else {
-            self.opt.heuristic.weight2(ds.pdf, bsdf.pdf(wo, wi), self.opt.beta)
-        };
-        let c = f * ds.li * (wi.z.abs() * w / ds.pdf);
         if !lighting::unoccluded(scene, si, &ds, stats) {
             obs.no_light_sample();
             return Rgb::BLACK;
         }
-        obs.light_sample(&ds, w, c);
-        c
+        obs.light_sample(&ds, est.mis_weight, est.contribution);
+        est.contribution
     }
 
     #[inline(always)]
