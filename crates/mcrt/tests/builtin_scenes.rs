@@ -3,7 +3,8 @@
 //! scenes show what docs/estimators.md ("Which estimator where") says they show.
 //!
 //! Renders are small (64 pixels wide, or 1 to 8 samples per pixel at the scene's own size),
-//! so the whole file takes a few seconds in release mode.
+//! so the whole file takes a few seconds in release mode, and ten more for the 1024 samples
+//! per pixel with which distribution and path tracing are compared at five depths.
 
 use mcrt::film::Film;
 use mcrt::integrator::{Integrator, IntegratorSpec};
@@ -239,4 +240,46 @@ fn cornell_small_light_defeats_implicit_lighting() {
     let (nee, _) = render_film(&scene, &integrator("path:lighting=nee"), 8, 6);
     let (vi, vn) = (variance_in(&implicit, all), variance_in(&nee, all));
     assert!(vi > 100.0 * vn, "implicit {vi:.3e} vs nee {vn:.3e}");
+}
+
+/// Per-channel mean of the image and its standard error (pixels are independent, so the
+/// variance of the image mean is the sum of the pixels' variances of the mean over N²).
+fn image_mean(film: &Film, c: usize) -> (f64, f64) {
+    let n = film.pixels.len() as f64;
+    let m = film.pixels.iter().map(|p| p.mean()[c]).sum::<f64>() / n;
+    let v = film.pixels.iter().map(|p| p.variance_of_mean()[c]).sum::<f64>() / (n * n);
+    (m, v.sqrt())
+}
+
+/// Distribution ray tracing and path tracing estimate the same series of light transport
+/// truncated after `max_depth` segments, also where light arrives through a mirror or glass.
+/// A delta BSDF gets no light sample, so emission reached through it has to be traced by
+/// both, at the last allowed vertex too (at max_depth = 2 the light seen in the mirror).
+///
+/// The statistic: for each max_depth from 1 to 5 and each channel, the difference Δ of the
+/// two image means, `z = Δ / √(se_d² + se_p²)` with each standard error from the per-pixel
+/// sample variances. Each image mean averages 64 x 64 pixels × 1024 independent samples of its
+/// estimator (the two renders have different seeds), so z is close to a standard normal when
+/// the means agree; the bound is Šidák-corrected over the 15 tests at family-wise α = 1e-5
+/// (|z| < 4.97), so a fixed seed that passes is not luck at the edge of the bound. Missing the
+/// emission behind a delta bounce at the last vertex is a deficit of about 13 σ at
+/// max_depth = 2 and 8 to 11 σ at max_depth = 3 and 4: no seed lets that pass.
+#[test]
+fn distribution_and_path_agree_through_mirror_and_glass_at_every_depth() {
+    let scene = shrunk("builtin:cornell-spheres", mcrt::scene::builtin::find("cornell-spheres").unwrap().toml, Path::new("."), 64);
+    const SPP: u32 = 1024;
+    let depths = 1..=5;
+    let z_max = testkit::z_sidak(1e-5, 3 * depths.clone().count());
+    for d in depths {
+        let (dist, sd) =
+            render_film(&scene, &integrator(&format!("distribution:branching=1,max_depth={d},min_contribution=0")), SPP, 40 + d);
+        let (path, sp) = render_film(&scene, &integrator(&format!("path:max_depth={d},rr=off")), SPP, 50 + d);
+        assert_eq!((sd.bad_samples, sp.bad_samples), (0, 0), "max_depth={d}: bad samples");
+        for c in 0..3 {
+            let ((a, sa), (b, sb)) = (image_mean(&dist, c), image_mean(&path, c));
+            let z = (a - b) / (sa * sa + sb * sb).sqrt();
+            eprintln!("max_depth={d}, channel {c}: distribution {a:.6} ± {sa:.2e}, path {b:.6} ± {sb:.2e}, z = {z:.2}");
+            assert!(z.abs() < z_max, "max_depth={d}, channel {c}: distribution {a} vs path {b}, z = {z:.2} (limit {z_max:.2})");
+        }
+    }
 }

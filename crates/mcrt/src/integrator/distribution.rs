@@ -6,10 +6,15 @@
 //! with one light sample per hit for `L_direct` and `L_ind` the same estimator without the
 //! emission term (emission reached by a branch is already counted by the light sample of
 //! the hit it left from; after a delta bounce it is counted, since no light sample was taken
-//! there). The recursion stops at `max_depth` path segments (so the result is the series of
-//! light transport truncated after `max_depth` segments, the bias the lecture names) and,
-//! ad hoc, where the throughput of a branch falls below `min_contribution` (a further bias,
-//! always downwards). With branching factor `n` a camera ray spawns up to
+//! there). The recursion stops at `max_depth` path segments, the camera ray included: the
+//! hit that ends segment `max_depth − 1` takes its light sample (the last segment, towards
+//! the light) and branches no further, since all a further segment could bring is emission
+//! that sample has counted; behind a delta BSDF there, which takes no light sample, segment
+//! `max_depth` is still traced for the emission it reaches. The result is thus the series of
+//! light transport truncated after `max_depth` segments (the bias the lecture names), the
+//! same series that `path` estimates with the same `max_depth`, through mirrors and glass
+//! too. A further bias comes, ad hoc, where the throughput of a branch falls below
+//! `min_contribution` (always downwards). With branching factor `n` a camera ray spawns up to
 //! `n + n² + … + n^(d−1)` rays: the summary's rays per sample shows the explosion.
 //!
 //! ```toml
@@ -121,8 +126,11 @@ impl DistributionIntegrator {
                 l += est.contribution;
             }
         }
-        if depth + 1 >= self.opt.max_depth {
-            return l; // the next segment could only carry emission, which the light sample has
+        if depth + 1 >= self.opt.max_depth && !delta {
+            // the next segment, the last one allowed, could only carry emission, which the light
+            // sample has counted; behind a delta BSDF no light sample was taken, so that segment
+            // is still traced for the emission it finds
+            return l;
         }
         // a delta BSDF has one direction: no branching needed
         let n = if delta { 1 } else { self.opt.branching };
