@@ -247,28 +247,23 @@ pub fn spec_text(spec: &IntegratorSpec) -> String {
 /// maps), so that a checkpoint is not resumed after any of them changed.
 pub fn scene_fingerprint(src: &SceneSource, scene: &Scene) -> Result<u64, Error> {
     let source = src.source()?;
-    let desc = source.parse()?;
-    let mut files: Vec<String> = desc.shapes.iter().filter_map(|s| s.get_ref().file.as_ref().map(|f| f.get_ref().clone())).collect();
-    if let Some(f) = desc.background.as_ref().and_then(|b| b.get_ref().get("file")).and_then(toml::Value::as_str) {
-        files.push(f.to_string());
-    }
     let mut h = Checksum::new();
     h.update(&scene.source_hash.to_le_bytes());
     h.update(&(source.text.len() as u64).to_le_bytes());
     h.update(source.text.as_bytes());
     let mut buf = vec![0u8; IO_BUFFER];
-    for f in files {
-        let path = source.dir.join(&f);
-        let mut file = File::open(&path).map_err(|e| io_err(&path, e))?;
+    for path in &scene.files {
+        let mut file = File::open(path).map_err(|e| io_err(path, e))?;
         let mut fh = Checksum::new();
         loop {
-            let n = file.read(&mut buf).map_err(|e| io_err(&path, e))?;
+            let n = file.read(&mut buf).map_err(|e| io_err(path, e))?;
             if n == 0 {
                 break;
             }
             fh.update(&buf[..n]);
         }
-        h.update(f.as_bytes());
+        // the name as the scene wrote it, so that the hash does not depend on where mcrt runs
+        h.update(path.strip_prefix(&source.dir).unwrap_or(path).as_os_str().as_encoded_bytes());
         h.update(&fh.finish().to_le_bytes());
     }
     Ok(h.finish())

@@ -36,6 +36,7 @@ pub mod integrator;
 pub mod light;
 pub mod math;
 pub mod mc;
+pub mod memory;
 pub mod render;
 pub mod sampling;
 pub mod scene;

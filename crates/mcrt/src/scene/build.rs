@@ -12,7 +12,7 @@ use crate::geometry::{Mesh, Planar, PlanarKind, Prim, Sphere};
 use crate::integrator::{Integrator, IntegratorSpec};
 use crate::light::{AreaLight, AreaShape, ConstantBackground, EnvMap, Light, LightSelection, LightSelector, PointLight};
 use crate::math::{Aabb, Rgb, Transform, Vec3};
-use crate::sampling::{Distribution1D, SamplerKind};
+use crate::sampling::{Distribution1D, SamplerKind, MAX_SPP};
 use std::collections::{BTreeMap, HashMap};
 use std::path::Path;
 use toml::{Spanned, Table, Value};
@@ -80,18 +80,20 @@ pub struct LoadOptions {
 pub fn load_scene_with(src: &SceneSource, opt: &LoadOptions) -> Result<Scene, Error> {
     let source = src.source()?;
     let desc = source.parse()?;
-    Builder { src: &source, opt: *opt }.build(desc)
+    Builder { src: &source, opt: *opt, files: Default::default() }.build(desc)
 }
 
 /// Parses and builds the scene in `source`.
 pub fn build_scene(source: &Source) -> Result<Scene, Error> {
     let desc = source.parse()?;
-    Builder { src: source, opt: LoadOptions::default() }.build(desc)
+    Builder { src: source, opt: LoadOptions::default(), files: Default::default() }.build(desc)
 }
 
 struct Builder<'a> {
     src: &'a Source,
     opt: LoadOptions,
+    /// The files read besides the scene text, in the order read.
+    files: std::cell::RefCell<Vec<std::path::PathBuf>>,
 }
 
 fn num(v: &Value) -> Option<f32> {
@@ -268,14 +270,13 @@ impl Builder<'_> {
                 let s = s.get_ref();
                 let kind = match &s.kind {
                     None => SamplerKind::Independent,
-                    Some(k) => match k.get_ref().as_str() {
-                        "independent" => SamplerKind::Independent,
-                        "stratified" => SamplerKind::Stratified,
-                        other => {
+                    Some(k) => match SamplerKind::from_name(k.get_ref()) {
+                        Some(kind) => kind,
+                        None => {
                             return self.err(
                                 k.span(),
                                 "sampler.type",
-                                format!("unknown sampler `{other}`; allowed: {}", SamplerKind::NAMES.join(", ")),
+                                format!("unknown sampler `{}`; allowed: {}", k.get_ref(), SamplerKind::NAMES.join(", ")),
                             )
                         }
                     },
@@ -283,8 +284,8 @@ impl Builder<'_> {
                 let spp = match &s.spp {
                     Some(v) => {
                         let x = *v.get_ref();
-                        if !(1..=crate::render::MAX_SPP as i64).contains(&x) {
-                            return self.err(v.span(), "sampler.spp", format!("must be in 1..={}, got {x}", crate::render::MAX_SPP));
+                        if !(1..=MAX_SPP as i64).contains(&x) {
+                            return self.err(v.span(), "sampler.spp", format!("must be in 1..={}, got {x}", MAX_SPP));
                         }
                         let root = (x as f64).sqrt().round() as i64;
                         if kind == SamplerKind::Stratified && root * root != x {
@@ -563,6 +564,7 @@ impl Builder<'_> {
             sampler,
             spp,
             source_hash,
+            files: self.files.take(),
         })
     }
 
@@ -624,6 +626,7 @@ impl Builder<'_> {
             return self.err(span, "background.file", format!("cannot read `{}`: no such file", path.display()));
         }
         let (w, h, mut rgb) = crate::image::read_exr(&path)?;
+        self.files.borrow_mut().push(path.clone());
         if w as i64 > MAX_RESOLUTION || h as i64 > MAX_RESOLUTION || w == 0 || h == 0 {
             return self.err(
                 span,
@@ -811,6 +814,7 @@ impl Builder<'_> {
                     return self.err(f.span(), format!("{field}.file"), format!("cannot read `{shown}`: no such file"));
                 }
                 let mesh = load_obj_within(&path, &shown, self.opt.max_memory)?;
+                self.files.borrow_mut().push(path.clone());
                 if mesh.indices.len() > MAX_TRIANGLES {
                     return self.err(
                         f.span(),

@@ -58,6 +58,9 @@ pub struct Scene {
     pub spp: u32,
     /// A hash of the scene text, for checkpoints.
     pub source_hash: u64,
+    /// The files the scene read besides its text (meshes, environment maps), in the order
+    /// read, as opened (relative to the working directory or absolute).
+    pub files: Vec<std::path::PathBuf>,
 }
 
 /// Offset of a shadow ray's end before the light sample, relative to its length.

@@ -30,6 +30,13 @@ pub enum SamplerKind {
 
 impl SamplerKind {
     pub const NAMES: &'static [&'static str] = &["independent", "stratified"];
+    /// The kinds in the order of [`Self::NAMES`].
+    const ALL: [SamplerKind; 2] = [SamplerKind::Independent, SamplerKind::Stratified];
+
+    /// The sampler called `s` in [`Self::NAMES`] (a scene's `[sampler] type`).
+    pub fn from_name(s: &str) -> Option<SamplerKind> {
+        Self::NAMES.iter().position(|n| *n == s).map(|i| Self::ALL[i])
+    }
 }
 
 /// A sampler of one of the kinds above (static dispatch).
@@ -77,5 +84,22 @@ impl Sampler {
     #[inline]
     pub fn pixel_2d(&mut self) -> Vec2 {
         self.next_2d()
+    }
+}
+
+#[cfg(test)]
+mod name_tests {
+    use super::SamplerKind;
+
+    #[test]
+    fn every_name_maps_to_its_kind_and_back() {
+        for (i, name) in SamplerKind::NAMES.iter().enumerate() {
+            let kind = SamplerKind::from_name(name).expect("a listed name");
+            assert_eq!(kind, SamplerKind::ALL[i]);
+            // the serde spelling is the same name
+            assert_eq!(toml::Value::try_from(kind).ok().and_then(|v| v.as_str().map(String::from)).as_deref(), Some(*name));
+        }
+        assert_eq!(SamplerKind::from_name("sobol"), None);
+        assert_eq!(SamplerKind::from_name("Independent"), None);
     }
 }

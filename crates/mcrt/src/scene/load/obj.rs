@@ -71,7 +71,7 @@ pub fn load_obj(path: &Path, shown: &str) -> Result<Mesh, Error> {
 }
 
 /// [`load_obj`], refusing a mesh whose memory ([`mesh_memory_bytes`]) exceeds `max_memory`
-/// bytes or, with `None`, the memory available ([`crate::render::available_memory`]; no
+/// bytes or, with `None`, the memory available ([`crate::memory::available_memory`]; no
 /// check where that is not known). The size of the file is checked before it is opened for
 /// reading, the counts and the memory before it is read into memory and parsed.
 pub fn load_obj_within(path: &Path, shown: &str, max_memory: Option<u64>) -> Result<Mesh, Error> {
@@ -144,11 +144,11 @@ pub fn mesh_memory_bytes(c: &ObjCounts, file_len: u64) -> u64 {
 /// Refuses a mesh whose memory ([`mesh_memory_bytes`]) exceeds `max_memory` or, with `None`,
 /// the memory available; the error names the OBJ file and the counts.
 pub fn check_mesh_memory(c: &ObjCounts, file_len: u64, max_memory: Option<u64>, shown: &str) -> Result<(), Error> {
-    use crate::render::human_bytes;
+    use crate::memory::human_bytes;
     let need = mesh_memory_bytes(c, file_len);
     let (limit, what) = match max_memory {
         Some(m) => (m, "allowed (--max-memory)"),
-        None => match crate::render::available_memory() {
+        None => match crate::memory::available_memory() {
             Some(a) => (a, "available"),
             None => return Ok(()),
         },
