@@ -1,5 +1,5 @@
 //! Arbitrary bytes, read as scene text (invalid UTF-8 replaced), through the parse and build
-//! of a scene file. OBJ and EXR paths resolve against [`mcrt_fuzz::assets`].
+//! of a scene file and of the integrator it names. OBJ and EXR paths resolve against [`mcrt_fuzz::assets`].
 
 #![no_main]
 
@@ -17,6 +17,12 @@ fuzz_target!(|data: &[u8]| {
             assert!(scene.shapes.iter().all(|s| (s.material as usize) < scene.materials.len()));
             assert!(scene.shapes.iter().filter_map(|s| s.light).all(|l| (l as usize) < scene.lights.len()));
             assert!(scene.background.is_none_or(|b| b < scene.lights.len()));
+            // the `[integrator]` table is checked when the integrator is built
+            if let Some(spec) = &scene.integrator {
+                if let Err(e) = mcrt::integrator::Integrator::from_spec(spec) {
+                    mcrt_fuzz::check_error(&e);
+                }
+            }
         }
         Err(e) => mcrt_fuzz::check_error(&e),
     }

@@ -3,7 +3,7 @@
 //! the scene's `[integrator]`) and the sampler. One reading, so that one flag means the same
 //! in every command.
 
-use mcrt::integrator::IntegratorSpec;
+use mcrt::integrator::{Integrator, IntegratorSpec};
 use mcrt::sampling::SamplerKind;
 use mcrt::scene::build::MAX_RESOLUTION;
 use mcrt::scene::{load_scene_with, LoadOptions, SceneSource};
@@ -30,8 +30,12 @@ pub fn open_scene(arg: &str, size: Option<(u32, u32)>) -> Result<Scene, Error> {
 }
 
 /// The integrator spec of a run: `-i` overrides the scene's `[integrator]` when the names
-/// agree; with neither, `path`.
+/// agree; with neither, `path`. The scene's own table is checked first, alone, so that a bad
+/// file fails (naming its line) even where `-i` would replace the value at fault.
 pub fn resolve_spec(scene: &Scene, cli: Option<&str>) -> Result<IntegratorSpec, Error> {
+    if let Some(own) = &scene.integrator {
+        Integrator::from_spec(own)?;
+    }
     Ok(match (&scene.integrator, cli) {
         (Some(s), Some(c)) => s.overridden_by(&IntegratorSpec::parse_cli(c)?),
         (None, Some(c)) => IntegratorSpec::parse_cli(c)?,

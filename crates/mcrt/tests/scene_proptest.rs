@@ -13,6 +13,7 @@
 //! seconds.
 
 use mcrt::image::{write_image, ImageLayers};
+use mcrt::integrator::Integrator;
 use mcrt::scene::build::build_scene;
 use mcrt::scene::load::Source;
 use mcrt::Scene;
@@ -369,8 +370,14 @@ fn tables(p: &Plan) -> Vec<Table> {
     out
 }
 
+/// Builds the scene and the integrator it names (the `[integrator]` table is checked when
+/// the integrator is built, as the command line does right after loading).
 fn build(text: &str) -> Result<Scene, mcrt::Error> {
-    build_scene(&Source { name: "scene.toml".into(), text: text.to_string(), dir: assets().to_path_buf() })
+    let scene = build_scene(&Source { name: "scene.toml".into(), text: text.to_string(), dir: assets().to_path_buf() })?;
+    if let Some(spec) = &scene.integrator {
+        Integrator::from_spec(spec)?;
+    }
+    Ok(scene)
 }
 
 /// What the built scene must look like, given the plan it came from.

@@ -37,18 +37,9 @@ pub struct TraceStats {
     pub rays: u64,
 }
 
-/// An integrator by name with its options, before validation.
-#[derive(Clone, Debug, PartialEq)]
-pub struct IntegratorSpec {
-    pub name: String,
-    pub options: Table,
-    /// Where the spec came from, for messages: `FILE:LINE` or `-i SPEC`.
-    pub origin: String,
-}
+pub use crate::scene::integrator_spec::IntegratorSpec;
 
 impl IntegratorSpec {
-    pub const NAMES: &'static [&'static str] = &["irradiance", "direct", "distribution", "path"];
-
     /// Parses the command-line form `name` or `name:key=value,key=value`. Values are read as
     /// TOML values (numbers, booleans), else taken as strings.
     pub fn parse_cli(s: &str) -> Result<Self, Error> {
@@ -71,29 +62,7 @@ impl IntegratorSpec {
                 return Err(Error::Invalid(format!("{origin}: {k}: given twice")));
             }
         }
-        Ok(IntegratorSpec { name: name.to_string(), options, origin })
-    }
-
-    /// From a scene's `[integrator]` table (its `type` is the name).
-    pub fn from_table(mut t: Table, origin: String) -> Result<Self, Error> {
-        let name = match t.remove("type") {
-            Some(Value::String(s)) => s,
-            Some(_) => return Err(Error::Invalid(format!("{origin}: type: must be a string; allowed: {}", Self::NAMES.join(", ")))),
-            None => return Err(Error::Invalid(format!("{origin}: type: missing; allowed: {}", Self::NAMES.join(", ")))),
-        };
-        Ok(IntegratorSpec { name, options: t, origin })
-    }
-
-    /// `self` overridden by `o`: options merge when the names agree, else `o` replaces it.
-    pub fn overridden_by(&self, o: &IntegratorSpec) -> IntegratorSpec {
-        if o.name != self.name {
-            return o.clone();
-        }
-        let mut options = self.options.clone();
-        for (k, v) in &o.options {
-            options.insert(k.clone(), v.clone());
-        }
-        IntegratorSpec { name: self.name.clone(), options, origin: format!("{} + {}", self.origin, o.origin) }
+        Ok(IntegratorSpec { name: name.to_string(), options, origin, option_origins: Vec::new() })
     }
 
     /// Deserialises the options into an integrator's option struct, with a one-line error.
@@ -135,8 +104,25 @@ pub enum Integrator {
 }
 
 impl Integrator {
-    /// Validates a spec and builds the integrator.
+    /// Validates a spec and builds the integrator. When a spec from a scene file is refused,
+    /// the error names the line of the entry at fault: `type` alone is tried first, then
+    /// `type` with each option alone in the order written; when only a combination fails,
+    /// the table's own line.
     pub fn from_spec(spec: &IntegratorSpec) -> Result<Self, Error> {
+        let err = match Self::build(spec) {
+            Ok(i) => return Ok(i),
+            Err(e) => e,
+        };
+        if let Some(at) = spec.origin_of("type") {
+            Self::build(&spec.part(&[], at))?;
+        }
+        for (k, at) in spec.option_origins.iter().filter(|(k, _)| k != "type") {
+            Self::build(&spec.part(&[k], at))?;
+        }
+        Err(err)
+    }
+
+    fn build(spec: &IntegratorSpec) -> Result<Self, Error> {
         match spec.name.as_str() {
             "irradiance" => Ok(Integrator::Irradiance(IrradianceIntegrator::new(spec.options_as()?, spec)?)),
             "direct" => Ok(Integrator::Direct(DirectIntegrator::new(spec.options_as()?, spec)?)),

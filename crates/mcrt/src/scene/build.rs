@@ -3,13 +3,12 @@
 
 use super::desc::{SceneDesc, ShapeDesc, ToWorldDesc};
 use super::load::{obj::load_obj_within, Source};
-use super::{builtin, Scene, ShapeInfo};
+use super::{builtin, IntegratorSpec, Scene, ShapeInfo};
 use crate::accel::Bvh;
 use crate::bsdf::{Bsdf, Dielectric, Diffuse, Mirror, Phong, RoughConductor};
 use crate::camera::{FovAxis, Pinhole};
 use crate::error::Error;
 use crate::geometry::{Mesh, Planar, PlanarKind, Prim, Sphere};
-use crate::integrator::{Integrator, IntegratorSpec};
 use crate::light::{AreaLight, AreaShape, ConstantBackground, EnvMap, Light, LightSelection, LightSelector, PointLight};
 use crate::math::{Aabb, Rgb, Transform, Vec3};
 use crate::sampling::{Distribution1D, SamplerKind, MAX_SPP};
@@ -568,31 +567,15 @@ impl Builder<'_> {
         })
     }
 
-    /// The `[integrator]` table, validated now so that a bad file fails at load time. When it
-    /// is rejected, the error is located at the option at fault: `type` alone is tried first,
-    /// then `type` with each option alone; if only a combination fails, at the table header.
+    /// The `[integrator]` table as data, with the place of each entry (in the order written)
+    /// so that the integrator, when built, can name the line of the one at fault.
     fn integrator(&self, t: &Spanned<BTreeMap<String, Spanned<Value>>>) -> Result<IntegratorSpec, Error> {
         let at = |span: std::ops::Range<usize>| format!("{}:{}", self.src.name, self.src.line_of_span(&span));
-        let check = |keys: &[&str], origin: String| -> Result<IntegratorSpec, Error> {
-            let table: Table =
-                t.get_ref().iter().filter(|(k, _)| keys.contains(&k.as_str())).map(|(k, v)| (k.clone(), v.get_ref().clone())).collect();
-            let spec = IntegratorSpec::from_table(table, origin)?;
-            Integrator::from_spec(&spec)?;
-            Ok(spec)
-        };
-        let all: Vec<&str> = t.get_ref().keys().map(String::as_str).collect();
-        let err = match check(&all, at(t.span())) {
-            Ok(spec) => return Ok(spec),
-            Err(e) => e,
-        };
-        let Some(ty) = t.get_ref().get("type") else { return Err(err) };
-        check(&["type"], at(ty.span()))?;
-        let mut options: Vec<(&String, &Spanned<Value>)> = t.get_ref().iter().filter(|(k, _)| *k != "type").collect();
-        options.sort_by_key(|(_, v)| v.span().start);
-        for (k, v) in options {
-            check(&["type", k], at(v.span()))?;
-        }
-        Err(err)
+        let mut entries: Vec<(&String, &Spanned<Value>)> = t.get_ref().iter().collect();
+        entries.sort_by_key(|(_, v)| v.span().start);
+        let origins = entries.iter().map(|(k, v)| (k.to_string(), at(v.span()))).collect();
+        let table: Table = entries.into_iter().map(|(k, v)| (k.clone(), v.get_ref().clone())).collect();
+        IntegratorSpec::from_table(table, at(t.span()), origins)
     }
 
     /// `background = { type = "envmap", file = "…exr", scale = 1 }`.

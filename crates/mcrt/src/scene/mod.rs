@@ -4,11 +4,13 @@
 //! - [`desc`]: serde structs of the TOML format (docs/scene-format.md);
 //! - [`load`]: TOML text and OBJ meshes;
 //! - [`build`]: description → [`Scene`], with every check that names file, line and field;
-//! - [`builtin`]: named scenes, stored as TOML text and loaded like files.
+//! - [`builtin`]: named scenes, stored as TOML text and loaded like files;
+//! - [`integrator_spec`]: the `[integrator]` table as data, checked when it is built.
 
 pub mod build;
 pub mod builtin;
 pub mod desc;
+pub mod integrator_spec;
 pub mod load;
 
 pub use build::{load_scene, load_scene_with, load_scene_within, LoadOptions, SceneSource};
@@ -17,10 +19,10 @@ use crate::accel::{Accel, Bvh};
 use crate::bsdf::Bsdf;
 use crate::camera::Pinhole;
 use crate::geometry::{Mesh, Prim, SurfaceInteraction};
-use crate::integrator::IntegratorSpec;
 use crate::light::{Light, LightSelection, LightSelector};
 use crate::math::{offset_origin, Aabb, Frame, Ray, Rgb, Vec3};
 use crate::sampling::SamplerKind;
+pub use integrator_spec::IntegratorSpec;
 
 /// What a shape refers to besides its primitives.
 #[derive(Clone, Debug)]
