@@ -4,7 +4,7 @@ use super::Vec3;
 use glam::{Mat3, Mat4, Vec4};
 
 /// An affine transform and its inverse. Built from a row-major 4x4 matrix acting on column
-/// vectors, or from translate / rotate / scale steps (see `scene::desc`).
+/// vectors, or from translate / rotate / scale steps (see `scene::build::transform`).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Transform {
     pub m: Mat4,

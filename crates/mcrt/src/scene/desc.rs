@@ -1,149 +1,153 @@
-//! The scene description: serde structs of the TOML scene format (docs/scene-format.md).
+//! The scene description every front end produces and the one builder reads
+//! ([`super::build`]): objects (camera, film, sampler, integrator, materials, shapes,
+//! lights, background), each a *kind* name plus named parameters whose values are small
+//! typed trees. Nothing here knows TOML: the TOML loader ([`super::load::toml`]) fills it
+//! from a file such as
 //!
-//! These mirror the file one to one and keep each value's position in the file (`Spanned`),
-//! so that [`super::build`] can name the line of any value it rejects. Values with several
-//! accepted forms (colours, transforms) are kept as raw TOML values and parsed there.
+//! ```toml
+//! [materials.red]
+//! type = "diffuse"
+//! reflectance = [0.6, 0.1, 0.1]
+//! ```
+//!
+//! (an [`Object`] with id `red`, kind `diffuse` and one [`Param`] `reflectance`, a list of
+//! three floats), and an XML front end would fill it from `<bsdf type="diffuse" id="red">`
+//! the same way. Every parameter carries its [`Origin`]: the file, the line and the field
+//! path that messages name (`materials.red.reflectance`, `shapes[2].radius`).
 
-use serde::Deserialize;
-use std::collections::BTreeMap;
-use toml::{Spanned, Value};
+use crate::error::Error;
+use std::sync::Arc;
 
-/// A whole scene file.
-#[derive(Debug, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct SceneDesc {
-    pub name: Option<String>,
-    pub camera: Spanned<CameraDesc>,
-    pub film: Option<Spanned<FilmDesc>>,
-    pub sampler: Option<Spanned<SamplerDesc>>,
-    /// `type` plus the integrator's options; validated by `integrator::IntegratorSpec`.
-    /// Each value keeps its position so that an error can name the option's line.
-    pub integrator: Option<Spanned<BTreeMap<String, Spanned<Value>>>>,
-    #[serde(default)]
-    pub materials: BTreeMap<String, Spanned<MaterialDesc>>,
-    #[serde(default)]
-    pub shapes: Vec<Spanned<ShapeDesc>>,
-    #[serde(default)]
-    pub lights: Vec<Spanned<LightDesc>>,
-    /// Constant environment radiance (RGB or one number).
-    pub background: Option<Spanned<Value>>,
+/// Where a value was written: file (as shown in messages), 1-based line, and field path.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Origin {
+    pub file: Arc<str>,
+    pub line: u32,
+    pub field: String,
 }
 
-#[derive(Debug, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct CameraDesc {
-    #[serde(rename = "type")]
-    pub kind: Option<Spanned<String>>,
-    pub origin: Spanned<[f32; 3]>,
-    pub target: Spanned<[f32; 3]>,
-    pub up: Spanned<[f32; 3]>,
-    /// Full field of view in degrees.
-    pub fov: Spanned<f32>,
-    pub fov_axis: Option<Spanned<String>>,
-    pub near_clip: Option<Spanned<f32>>,
-    pub far_clip: Option<Spanned<f32>>,
-}
+impl Origin {
+    /// The place of an entry `key` of the object or table written here, at `line`.
+    pub fn child(&self, key: &str, line: u32) -> Origin {
+        Origin { file: self.file.clone(), line, field: format!("{}.{key}", self.field) }
+    }
 
-#[derive(Debug, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct FilmDesc {
-    pub width: Spanned<i64>,
-    pub height: Spanned<i64>,
-    pub filter: Option<Spanned<String>>,
-}
+    /// The error `FILE:LINE: field: reason` at this place.
+    pub fn error(&self, reason: impl Into<String>) -> Error {
+        Error::scene(&self.file, self.line as usize, self.field.clone(), reason)
+    }
 
-#[derive(Debug, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct SamplerDesc {
-    #[serde(rename = "type")]
-    pub kind: Option<Spanned<String>>,
-    pub spp: Option<Spanned<i64>>,
-}
-
-#[derive(Debug, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct MaterialDesc {
-    #[serde(rename = "type")]
-    pub kind: Spanned<String>,
-    // diffuse, mirror (colour)
-    pub reflectance: Option<Spanned<Value>>,
-    // phong (colours, number)
-    pub kd: Option<Spanned<Value>>,
-    pub ks: Option<Spanned<Value>>,
-    pub exponent: Option<Spanned<f32>>,
-    // dielectric (numbers, colours)
-    pub int_ior: Option<Spanned<f32>>,
-    pub ext_ior: Option<Spanned<f32>>,
-    pub specular_transmittance: Option<Spanned<Value>>,
-    // dielectric, roughconductor (colour)
-    pub specular_reflectance: Option<Spanned<Value>>,
-    // roughconductor (number)
-    pub alpha: Option<Spanned<f32>>,
-}
-
-#[derive(Debug, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct ShapeDesc {
-    #[serde(rename = "type")]
-    pub kind: Spanned<String>,
-    pub name: Option<String>,
-    pub material: Option<Spanned<String>>,
-    /// A 4x4 row-major matrix, or a list of `{translate}`, `{rotate}`, `{scale}` steps.
-    pub to_world: Option<Spanned<ToWorldDesc>>,
-    pub emitter: Option<Spanned<EmitterDesc>>,
-    /// Turns the front side (normals, emission, one-sided BSDFs) inside out.
-    pub flip_normals: Option<Spanned<bool>>,
-    // sphere
-    pub center: Option<Spanned<[f32; 3]>>,
-    pub radius: Option<Spanned<f32>>,
-    // obj
-    pub file: Option<Spanned<String>>,
-    // inline mesh
-    pub vertices: Option<Spanned<Vec<Spanned<[f32; 3]>>>>,
-    pub indices: Option<Spanned<Vec<Spanned<[i64; 3]>>>>,
-    pub normals: Option<Spanned<Vec<Spanned<[f32; 3]>>>>,
-}
-
-/// The entries of `to_world` (matrix rows or steps, told apart by the builder), each with
-/// its position. Anything but an array is rejected here, naming both accepted forms.
-#[derive(Debug)]
-pub struct ToWorldDesc(pub Vec<Spanned<Value>>);
-
-impl<'de> Deserialize<'de> for ToWorldDesc {
-    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
-        struct Entries;
-        impl<'de> serde::de::Visitor<'de> for Entries {
-            type Value = ToWorldDesc;
-            fn expecting(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
-                f.write_str("a 4x4 matrix or a list of steps such as [{ translate = [x, y, z] }]")
-            }
-            fn visit_seq<A: serde::de::SeqAccess<'de>>(self, mut seq: A) -> Result<ToWorldDesc, A::Error> {
-                let mut v = Vec::new();
-                while let Some(x) = seq.next_element()? {
-                    v.push(x);
-                }
-                Ok(ToWorldDesc(v))
-            }
-        }
-        d.deserialize_seq(Entries)
+    /// The same error under another field name (an element such as `to_world[1]`).
+    pub fn error_as(&self, field: impl Into<String>, reason: impl Into<String>) -> Error {
+        Error::scene(&self.file, self.line as usize, field, reason)
     }
 }
 
-#[derive(Debug, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct EmitterDesc {
-    #[serde(rename = "type")]
-    pub kind: Option<Spanned<String>>,
-    pub radiance: Spanned<Value>,
-    /// `area` (default) or `solid_angle` (spheres only).
-    pub sampling: Option<Spanned<String>>,
+/// A value of a parameter.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Value {
+    Bool(bool),
+    Int(i64),
+    Float(f64),
+    Str(String),
+    /// The id of another object (a shape's material).
+    Ref(String),
+    List(Vec<Item>),
+    /// Named entries (an inline object such as an emitter, or a transform step), in the
+    /// front end's order.
+    Table(Vec<(String, Item)>),
 }
 
-#[derive(Debug, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct LightDesc {
-    #[serde(rename = "type")]
-    pub kind: Spanned<String>,
-    pub position: Option<Spanned<[f32; 3]>>,
-    pub intensity: Option<Spanned<Value>>,
+/// A value inside a list or table, with the line it starts on.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Item {
+    pub value: Value,
+    pub line: u32,
+}
+
+/// A named parameter of an object.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Param {
+    pub name: String,
+    pub value: Value,
+    pub origin: Origin,
+}
+
+/// The kind of an object (`type = "sphere"`) and where it was named.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Kind {
+    pub name: String,
+    pub origin: Origin,
+}
+
+/// One object of the scene: an optional id (a material's name), a kind, parameters.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Object {
+    pub id: Option<String>,
+    pub kind: Option<Kind>,
+    pub params: Vec<Param>,
+    /// Where the object starts; missing parameters are reported here.
+    pub origin: Origin,
+}
+
+impl Object {
+    /// The object written as `entries` at `origin`: the entry `type` (a string) is its
+    /// kind, the others its parameters, each at `field.key`.
+    pub fn from_entries(entries: Vec<(String, Item)>, origin: Origin) -> Result<Object, Error> {
+        let mut obj = Object { id: None, kind: None, params: Vec::with_capacity(entries.len()), origin };
+        for (name, item) in entries {
+            let at = obj.origin.child(&name, item.line);
+            match (name.as_str(), item.value) {
+                ("type", Value::Str(s)) => obj.kind = Some(Kind { name: s, origin: at }),
+                ("type", other) => return Err(at.error(format!("invalid type: {}, expected a string", other.describe()))),
+                (_, value) => obj.params.push(Param { name, value, origin: at }),
+            }
+        }
+        Ok(obj)
+    }
+
+    /// The parameter called `name`, if given.
+    pub fn param(&self, name: &str) -> Option<&Param> {
+        self.params.iter().find(|p| p.name == name)
+    }
+}
+
+impl Value {
+    /// The value as messages describe it: `string "wide"`, `integer `3``, `array`.
+    pub fn describe(&self) -> String {
+        match self {
+            Value::Bool(b) => format!("boolean `{b}`"),
+            Value::Int(i) => format!("integer `{i}`"),
+            Value::Float(f) => format!("floating point `{f}`"),
+            Value::Str(s) | Value::Ref(s) => format!("string {s:?}"),
+            Value::List(_) => "array".into(),
+            Value::Table(_) => "table".into(),
+        }
+    }
+
+    /// A number (integers are accepted where numbers are).
+    pub fn number(&self) -> Option<f64> {
+        match self {
+            Value::Float(f) => Some(*f),
+            Value::Int(i) => Some(*i as f64),
+            _ => None,
+        }
+    }
+}
+
+/// A whole scene, as any front end describes it.
+#[derive(Clone, Debug, PartialEq)]
+pub struct SceneDesc {
+    pub name: Option<String>,
+    pub camera: Object,
+    pub film: Option<Object>,
+    pub sampler: Option<Object>,
+    /// `type` plus the integrator's options, kept as data (`scene::IntegratorSpec`).
+    pub integrator: Option<Object>,
+    /// Each with its name as id, in the order of the names.
+    pub materials: Vec<Object>,
+    pub shapes: Vec<Object>,
+    pub lights: Vec<Object>,
+    /// The environment: a `constant` (radiance) or an `envmap` (file, scale) emitter.
+    pub background: Option<Object>,
 }

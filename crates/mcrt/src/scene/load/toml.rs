@@ -1,9 +1,27 @@
-//! Parsing the TOML scene format, with errors that name the file, line and field.
+//! The TOML front end: scene text into the front-end-neutral [`SceneDesc`], with errors
+//! that name the file, line and field.
+//!
+//! ```toml
+//! [camera]                      # an object: kind from `type`, the rest parameters
+//! origin = [0, 1, 4]
+//! [materials.red]               # an object with id `red`
+//! type = "diffuse"
+//! [[shapes]]                    # shapes[0]; `material` becomes a reference
+//! type = "sphere"
+//! material = "red"
+//! background = 0.5              # a `constant` emitter (or `{ type = "envmap", … }`)
+//! ```
+//!
+//! The text is parsed by the `toml` crate (whose messages are kept for syntax errors) into
+//! values that keep their byte spans; [`convert`] turns the spans into lines and the tables
+//! into objects. Which parameters each kind takes is the builder's business.
 
 use crate::error::Error;
-use crate::scene::desc::SceneDesc;
+use crate::scene::desc::{Item, Kind, Object, Origin, Param, SceneDesc, Value};
 use std::ops::Range;
 use std::path::PathBuf;
+use std::sync::Arc;
+use toml::Spanned;
 
 /// The text of a scene and where it came from (for error messages and relative paths).
 #[derive(Clone, Debug)]
@@ -64,7 +82,7 @@ impl Source {
                 format!("arrays and inline tables nested {depth} deep; the limit is {MAX_NESTING}"),
             ));
         }
-        toml::from_str::<SceneDesc>(&self.text).map_err(|e| {
+        let root = toml::from_str::<Node>(&self.text).map_err(|e| {
             let line = e.span().map(|s| self.line_of(s.start)).unwrap_or(1);
             let msg = e.message().trim().replace('\n', " ");
             let named = field_from_message(&msg);
@@ -74,7 +92,8 @@ impl Source {
                 (None, named) => named.or_else(|| self.key_at_line(line)),
             };
             Error::scene(&self.name, line, field.unwrap_or_else(|| "toml".into()), msg)
-        })
+        })?;
+        convert(root, &self.name, &self.text)
     }
 
     /// The dotted path of the value a deserialisation error is about (`camera.fov`,
@@ -99,6 +118,195 @@ impl Source {
             out = format!("{out}.{rest}");
         }
         Some(out)
+    }
+}
+
+/// A TOML value with the byte span of every nested value.
+enum Node {
+    Bool(bool),
+    Int(i64),
+    Float(f64),
+    Str(String),
+    /// A date or time, which no parameter takes (kept to name it in the message).
+    Datetime(String),
+    Array(Vec<Spanned<Node>>),
+    Table(Vec<(String, Spanned<Node>)>),
+}
+
+impl<'de> serde::Deserialize<'de> for Node {
+    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        struct Visit;
+        impl<'de> serde::de::Visitor<'de> for Visit {
+            type Value = Node;
+            fn expecting(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
+                f.write_str("a TOML value")
+            }
+            fn visit_bool<E>(self, v: bool) -> Result<Node, E> {
+                Ok(Node::Bool(v))
+            }
+            fn visit_i64<E>(self, v: i64) -> Result<Node, E> {
+                Ok(Node::Int(v))
+            }
+            fn visit_u64<E: serde::de::Error>(self, v: u64) -> Result<Node, E> {
+                i64::try_from(v).map(Node::Int).map_err(|_| E::custom(format!("integer `{v}` is out of range")))
+            }
+            fn visit_f64<E>(self, v: f64) -> Result<Node, E> {
+                Ok(Node::Float(v))
+            }
+            fn visit_str<E>(self, v: &str) -> Result<Node, E> {
+                Ok(Node::Str(v.to_string()))
+            }
+            fn visit_string<E>(self, v: String) -> Result<Node, E> {
+                Ok(Node::Str(v))
+            }
+            fn visit_seq<A: serde::de::SeqAccess<'de>>(self, mut seq: A) -> Result<Node, A::Error> {
+                let mut v = Vec::new();
+                while let Some(x) = seq.next_element()? {
+                    v.push(x);
+                }
+                Ok(Node::Array(v))
+            }
+            fn visit_map<A: serde::de::MapAccess<'de>>(self, mut map: A) -> Result<Node, A::Error> {
+                let mut v = Vec::new();
+                while let Some(k) = map.next_key::<String>()? {
+                    // how the `toml` crate hands over a datetime
+                    if k == "$__toml_private_datetime" {
+                        return Ok(Node::Datetime(map.next_value()?));
+                    }
+                    v.push((k, map.next_value()?));
+                }
+                Ok(Node::Table(v))
+            }
+        }
+        d.deserialize_any(Visit)
+    }
+}
+
+/// Lines of byte offsets, by the offsets where lines start.
+struct Lines(Vec<usize>);
+
+impl Lines {
+    fn new(text: &str) -> Self {
+        Lines(std::iter::once(0).chain(text.match_indices('\n').map(|(i, _)| i + 1)).collect())
+    }
+
+    fn of(&self, offset: usize) -> u32 {
+        self.0.partition_point(|&start| start <= offset) as u32
+    }
+}
+
+/// The top-level keys of the format, in the order messages list them.
+const TOP_LEVEL: &[&str] = &["name", "camera", "film", "sampler", "integrator", "materials", "shapes", "lights", "background"];
+
+/// The parsed document into the scene description.
+fn convert(root: Node, file: &str, text: &str) -> Result<SceneDesc, Error> {
+    let lines = Lines::new(text);
+    let file: Arc<str> = file.into();
+    let at = |field: &str, line: u32| Origin { file: file.clone(), line, field: field.to_string() };
+    let item = |n: Spanned<Node>| to_item(n, &lines);
+    let Node::Table(top) = root else { return Err(at("toml", 1).error("expected a table")) };
+    let mut d = SceneDesc {
+        name: None,
+        camera: Object { id: None, kind: None, params: Vec::new(), origin: at("camera", 1) },
+        film: None,
+        sampler: None,
+        integrator: None,
+        materials: Vec::new(),
+        shapes: Vec::new(),
+        lights: Vec::new(),
+        background: None,
+    };
+    let mut camera = false;
+    for (key, node) in top {
+        let it = item(node);
+        let origin = at(&key, it.line);
+        match key.as_str() {
+            "name" => match it.value {
+                Value::Str(s) => d.name = Some(s),
+                v => return Err(origin.error(format!("invalid type: {}, expected a string", v.describe()))),
+            },
+            "camera" => (d.camera, camera) = (object(it, origin)?, true),
+            "film" => d.film = Some(object(it, origin)?),
+            "sampler" => d.sampler = Some(object(it, origin)?),
+            "integrator" => d.integrator = Some(object(it, origin)?),
+            "materials" => {
+                for (name, m) in entries(it, &origin)? {
+                    let mut obj = object(m.clone(), origin.child(&name, m.line))?;
+                    obj.id = Some(name);
+                    d.materials.push(obj);
+                }
+            }
+            "shapes" | "lights" => {
+                let mut list = Vec::new();
+                for (i, el) in elements(it, &origin)?.into_iter().enumerate() {
+                    let o = at(&format!("{key}[{i}]"), el.line);
+                    let mut obj = object(el, o)?;
+                    // a shape names its material by id
+                    for p in obj.params.iter_mut().filter(|p| p.name == "material") {
+                        if let Value::Str(s) = &mut p.value {
+                            p.value = Value::Ref(std::mem::take(s));
+                        }
+                    }
+                    list.push(obj);
+                }
+                if key == "shapes" {
+                    d.shapes = list;
+                } else {
+                    d.lights = list;
+                }
+            }
+            "background" => {
+                d.background = Some(match it.value {
+                    Value::Table(_) => object(it, origin)?,
+                    value => {
+                        let kind = Kind { name: "constant".into(), origin: origin.clone() };
+                        let radiance = Param { name: "radiance".into(), value, origin: origin.clone() };
+                        Object { id: None, kind: Some(kind), params: vec![radiance], origin }
+                    }
+                })
+            }
+            other => {
+                let list: Vec<String> = TOP_LEVEL.iter().map(|k| format!("`{k}`")).collect();
+                return Err(origin.error(format!("unknown field `{other}`, expected one of {}", list.join(", "))));
+            }
+        }
+    }
+    if !camera {
+        return Err(at("camera", 1).error("missing field `camera`"));
+    }
+    Ok(d)
+}
+
+fn to_item(n: Spanned<Node>, lines: &Lines) -> Item {
+    let line = lines.of(n.span().start);
+    let value = match n.into_inner() {
+        Node::Bool(b) => Value::Bool(b),
+        Node::Int(i) => Value::Int(i),
+        Node::Float(f) => Value::Float(f),
+        Node::Str(s) | Node::Datetime(s) => Value::Str(s),
+        Node::Array(a) => Value::List(a.into_iter().map(|x| to_item(x, lines)).collect()),
+        Node::Table(t) => Value::Table(t.into_iter().map(|(k, x)| (k, to_item(x, lines))).collect()),
+    };
+    Item { value, line }
+}
+
+/// A table written at `origin` as an object.
+fn object(it: Item, origin: Origin) -> Result<Object, Error> {
+    let entries = entries(it, &origin)?;
+    Object::from_entries(entries, origin)
+}
+
+fn entries(it: Item, origin: &Origin) -> Result<Vec<(String, Item)>, Error> {
+    match it.value {
+        Value::Table(t) => Ok(t),
+        v => Err(origin.error(format!("invalid type: {}, expected a table", v.describe()))),
+    }
+}
+
+fn elements(it: Item, origin: &Origin) -> Result<Vec<Item>, Error> {
+    match it.value {
+        Value::List(l) => Ok(l),
+        v => Err(origin.error(format!("invalid type: {}, expected an array of tables", v.describe()))),
     }
 }
 

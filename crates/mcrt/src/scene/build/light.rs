@@ -1,0 +1,80 @@
+//! Lights that are not shapes, and the background: one entry per kind, each with its
+//! parameters and constructor.
+//!
+//! ```toml
+//! [[lights]]
+//! type = "point"
+//! position = [0, 1.9, 0]
+//! intensity = [2, 2, 2]
+//!
+//! background = [0.2, 0.3, 0.5]                                # a constant emitter, or
+//! background = { type = "envmap", file = "sky.exr", scale = 1 }
+//! ```
+
+use super::param::{build_one, Args, Default::*, KindDef, Param, Ty, NON_NEGATIVE};
+use super::MAX_RESOLUTION;
+use crate::error::Error;
+use crate::light::{ConstantBackground, EnvMap, Light, PointLight};
+use crate::scene::desc::Object;
+use std::path::PathBuf;
+
+/// Every kind of `[[lights]]` entry.
+pub const LIGHTS: &[KindDef<Light>] = &[KindDef {
+    name: "point",
+    params: &[Param::new("position", Ty::Vec3, Required), Param::new("intensity", Ty::Rgb(None), Required)],
+    build: |a, _| Ok(Light::Point(PointLight { position: a.vec3("position"), intensity: a.rgb("intensity") })),
+}];
+
+/// The light `obj` describes.
+pub fn light(obj: &Object) -> Result<Light, Error> {
+    build_one(LIGHTS, obj, ("light", None, ""), &mut ())
+}
+
+/// Where a background's files are, and the files read.
+pub struct Files {
+    pub dir: PathBuf,
+    pub read: Vec<PathBuf>,
+}
+
+/// Every kind of background; `None` for a black one (no light at all).
+pub const BACKGROUNDS: &[KindDef<Option<Light>, Files>] = &[
+    KindDef {
+        name: "constant",
+        params: &[Param::new("radiance", Ty::Rgb(None), Required)],
+        build: |a, _| {
+            let radiance = a.rgb("radiance");
+            Ok((!radiance.is_black()).then_some(Light::Background(ConstantBackground { radiance })))
+        },
+    },
+    KindDef {
+        name: "envmap",
+        params: &[Param::new("file", Ty::Str, Required), Param::new("scale", Ty::Float(NON_NEGATIVE), Num(1.0))],
+        build: envmap,
+    },
+];
+
+/// A lat-long EXR, every pixel finite and non-negative, times `scale`.
+fn envmap(a: &Args, files: &mut Files) -> Result<Option<Light>, Error> {
+    let path = files.dir.join(a.str("file").unwrap_or_default());
+    if !path.is_file() {
+        return a.err("file", format!("cannot read `{}`: no such file", path.display()));
+    }
+    let (w, h, mut rgb) = crate::image::read_exr(&path)?;
+    files.read.push(path.clone());
+    if w as i64 > MAX_RESOLUTION || h as i64 > MAX_RESOLUTION || w == 0 || h == 0 {
+        return a.err("file", format!("{}: {w}x{h} pixels; each side must be in 1..={MAX_RESOLUTION}", path.display()));
+    }
+    if let Some(i) = rgb.iter().position(|v| !(v.is_finite() && *v >= 0.0)) {
+        let px = i / 3;
+        let (x, y) = (px % w as usize, px / w as usize);
+        return a.err("file", format!("{}: pixel ({x}, {y}) is {} (must be finite and non-negative)", path.display(), rgb[i]));
+    }
+    let scale = a.float("scale");
+    rgb.iter_mut().for_each(|v| *v *= scale);
+    Ok(Some(Light::EnvMap(EnvMap::new(w as usize, h as usize, &rgb))))
+}
+
+/// The environment light `obj` describes, if it gives any light.
+pub fn background(obj: &Object, files: &mut Files) -> Result<Option<Light>, Error> {
+    build_one(BACKGROUNDS, obj, ("background", None, " (or an RGB colour)"), files)
+}

@@ -1,0 +1,257 @@
+//! From a scene description to a [`Scene`]: every value is checked here, and every error
+//! names the file, the line and the field (`error: FILE:LINE: field: reason`).
+//!
+//! Each family of objects has its own module, and each kind in it is one entry of a table
+//! ([`param::KindDef`]) giving its parameters ([`param::Param`]: name, type and rule,
+//! default) and its constructor:
+//!
+//! - [`film`] reads `[film]`, `[sampler]` and `[camera]`;
+//! - [`material`] reads `[materials.NAME]`;
+//! - [`shape`] reads `[[shapes]]` and the area emitters on them;
+//! - [`light`] reads `[[lights]]` and `background`;
+//! - [`transform`] reads `to_world`;
+//! - [`param`] holds the table type and the checked reading of parameters by it.
+//!
+//! This module puts them together: the description from any front end in, a [`Scene`] out.
+
+pub mod film;
+pub mod light;
+pub mod material;
+pub mod param;
+pub mod shape;
+pub mod transform;
+
+use super::desc::{Object, SceneDesc, Value};
+use super::load::Source;
+use super::{builtin, IntegratorSpec, Scene, ShapeInfo};
+use crate::accel::Bvh;
+use crate::bsdf::{Bsdf, Diffuse};
+use crate::error::Error;
+use crate::geometry::Prim;
+use crate::light::{Light, LightSelection, LightSelector};
+use crate::math::{Aabb, Rgb};
+use std::collections::BTreeMap;
+use std::path::Path;
+
+/// Largest film side accepted.
+pub const MAX_RESOLUTION: i64 = 16384;
+/// Largest number of triangles in one scene.
+pub const MAX_TRIANGLES: usize = 64 << 20;
+
+/// Where a scene comes from: a file path or a built-in name.
+#[derive(Clone, Debug)]
+pub enum SceneSource {
+    File(std::path::PathBuf),
+    Builtin(&'static str),
+}
+
+impl SceneSource {
+    /// `arg` names a built-in scene unless it is an existing path or looks like a file name.
+    pub fn resolve(arg: &str) -> Result<Self, Error> {
+        let p = Path::new(arg);
+        if p.exists() || arg.ends_with(".toml") || arg.contains('/') {
+            return Ok(SceneSource::File(p.to_path_buf()));
+        }
+        match builtin::find(arg) {
+            Some(b) => Ok(SceneSource::Builtin(b.name)),
+            None => {
+                Err(Error::Invalid(format!("{arg}: scene: no such file or built-in scene; built-ins: {}", builtin::names().join(", "))))
+            }
+        }
+    }
+
+    pub fn source(&self) -> Result<Source, Error> {
+        match self {
+            SceneSource::File(p) => Source::from_file(p),
+            SceneSource::Builtin(name) => {
+                let b = builtin::find(name).expect("resolved built-in");
+                Ok(Source { name: format!("builtin:{}", b.name), text: b.toml.to_string(), dir: std::path::PathBuf::from(".") })
+            }
+        }
+    }
+}
+
+/// Loads and builds a scene from a file or built-in.
+pub fn load_scene(src: &SceneSource) -> Result<Scene, Error> {
+    load_scene_within(src, None)
+}
+
+/// [`load_scene`], refusing any OBJ mesh whose memory exceeds `max_memory` bytes (`None`: the
+/// memory available), before the mesh is parsed.
+pub fn load_scene_within(src: &SceneSource, max_memory: Option<u64>) -> Result<Scene, Error> {
+    load_scene_with(src, &LoadOptions { max_memory, ..LoadOptions::default() })
+}
+
+/// What a caller may change about a scene as it is loaded.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct LoadOptions {
+    /// Memory an OBJ mesh may take (`None`: the memory available); see [`load_scene_within`].
+    pub max_memory: Option<u64>,
+    /// Film width and height instead of the file's `[film]` (each in `1..=MAX_RESOLUTION`;
+    /// the camera keeps its field of view on its `fov_axis`).
+    pub film_size: Option<(u32, u32)>,
+}
+
+/// [`load_scene`] with [`LoadOptions`].
+pub fn load_scene_with(src: &SceneSource, opt: &LoadOptions) -> Result<Scene, Error> {
+    let source = src.source()?;
+    let desc = source.parse()?;
+    build(desc, &source, opt)
+}
+
+/// Parses and builds the scene in `source`.
+pub fn build_scene(source: &Source) -> Result<Scene, Error> {
+    let desc = source.parse()?;
+    build(desc, source, &LoadOptions::default())
+}
+
+/// The description `d` of the scene in `src`, built.
+pub fn build(d: SceneDesc, src: &Source, opt: &LoadOptions) -> Result<Scene, Error> {
+    let (width, height) = film::film(d.film.as_ref())?;
+    let (width, height) = match opt.film_size {
+        Some((w, h)) => {
+            let ok = |x: u32| (1..=MAX_RESOLUTION).contains(&(x as i64));
+            if !(ok(w) && ok(h)) {
+                return Err(Error::Invalid(format!("film size: must be in 1..={MAX_RESOLUTION} on each side, got {w}x{h}")));
+            }
+            (w, h)
+        }
+        None => (width, height),
+    };
+    let camera = film::camera(&d.camera, width, height)?;
+    let (sampler, spp) = film::sampler(d.sampler.as_ref())?;
+    let integrator = d.integrator.as_ref().map(integrator).transpose()?;
+
+    let mut materials = Vec::with_capacity(d.materials.len() + 1);
+    let mut by_name: BTreeMap<&str, u32> = BTreeMap::new();
+    for m in &d.materials {
+        by_name.insert(m.id.as_deref().unwrap_or_default(), materials.len() as u32);
+        materials.push(material::material(m)?);
+    }
+    let default_material = materials.len() as u32;
+    materials.push(Bsdf::Diffuse(Diffuse { reflectance: Rgb::splat(0.5) }));
+
+    let mut prims: Vec<Prim> = Vec::new();
+    let mut shapes = Vec::with_capacity(d.shapes.len());
+    let mut meshes = Vec::new();
+    let mut lights = Vec::new();
+    let mut geo = shape::Geo {
+        dir: src.dir.clone(),
+        max_memory: opt.max_memory,
+        files: Vec::new(),
+        to_world: crate::math::Transform::IDENTITY,
+        flip: false,
+        shape: 0,
+    };
+    for (i, obj) in d.shapes.iter().enumerate() {
+        geo.shape = i as u32;
+        let (a, g) = shape::shape(obj, &mut geo)?;
+        let material = match a.str("material") {
+            None => default_material,
+            Some(m) => match by_name.get(m) {
+                Some(&k) => k,
+                None => {
+                    let known: Vec<&str> = by_name.keys().copied().collect();
+                    let known = if known.is_empty() { "none".into() } else { known.join(", ") };
+                    return a.err("material", format!("unknown material `{m}`; defined: {known}"));
+                }
+            },
+        };
+        let mut info = ShapeInfo {
+            name: a.str("name").map_or_else(|| format!("shape{i}"), str::to_string),
+            material,
+            light: None,
+            mesh: None,
+            flip: g.flip_at_hit,
+        };
+        prims.extend(g.prims);
+        if let Some(m) = g.mesh {
+            if m.normals.is_some() {
+                info.mesh = Some(meshes.len() as u32);
+            }
+            meshes.push(m);
+        }
+        if let Some(e) = a.object("emitter") {
+            let mut host = shape::Host { area: Some(g.area), shape: geo.shape, flip: info.flip };
+            info.light = Some(lights.len() as u32);
+            lights.push(Light::Area(shape::emitter(e, &mut host)?));
+        }
+        shapes.push(info);
+        if prims.len() > MAX_TRIANGLES {
+            return Err(obj.origin.error(format!("the scene has more than {MAX_TRIANGLES} primitives")));
+        }
+    }
+
+    for l in &d.lights {
+        lights.push(light::light(l)?);
+    }
+    let mut files = light::Files { dir: src.dir.clone(), read: std::mem::take(&mut geo.files) };
+    let background = match &d.background {
+        Some(b) => light::background(b, &mut files)?.map(|l| {
+            lights.push(l);
+            lights.len() - 1
+        }),
+        None => None,
+    };
+
+    let mut bounds = Aabb::EMPTY;
+    for p in &prims {
+        bounds = bounds.union(&crate::geometry::Primitive::bounds(p));
+    }
+    let radius = if bounds.is_empty() { 1.0 } else { 0.5 * bounds.extent().length() };
+    let selectors =
+        [LightSelector::new(&lights, LightSelection::Uniform, radius), LightSelector::new(&lights, LightSelection::Power, radius)];
+    let accel = Bvh::build(prims);
+    // eight bytes per word, folded in place (no copy of the text)
+    let source_hash = src.text.as_bytes().chunks(8).fold(src.text.len() as u64, |h, c| {
+        let mut w = [0u8; 8];
+        w[..c.len()].copy_from_slice(c);
+        crate::sampling::rng::hash_words(&[h, u64::from_le_bytes(w)])
+    });
+    Ok(Scene {
+        name: d.name.clone().unwrap_or_else(|| src.name.clone()),
+        camera,
+        width,
+        height,
+        accel,
+        shapes,
+        meshes,
+        materials,
+        lights,
+        background,
+        selectors,
+        bounds,
+        integrator,
+        sampler,
+        spp,
+        source_hash,
+        files: files.read,
+    })
+}
+
+/// The `[integrator]` object as data, with the place of each entry in the order written,
+/// so that the integrator, when built, can name the line of the one at fault.
+fn integrator(obj: &Object) -> Result<IntegratorSpec, Error> {
+    let at = |line: u32| format!("{}:{line}", obj.origin.file);
+    let mut entries: Vec<(&str, toml::Value, u32)> =
+        obj.params.iter().map(|p| (p.name.as_str(), to_toml(&p.value), p.origin.line)).collect();
+    if let Some(k) = &obj.kind {
+        entries.push(("type", toml::Value::String(k.name.clone()), k.origin.line));
+    }
+    entries.sort_by_key(|e| e.2);
+    let origins = entries.iter().map(|(k, _, line)| (k.to_string(), at(*line))).collect();
+    let table = entries.into_iter().map(|(k, v, _)| (k.to_string(), v)).collect();
+    IntegratorSpec::from_table(table, at(obj.origin.line), origins)
+}
+
+/// A description value as the TOML value the integrators' options are read from.
+fn to_toml(v: &Value) -> toml::Value {
+    match v {
+        Value::Bool(b) => toml::Value::Boolean(*b),
+        Value::Int(i) => toml::Value::Integer(*i),
+        Value::Float(f) => toml::Value::Float(*f),
+        Value::Str(s) | Value::Ref(s) => toml::Value::String(s.clone()),
+        Value::List(l) => toml::Value::Array(l.iter().map(|i| to_toml(&i.value)).collect()),
+        Value::Table(t) => toml::Value::Table(t.iter().map(|(k, i)| (k.clone(), to_toml(&i.value))).collect()),
+    }
+}

@@ -1,0 +1,237 @@
+//! Shapes: the parameters every shape takes ([`COMMON`]), one entry of [`SHAPES`] per kind
+//! with its own parameters and geometry, and the area emitter a shape may carry. A shape's
+//! orientation (`flip_normals`) is decided before its primitives are made.
+//!
+//! ```toml
+//! [[shapes]]
+//! type = "sphere"
+//! center = [0, 1, 0]
+//! radius = 0.5
+//! material = "glass"
+//! to_world = [{ translate = [0, 0.5, 0] }]
+//! emitter = { type = "area", radiance = 4, sampling = "solid_angle" }
+//! flip_normals = false
+//! ```
+
+use super::param::{build_one, find_kind, Args, Default::*, KindDef, Param, Ty, POSITIVE};
+use super::MAX_TRIANGLES;
+use crate::error::Error;
+use crate::geometry::{Mesh, Planar, PlanarKind, Prim, Sphere};
+use crate::light::{AreaLight, AreaShape};
+use crate::math::{Transform, Vec3};
+use crate::sampling::Distribution1D;
+use crate::scene::desc::Object;
+use crate::scene::load::obj::load_obj_within;
+use std::path::PathBuf;
+
+/// What every shape takes besides the parameters of its kind.
+pub const COMMON: &[Param] = &[
+    Param::new("name", Ty::Str, Absent),
+    Param::new("material", Ty::Ref, Absent),
+    Param::new("to_world", Ty::Transform, Absent),
+    Param::new("emitter", Ty::Object, Absent),
+    Param::new("flip_normals", Ty::Bool, Bool(false)),
+];
+
+/// What the geometry of a shape is built in: where its files are, what it may take, and
+/// the shape's transform, orientation and index.
+pub struct Geo {
+    pub dir: PathBuf,
+    pub max_memory: Option<u64>,
+    /// The files read so far.
+    pub files: Vec<PathBuf>,
+    pub to_world: Transform,
+    /// Front side inside out (`flip_normals`).
+    pub flip: bool,
+    pub shape: u32,
+}
+
+/// The geometry of one shape, oriented.
+pub struct Geometry {
+    pub prims: Vec<Prim>,
+    /// What an emitter on the shape samples.
+    pub area: AreaShape,
+    pub mesh: Option<Mesh>,
+    /// The orientation is applied where the surface is shaded (spheres), not in the prims.
+    pub flip_at_hit: bool,
+}
+
+/// Every kind of shape.
+pub const SHAPES: &[KindDef<Geometry, Geo>] = &[
+    KindDef { name: "rectangle", params: &[], build: |a, g| planar(a, g, PlanarKind::Rectangle) },
+    KindDef { name: "disk", params: &[], build: |a, g| planar(a, g, PlanarKind::Disk) },
+    KindDef { name: "cube", params: &[], build: cube },
+    KindDef {
+        name: "sphere",
+        params: &[Param::new("center", Ty::Vec3, Num(0.0)), Param::new("radius", Ty::Float(POSITIVE), Num(1.0))],
+        build: sphere,
+    },
+    KindDef { name: "obj", params: &[Param::new("file", Ty::Str, Required)], build: obj },
+    KindDef {
+        name: "mesh",
+        params: &[
+            Param::new("vertices", Ty::Points, Required),
+            Param::new("indices", Ty::Triples, Required),
+            Param::new("normals", Ty::Points, Absent),
+        ],
+        build: inline_mesh,
+    },
+];
+
+fn planar(a: &Args, g: &mut Geo, kind: PlanarKind) -> Result<Geometry, Error> {
+    let Some(mut p) = Planar::new(kind, &g.to_world, g.shape) else { return a.err("to_world", "the transform gives the shape zero area") };
+    if g.flip {
+        p.flip();
+    }
+    Ok(Geometry { prims: vec![Prim::Planar(Box::new(p))], area: AreaShape::Planar(p), mesh: None, flip_at_hit: false })
+}
+
+/// Six parallelograms: the surface of Mitsuba's twelve-triangle cube, with half the
+/// primitives and a cheaper test per primitive.
+fn cube(a: &Args, g: &mut Geo) -> Result<Geometry, Error> {
+    let t = &g.to_world;
+    let mut faces = Vec::with_capacity(6);
+    for (n, u, v) in Mesh::cube_faces() {
+        let Some(mut f) = Planar::from_axes(PlanarKind::Rectangle, t.point(n), t.vector(u), t.vector(v), g.shape) else {
+            return a.err("to_world", "the transform gives a face of the cube zero area");
+        };
+        if g.flip {
+            f.flip();
+        }
+        faces.push(f);
+    }
+    let Some(by_area) = Distribution1D::new(&faces.iter().map(|f| f.area()).collect::<Vec<_>>()) else {
+        return a.err("to_world", "the transform gives the cube no finite area");
+    };
+    let prims = faces.iter().map(|f| Prim::Planar(Box::new(*f))).collect();
+    Ok(Geometry { prims, area: AreaShape::Faces { faces, by_area }, mesh: None, flip_at_hit: false })
+}
+
+fn sphere(a: &Args, g: &mut Geo) -> Result<Geometry, Error> {
+    let Some(scale) = g.to_world.uniform_scale(1e-4) else {
+        return a.err("to_world", "a sphere's transform must be a similarity (rotation, uniform scale, translation)");
+    };
+    let s = Sphere { center: g.to_world.point(a.vec3("center")), radius: a.float("radius") * scale, shape: g.shape };
+    Ok(Geometry { prims: vec![Prim::Sphere(s)], area: AreaShape::Sphere(s), mesh: None, flip_at_hit: g.flip })
+}
+
+fn obj(a: &Args, g: &mut Geo) -> Result<Geometry, Error> {
+    let path = g.dir.join(a.str("file").unwrap_or_default());
+    let shown = path.display().to_string();
+    if !path.is_file() {
+        return a.err("file", format!("cannot read `{shown}`: no such file"));
+    }
+    let mesh = load_obj_within(&path, &shown, g.max_memory)?;
+    g.files.push(path);
+    if mesh.indices.len() > MAX_TRIANGLES {
+        return a.err("file", format!("{} triangles; the limit is {MAX_TRIANGLES}", mesh.indices.len()));
+    }
+    Ok(mesh_geometry(mesh.transformed(&g.to_world), g))
+}
+
+fn inline_mesh(a: &Args, g: &mut Geo) -> Result<Geometry, Error> {
+    let positions = a.points("vertices").unwrap_or_default().to_vec();
+    let triples = a.triples("indices").unwrap_or_default();
+    let mut indices = Vec::with_capacity(triples.len());
+    for (at, t) in triples {
+        if t.iter().any(|&k| k < 0 || k as usize >= positions.len()) {
+            return Err(at.error(format!("index out of range in {t:?}: there are {} vertices (0-based)", positions.len())));
+        }
+        indices.push([t[0] as u32, t[1] as u32, t[2] as u32]);
+    }
+    if indices.is_empty() {
+        return a.err("indices", "a mesh needs at least one triangle");
+    }
+    let normals = a.points("normals").map(<[Vec3]>::to_vec);
+    if let Some(n) = &normals {
+        if n.len() != positions.len() {
+            return a.err("normals", format!("needs one normal per vertex ({}), got {}", positions.len(), n.len()));
+        }
+    }
+    Ok(mesh_geometry(Mesh { positions, indices, normals }.transformed(&g.to_world), g))
+}
+
+/// A mesh's triangles, wound (and its shading normals turned) the way the shape faces.
+fn mesh_geometry(mut mesh: Mesh, g: &Geo) -> Geometry {
+    if g.flip {
+        mesh.indices.iter_mut().for_each(|ix| ix.swap(1, 2));
+        if let Some(ns) = &mut mesh.normals {
+            ns.iter_mut().for_each(|v| *v = -*v);
+        }
+    }
+    let triangles: Vec<_> = (0..mesh.indices.len()).map(|i| mesh.triangle(i, g.shape)).collect();
+    let areas: Vec<f32> = triangles.iter().map(|t| t.area()).collect();
+    let prims = triangles.iter().map(|t| Prim::Triangle(*t)).collect();
+    // None for an all-degenerate mesh: zero area, which the emitter check rejects
+    let by_area = Distribution1D::new(&areas);
+    Geometry { prims, area: AreaShape::Mesh { triangles, by_area }, mesh: Some(mesh), flip_at_hit: false }
+}
+
+/// The shape `obj` describes, with its arguments (for the common parameters).
+pub fn shape<'a>(obj: &'a Object, g: &mut Geo) -> Result<(Args<'a>, Geometry), Error> {
+    let kind = find_kind(SHAPES, obj, "shape", None, "")?;
+    let a = Args::read(obj, kind.name, (COMMON, kind.params), SHAPES.iter().map(|k| k.params), true)?;
+    g.to_world = a.transform("to_world");
+    g.flip = a.flag("flip_normals");
+    let geometry = (kind.build)(&a, g)?;
+    Ok((a, geometry))
+}
+
+/// What an area emitter is attached to.
+pub struct Host {
+    pub area: Option<AreaShape>,
+    pub shape: u32,
+    pub flip: bool,
+}
+
+/// The kinds of emitter a shape may carry.
+pub const EMITTERS: &[KindDef<AreaLight, Host>] = &[KindDef {
+    name: "area",
+    params: &[
+        Param::new("radiance", Ty::Rgb(None), Required),
+        Param::new("sampling", Ty::Name(&["area", "solid_angle"], "sampling"), Name("area")),
+    ],
+    build: area,
+}];
+
+fn area(a: &Args, h: &mut Host) -> Result<AreaLight, Error> {
+    let Some(shape) = h.area.take() else { return Err(a.obj.origin.error("an emitter needs a shape")) };
+    let area = shape.area();
+    if !(area > 0.0 && area.is_finite()) {
+        return Err(a.obj.origin.error(format!("an emitter needs a positive finite area, got {area}")));
+    }
+    let mut light = AreaLight::new(shape, a.rgb("radiance"), h.shape);
+    light.flip = h.flip;
+    if a.name("sampling") == "solid_angle" {
+        light = match light.with_solid_angle_sampling() {
+            Some(l) => l,
+            None => return a.err("sampling", "solid_angle sampling is for spheres only; use area"),
+        };
+    }
+    Ok(light)
+}
+
+/// The area light of the emitter `obj` on a shape.
+pub fn emitter(obj: &Object, host: &mut Host) -> Result<AreaLight, Error> {
+    build_one(EMITTERS, obj, ("emitter", Some("area"), ""), host)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn no_kind_repeats_a_common_parameter() {
+        for k in SHAPES {
+            assert!(k.params.iter().all(|p| COMMON.iter().all(|c| c.name != p.name)), "{}", k.name);
+        }
+    }
+
+    #[test]
+    fn element_origins_name_the_index() {
+        let at = crate::scene::desc::Origin { file: "f".into(), line: 3, field: "shapes[0].indices".into() };
+        let it = crate::scene::desc::Item { value: crate::scene::desc::Value::Int(1), line: 5 };
+        let e = super::super::param::element(&at, 2, &it);
+        assert_eq!((e.line, e.field.as_str()), (5, "shapes[0].indices[2]"));
+    }
+}
