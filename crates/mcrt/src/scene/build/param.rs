@@ -422,3 +422,73 @@ pub fn element(at: &Origin, j: usize, it: &Item) -> Origin {
 fn each<T>(l: &[Item], at: &Origin, read: impl Fn(&Value) -> Result<T, String>) -> Result<Vec<T>, Error> {
     l.iter().enumerate().map(|(j, it)| read(&it.value).map_err(|m| element(at, j, it).error(m))).collect()
 }
+
+#[cfg(test)]
+mod tests {
+    use super::Default::{Num, Required};
+    use super::*;
+    use crate::scene::desc::Param as Given;
+
+    const OWN: &[Param] = &[Param::new("size", Ty::Float(POSITIVE), Num(2.0)), Param::new("count", Ty::Int(1, 9), Required)];
+    const OTHER: &[Param] = &[Param::new("colour", Ty::Rgb(Some(1.0)), Num(0.5))];
+
+    fn obj(params: &[(&str, Value, u32)]) -> Object {
+        let origin = Origin { file: "t.toml".into(), line: 1, field: "things[0]".into() };
+        let params =
+            params.iter().map(|(n, v, line)| Given { name: n.to_string(), value: v.clone(), origin: origin.child(n, *line) }).collect();
+        Object { id: None, kind: None, params, origin }
+    }
+
+    fn read(o: &Object) -> Result<Args<'_>, String> {
+        Args::read(o, "thing", (&[], OWN), [OWN, OTHER].into_iter(), true).map_err(|e| e.to_string())
+    }
+
+    #[test]
+    fn values_are_read_by_type_with_defaults() {
+        let o = obj(&[("count", Value::Int(3), 2)]);
+        let a = read(&o).unwrap();
+        assert_eq!((a.int("count"), a.float("size")), (3, 2.0));
+        assert!(a.given("size").is_none());
+        assert_eq!(a.origin("size").line, 1, "an absent parameter is placed at its object");
+    }
+
+    #[test]
+    fn each_refusal_names_line_and_field() {
+        let e = read(&obj(&[])).err().expect("refused");
+        assert_eq!(e, "t.toml:1: things[0].count: missing field `count` (`thing` needs it)");
+        let e = read(&obj(&[("count", Value::Int(10), 4)])).err().expect("refused");
+        assert_eq!(e, "t.toml:4: things[0].count: must be in 1..=9, got 10");
+        let e = read(&obj(&[("count", Value::Int(1), 2), ("size", Value::Str("big".into()), 3)])).err().expect("refused");
+        assert_eq!(e, "t.toml:3: things[0].size: invalid type: string \"big\", expected a number");
+        let e = read(&obj(&[("count", Value::Int(1), 2), ("size", Value::Float(-1.0), 5)])).err().expect("refused");
+        assert_eq!(e, "t.toml:5: things[0].size: must be a positive finite number, got -1");
+    }
+
+    #[test]
+    fn a_parameter_of_another_kind_is_told_from_an_unknown_one() {
+        let e = read(&obj(&[("colour", Value::Float(0.5), 6)])).err().expect("refused");
+        assert_eq!(e, "t.toml:6: things[0].colour: not a parameter of `thing`; allowed: size, count");
+        let e = read(&obj(&[("color", Value::Float(0.5), 7)])).err().expect("refused");
+        assert_eq!(e, "t.toml:7: things[0].color: unknown field `color`, expected one of `type`, `size`, `count`");
+    }
+
+    #[test]
+    fn list_elements_are_reported_at_their_own_line() {
+        let item = |value, line| Item { value, line };
+        let good = Value::List(vec![item(Value::Int(0), 3), item(Value::Int(1), 3), item(Value::Int(2), 3)]);
+        let bad = Value::List(vec![item(Value::Int(0), 4), item(Value::Float(f64::NAN), 4), item(Value::Int(2), 4)]);
+        let at = Origin { file: "t.toml".into(), line: 2, field: "shapes[0].vertices".into() };
+        let e = read_value(&Value::List(vec![item(good, 3), item(bad, 4)]), Ty::Points, &at).unwrap_err().to_string();
+        assert!(e.starts_with("t.toml:4: shapes[0].vertices[1]: must be finite"), "{e}");
+    }
+
+    #[test]
+    fn colours_take_one_number_or_three_within_the_bound() {
+        let three = |a: f64, b: f64, c: f64| Value::List([a, b, c].iter().map(|&x| Item { value: Value::Float(x), line: 1 }).collect());
+        assert_eq!(read_rgb(&Value::Int(1), Some(1.0)).unwrap(), Rgb::splat(1.0));
+        assert_eq!(read_rgb(&three(0.1, 0.2, 0.3), None).unwrap(), Rgb::new(0.1, 0.2, 0.3));
+        assert!(read_rgb(&three(0.1, 1.2, 0.3), Some(1.0)).unwrap_err().contains("at most 1"));
+        assert!(read_rgb(&Value::Float(-0.5), None).unwrap_err().contains("non-negative"));
+        assert!(read_rgb(&Value::Bool(true), None).unwrap_err().contains("got boolean"));
+    }
+}

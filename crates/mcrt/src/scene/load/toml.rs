@@ -389,3 +389,51 @@ mod tests {
         assert_eq!(too_deep(&format!("a = '''\n{hidden}'''\nb = [1]\n")), None);
     }
 }
+
+#[cfg(test)]
+mod desc_tests {
+    use super::*;
+
+    fn parse(text: &str) -> Result<SceneDesc, Error> {
+        Source { name: "t.toml".into(), text: text.into(), dir: PathBuf::new() }.parse()
+    }
+
+    const CAMERA: &str = "[camera]\norigin = [0, 0, 4]\ntarget = [0, 0, 0]\nup = [0, 1, 0]\nfov = 40\n";
+
+    #[test]
+    fn tables_become_objects_with_located_parameters() {
+        let d = parse(&format!("background = 0.5\n{CAMERA}[materials.red]\ntype = \"diffuse\"\n\n[[shapes]]\ntype = \"sphere\"\nmaterial = \"red\"\nemitter = {{ radiance = 1 }}\n")).unwrap();
+        let fov = d.camera.param("fov").unwrap();
+        assert_eq!((fov.origin.line, fov.origin.field.as_str(), &fov.value), (6, "camera.fov", &Value::Int(40)));
+        let red = &d.materials[0];
+        assert_eq!((red.id.as_deref(), red.kind.as_ref().map(|k| k.name.as_str())), (Some("red"), Some("diffuse")));
+        let s = &d.shapes[0];
+        assert_eq!(
+            s.kind.as_ref().map(|k| (k.name.as_str(), k.origin.line, k.origin.field.as_str())),
+            Some(("sphere", 11, "shapes[0].type"))
+        );
+        assert_eq!(s.param("material").map(|p| &p.value), Some(&Value::Ref("red".into())));
+        assert!(matches!(s.param("emitter").map(|p| &p.value), Some(Value::Table(_))));
+        let bg = d.background.unwrap();
+        assert_eq!(bg.kind.map(|k| k.name), Some("constant".into()));
+        assert_eq!(bg.params[0].origin.field, "background");
+    }
+
+    #[test]
+    fn structure_errors_name_the_key() {
+        let e = parse(&format!("exposure = 2\n{CAMERA}")).unwrap_err().to_string();
+        assert!(e.starts_with("t.toml:1: exposure: unknown field `exposure`, expected one of `name`, `camera`"), "{e}");
+        let e = parse("name = \"x\"\n").unwrap_err().to_string();
+        assert_eq!(e, "t.toml:1: camera: missing field `camera`");
+        let e = parse(&format!("shapes = 5\n{CAMERA}")).unwrap_err().to_string();
+        assert_eq!(e, "t.toml:1: shapes: invalid type: integer `5`, expected an array of tables");
+        let e = parse(&format!("{CAMERA}[[shapes]]\ntype = 3\n")).unwrap_err().to_string();
+        assert_eq!(e, "t.toml:7: shapes[0].type: invalid type: integer `3`, expected a string");
+    }
+
+    #[test]
+    fn line_index_counts_from_one() {
+        let l = Lines::new("a\nbb\n\nc");
+        assert_eq!([l.of(0), l.of(1), l.of(2), l.of(4), l.of(5), l.of(6)], [1, 1, 2, 2, 3, 4]);
+    }
+}
