@@ -15,7 +15,7 @@ use mcrt::film::Film;
 use mcrt::image::metrics::{compare, first_non_finite, Crop, Metrics, RELMSE_EPS};
 use mcrt::image::{read_exr_channels, read_pfm};
 use mcrt::integrator::Integrator;
-use mcrt::render::{render, validate, Budget, RenderControl, RenderSettings, MAX_SPP};
+use mcrt::render::{render_on, validate, Budget, RenderControl, RenderSettings, Resume, Workers, MAX_SPP};
 use mcrt::sampling::SamplerKind;
 use mcrt::{Error, Scene};
 use std::fmt::Write as _;
@@ -270,6 +270,7 @@ impl Progressive {
 /// Samples depend only on (seed, pixel, index), so either way the image of a step is the one
 /// a single render of that many spp gives.
 pub fn run_steps(
+    workers: &Workers,
     scene: &Scene,
     integrator: &Integrator,
     base: &Base,
@@ -289,7 +290,8 @@ pub fn run_steps(
     let control = RenderControl::default();
     let grows = base.sampler == SamplerKind::Independent;
     let go = |run: &mut Progressive, spp: &mut u32, budget: Budget| -> Result<(), Error> {
-        let stats = render(scene, integrator, &base.settings(budget), &mut run.film, *spp, &control)?;
+        let from = Resume { spp: *spp, ..Resume::default() };
+        let stats = render_on(workers, scene, integrator, &base.settings(budget), &mut run.film, &from, &control, &mut |_, _| {})?;
         *spp = stats.spp;
         run.seconds += stats.seconds;
         run.rays += stats.rays;
@@ -386,6 +388,7 @@ pub fn run(a: ConvergeArgs) -> Result<()> {
     let integrator = Integrator::from_spec(&spec)?;
     let base = Base { threads: a.threads, seed: a.seed, sampler: parse_sampler(scene.sampler, a.sampler.as_deref())? };
     steps.validate(&base)?;
+    let workers = Workers::new(base.threads)?;
     let crop = match &crop_arg {
         Some(c) => {
             c.check(scene.width, scene.height)
@@ -408,7 +411,7 @@ pub fn run(a: ConvergeArgs) -> Result<()> {
         println!("{:>9} {:>10} {:>13} {:>13}", "spp", "seconds", "rmse", "relmse");
     }
     let quiet = a.quiet;
-    let run = run_steps(&scene, &integrator, &base, &steps, &reference, |s| {
+    let run = run_steps(&workers, &scene, &integrator, &base, &steps, &reference, |s| {
         if !quiet {
             println!("{:>9} {:>10.3} {:>13.6e} {:>13.6e}", s.spp, s.seconds, s.rmse, s.relmse);
         }

@@ -20,7 +20,7 @@ use mcrt::checkpoint::{self, RenderIdentity};
 use mcrt::film::Film;
 use mcrt::image::{write_image, write_image_tagged, write_png_rgb8, ExrTag, ImageFormat, ImageLayers, RenderLayers};
 use mcrt::integrator::Integrator;
-use mcrt::render::{film_memory_bytes, human_bytes, render_with, Budget, RenderControl, RenderSettings, RenderStats, Resume};
+use mcrt::render::{film_memory_bytes, human_bytes, render_on, Budget, RenderControl, RenderSettings, RenderStats, Resume, Workers};
 use mcrt::scene::{load_scene_with, LoadOptions, SceneSource};
 use mcrt::Error;
 use std::io::Write;
@@ -397,6 +397,8 @@ pub fn run(a: RenderArgs) -> Result<()> {
         checkpoint::remove_stale_temps(p);
     }
 
+    // the worker threads of the colour render and the AOV pass
+    let workers = Workers::new(settings.threads)?;
     // 'static, so that the signal handler can never see it freed
     let control: &'static RenderControl = Box::leak(Box::default());
     stop::cancels(&control.cancel);
@@ -415,7 +417,7 @@ pub fn run(a: RenderArgs) -> Result<()> {
     };
     let stats = std::thread::scope(|s| {
         s.spawn(|| progress::watch(control, &done, budget, pixels, from.spp));
-        let r = render_with(&scene, &integrator, &settings, &mut film, &from, control, &mut save);
+        let r = render_on(&workers, &scene, &integrator, &settings, &mut film, &from, control, &mut save);
         done.store(true, Ordering::Relaxed);
         r
     })?;
@@ -434,7 +436,7 @@ pub fn run(a: RenderArgs) -> Result<()> {
     let aovs = if aov_set.is_empty() || stats.cancelled || stats.spp == 0 {
         None
     } else {
-        let r = aov::render_aovs(&scene, &integrator, &settings, aov_set, stats.spp, control)?;
+        let r = aov::render_aovs_on(&workers, &scene, &integrator, &settings, aov_set, stats.spp, control)?;
         aov_dropped = r.is_none();
         r
     };

@@ -17,7 +17,7 @@ use mcrt::image::diff::{abs_errors, ramp_colour, robust_max, signed_colour, sign
 use mcrt::image::metrics::{Crop, RELMSE_EPS};
 use mcrt::image::{write_image, write_png_rgb8, ImageLayers};
 use mcrt::integrator::Integrator;
-use mcrt::render::{render, validate, Budget, RenderControl, MAX_SPP};
+use mcrt::render::{render_on, validate, Budget, RenderControl, Resume, Workers, MAX_SPP};
 use mcrt::sampling::SamplerKind;
 use mcrt::Error;
 use std::fmt::Write as _;
@@ -154,6 +154,7 @@ pub fn run(a: StudyArgs) -> Result<()> {
         Budget::Time(t) => Steps::Time((0..TIME_CHECKPOINTS).rev().map(|k| t / f64::from(1u32 << k)).collect()),
     };
     steps.validate(&base)?;
+    let workers = Workers::new(base.threads)?;
     let mut entries = Vec::new();
     for given in &a.integrators {
         let spec = resolve_spec(&scene, Some(given))?;
@@ -208,7 +209,8 @@ pub fn run(a: StudyArgs) -> Result<()> {
                 rbase.seed
             ));
             let mut film = Film::new(scene.width, scene.height);
-            let stats = render(&scene, &integrator, &rbase.settings(rb), &mut film, 0, &RenderControl::default())?;
+            let (from, control) = (Resume::default(), RenderControl::default());
+            let stats = render_on(&workers, &scene, &integrator, &rbase.settings(rb), &mut film, &from, &control, &mut |_, _| {})?;
             say(format!("reference: {} spp in {:.2} s", stats.spp, stats.seconds));
             let r = Reference::from_film(ref_path.clone(), &film);
             let src = RefSource::Rendered { spec, budget: rb, spp: stats.spp, seconds: stats.seconds, seed: rbase.seed };
@@ -220,7 +222,7 @@ pub fn run(a: StudyArgs) -> Result<()> {
 
     let mut outcomes = Vec::new();
     for (k, e) in entries.iter().enumerate() {
-        let run = crate::converge::run_steps(&scene, &e.integrator, &base, &steps, &reference, |_| {})?;
+        let run = crate::converge::run_steps(&workers, &scene, &e.integrator, &base, &steps, &reference, |_| {})?;
         let rgb = run.film.mean_rgb();
         let last = *run.steps.last().expect("at least one step");
         let o = Outcome { rgb, rmse: last.rmse, relmse: last.relmse, run };

@@ -29,19 +29,18 @@
 //! # Cost
 //! The AOVs are a second pass after the colour render: one closest-hit ray per sample for
 //! `albedo`, `normal` and `depth` together, and one more run of the direct estimator per
-//! sample for `mis` (about the time of the colour render again). The pass runs in parallel
-//! with `settings.threads` threads and its images do not depend on their number. It is
+//! sample for `mis` (about the time of the colour render again). The pass runs in the colour
+//! render's per-pixel loop and its images do not depend on the number of threads. It is
 //! skipped when the colour render was cancelled, and a cancel during the pass drops it (the
 //! flag is checked before every pixel).
 
 use crate::error::Error;
 use crate::integrator::{DirectIntegrator, DirectStrategy, Integrator, TraceStats};
 use crate::math::Rgb;
-use crate::render::{self, RenderControl, RenderSettings};
+use crate::render::{self, Pass, RenderControl, RenderSettings, SampleAt, Samples, Workers};
+use crate::sampling::Sampler;
 use crate::scene::Scene;
-use rayon::prelude::*;
 use std::path::{Path, PathBuf};
-use std::sync::atomic::{AtomicBool, Ordering};
 
 /// One kind of AOV.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -338,10 +337,69 @@ pub fn png_path(output: &Path, kind: AovKind) -> PathBuf {
     output.with_extension(format!("{}.png", kind.name()))
 }
 
-/// Renders the AOVs in `set` over samples `0..spp` of every pixel, with the sampler streams
-/// and camera rays of the colour render of `settings`. `Ok(None)` when `control.cancel` is
-/// set during the pass.
+/// [`render_aovs_on`] with worker threads of its own (`settings.threads` of them).
 pub fn render_aovs(
+    scene: &Scene,
+    integrator: &Integrator,
+    settings: &RenderSettings,
+    set: AovSet,
+    spp: u32,
+    control: &RenderControl,
+) -> Result<Option<Aovs>, Error> {
+    render_aovs_on(&Workers::new(settings.threads)?, scene, integrator, settings, set, spp, control)
+}
+
+/// The AOV pass: sums a pixel's AOV samples.
+struct AovPass<'a> {
+    scene: &'a Scene,
+    geometric: bool,
+    mis: Option<&'a DirectIntegrator>,
+}
+
+impl Pass for AovPass<'_> {
+    type Pixel = AovSums;
+    type Band = TraceStats;
+
+    fn start_band(&self, _: std::ops::Range<u32>) -> TraceStats {
+        TraceStats::default()
+    }
+
+    fn start_pixel(&self, _: usize) -> AovSums {
+        AovSums::default()
+    }
+
+    fn sample(&self, ts: &mut TraceStats, smp: &mut Sampler, px: &mut AovSums, at: SampleAt) {
+        let (scene, ray) = (self.scene, at.ray);
+        if self.geometric {
+            if let Some(si) = scene.intersect(&ray) {
+                let albedo = scene.bsdf(si.shape).reflectance().to_array();
+                let n = si.frame.n.to_array();
+                let depth = si.t * ray.d.length();
+                if all_finite(albedo) && all_finite(n) && depth.is_finite() {
+                    add3(&mut px.albedo, albedo);
+                    add3(&mut px.normal, n);
+                    px.depth += depth as f64;
+                }
+            }
+        }
+        if let Some(d) = self.mis {
+            let (l, b) = d.li_split(scene, ray, smp, ts);
+            // the colour pass sets a bad sample to 0: so do both parts
+            if l.is_valid_sample() && b.is_valid_sample() && (l + b).is_valid_sample() {
+                add3(&mut px.light, l.to_array());
+                add3(&mut px.bsdf, b.to_array());
+            }
+        }
+    }
+
+    fn end_band(&self, _: TraceStats, _: usize) {}
+}
+
+/// Renders the AOVs in `set` over samples `0..spp` of every pixel on `workers`, with the
+/// sampler streams and camera rays of the colour render of `settings`. `Ok(None)` when
+/// `control.cancel` is set during the pass.
+pub fn render_aovs_on(
+    workers: &Workers,
     scene: &Scene,
     integrator: &Integrator,
     settings: &RenderSettings,
@@ -351,53 +409,11 @@ pub fn render_aovs(
 ) -> Result<Option<Aovs>, Error> {
     let mis = set.mis_integrator(integrator)?;
     let (w, h) = (scene.width as usize, scene.height as usize);
-    let pool =
-        rayon::ThreadPoolBuilder::new().num_threads(settings.threads).build().map_err(|e| Error::Invalid(format!("--threads: {e}")))?;
     let sampler = render::sampler_for(settings);
-    let geometric = set.geometric();
     let mut sums = vec![AovSums::default(); w * h];
-    let stopped = AtomicBool::new(false);
-    let band_len = render::ROWS_PER_TASK * w.max(1);
-    pool.install(|| {
-        sums.par_chunks_mut(band_len).enumerate().for_each_init(
-            || sampler.clone(),
-            |smp, (band, pixels)| {
-                let mut ts = TraceStats::default();
-                let base = band * band_len;
-                for (k, px) in pixels.iter_mut().enumerate() {
-                    if control.cancel.load(Ordering::Relaxed) {
-                        stopped.store(true, Ordering::Relaxed);
-                        return;
-                    }
-                    let (x, y) = (((base + k) % w) as u32, ((base + k) / w) as u32);
-                    for s in 0..spp {
-                        let (_, ray) = render::camera_sample(scene, smp, x, y, s);
-                        if geometric {
-                            if let Some(si) = scene.intersect(&ray) {
-                                let albedo = scene.bsdf(si.shape).reflectance().to_array();
-                                let n = si.frame.n.to_array();
-                                let depth = si.t * ray.d.length();
-                                if all_finite(albedo) && all_finite(n) && depth.is_finite() {
-                                    add3(&mut px.albedo, albedo);
-                                    add3(&mut px.normal, n);
-                                    px.depth += depth as f64;
-                                }
-                            }
-                        }
-                        if let Some(d) = mis {
-                            let (l, b) = d.li_split(scene, ray, smp, &mut ts);
-                            // the colour pass sets a bad sample to 0: so do both parts
-                            if l.is_valid_sample() && b.is_valid_sample() && (l + b).is_valid_sample() {
-                                add3(&mut px.light, l.to_array());
-                                add3(&mut px.bsdf, b.to_array());
-                            }
-                        }
-                    }
-                }
-            },
-        )
-    });
-    if stopped.into_inner() {
+    let pass = AovPass { scene, geometric: set.geometric(), mis };
+    let samples = Samples { sampler: &sampler, width: w, range: 0..spp };
+    if !render::run_pass(workers, scene, samples, &control.cancel, &pass, &mut sums) {
         return Ok(None);
     }
     let n = spp.max(1) as f64;

@@ -239,7 +239,185 @@ pub fn human_bytes(bytes: u64) -> String {
     }
 }
 
-/// Renders into `film`, which already holds `start_spp` samples per pixel (0 for a new render).
+/// The worker threads of a command: made once from the `threads` setting and lent to every
+/// render and AOV pass the command runs.
+pub struct Workers {
+    pool: rayon::ThreadPool,
+}
+
+impl Workers {
+    /// `threads` workers (0 = one per core).
+    pub fn new(threads: usize) -> Result<Self, Error> {
+        check_threads(threads)?;
+        let pool = rayon::ThreadPoolBuilder::new()
+            .num_threads(threads)
+            .build()
+            .map_err(|e| Error::Invalid(format!("--threads: cannot start the worker threads: {e}")))?;
+        Ok(Workers { pool })
+    }
+
+    /// How many threads there are.
+    pub fn threads(&self) -> usize {
+        self.pool.current_num_threads()
+    }
+}
+
+impl std::fmt::Debug for Workers {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "Workers({})", self.threads())
+    }
+}
+
+/// What one pass over the film computes: the per-pixel loop ([`run_pass`]) calls it for the
+/// samples of every pixel, in sample index order, a band of rows at a time.
+///
+/// `Band` is the state of one band, made when a thread starts it and handed back with
+/// [`Pass::end_band`] when the band is whole or stopped: counters, or (for a pass that
+/// writes to neighbouring pixels) a buffer covering the band and its margin, merged in
+/// `end_band` in band order by the caller's own means.
+pub(crate) trait Pass: Sync {
+    /// What the pass keeps per pixel.
+    type Pixel: Send;
+    type Band: Send;
+    /// The state of a band of rows `rows`.
+    fn start_band(&self, rows: std::ops::Range<u32>) -> Self::Band;
+    /// The value pixel `index` (row-major) starts the pass from.
+    fn start_pixel(&self, index: usize) -> Self::Pixel;
+    /// One sample, `smp` at its stream after [`camera_sample`] drew the camera ray.
+    fn sample(&self, band: &mut Self::Band, smp: &mut Sampler, px: &mut Self::Pixel, at: SampleAt);
+    /// A band is over; `pixels` of its pixels got every sample (all of them unless cancelled).
+    fn end_band(&self, band: Self::Band, pixels: usize);
+}
+
+/// Where one sample of a pass is: sample `index` of pixel `(x, y)`, through film position
+/// `film`, along camera ray `ray`.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct SampleAt {
+    pub x: u32,
+    pub y: u32,
+    pub index: u32,
+    #[allow(dead_code)]
+    pub film: Vec2,
+    pub ray: Ray,
+}
+
+/// The samples a pass takes: `range` of every pixel of a film `width` pixels wide, from
+/// the streams of `sampler`.
+pub(crate) struct Samples<'a> {
+    pub sampler: &'a Sampler,
+    pub width: usize,
+    pub range: std::ops::Range<u32>,
+}
+
+/// The one per-pixel loop: takes `samples` of every pixel of `out` (row-major) through
+/// `pass`, bands of [`ROWS_PER_TASK`] rows in parallel on `workers`, each pixel's samples in
+/// index order. `cancel` is checked before every pixel; returns false when it stopped the
+/// pass (some pixels of `out` then hold no result).
+pub(crate) fn run_pass<P: Pass>(
+    workers: &Workers,
+    scene: &Scene,
+    samples: Samples<'_>,
+    cancel: &AtomicBool,
+    pass: &P,
+    out: &mut [P::Pixel],
+) -> bool {
+    let Samples { sampler, width, range } = samples;
+    let stopped = AtomicBool::new(false);
+    let band_len = ROWS_PER_TASK * width.max(1);
+    workers.pool.install(|| {
+        out.par_chunks_mut(band_len).enumerate().for_each_init(
+            || sampler.clone(),
+            |smp, (band, pixels)| {
+                let base = band * band_len;
+                let row0 = (band * ROWS_PER_TASK) as u32;
+                let mut state = pass.start_band(row0..row0 + pixels.len().div_ceil(width.max(1)) as u32);
+                let mut done = 0;
+                for (k, dst) in pixels.iter_mut().enumerate() {
+                    if cancel.load(Ordering::Relaxed) {
+                        stopped.store(true, Ordering::Relaxed);
+                        break;
+                    }
+                    let (x, y) = (((base + k) % width) as u32, ((base + k) / width) as u32);
+                    let mut px = pass.start_pixel(base + k);
+                    for index in range.clone() {
+                        let (film, ray) = camera_sample(scene, smp, x, y, index);
+                        pass.sample(&mut state, smp, &mut px, SampleAt { x, y, index, film, ray });
+                    }
+                    *dst = px;
+                    done += 1;
+                }
+                pass.end_band(state, done);
+            },
+        )
+    });
+    !stopped.into_inner()
+}
+
+/// The colour pass: adds samples to the film's sums, read from `film` and written to the
+/// pass's buffer; bad samples are counted and replaced by zero.
+struct ColourPass<'a> {
+    scene: &'a Scene,
+    integrator: &'a Integrator,
+    film: &'a [PixelSums],
+    /// Samples per pixel of the pass.
+    this: u32,
+    control: &'a RenderControl,
+    rays: AtomicU64,
+    bad: AtomicU64,
+    first_bad: Mutex<Vec<BadSample>>,
+}
+
+/// What a band of the colour pass counts.
+#[derive(Default)]
+struct ColourBand {
+    ts: TraceStats,
+    bad: u64,
+    first_bad: Vec<BadSample>,
+}
+
+impl Pass for ColourPass<'_> {
+    type Pixel = PixelSums;
+    type Band = ColourBand;
+
+    fn start_band(&self, _: std::ops::Range<u32>) -> ColourBand {
+        ColourBand::default()
+    }
+
+    #[inline(always)]
+    fn start_pixel(&self, index: usize) -> PixelSums {
+        self.film[index]
+    }
+
+    #[inline(always)]
+    fn sample(&self, band: &mut ColourBand, smp: &mut Sampler, px: &mut PixelSums, at: SampleAt) {
+        let l = self.integrator.li(self.scene, at.ray, smp, &mut band.ts);
+        if l.is_valid_sample() {
+            px.add(l);
+        } else {
+            px.add(Rgb::BLACK);
+            band.bad += 1;
+            keep_first_bad(&mut band.first_bad, BadSample { x: at.x, y: at.y, index: at.index });
+        }
+    }
+
+    fn end_band(&self, band: ColourBand, pixels: usize) {
+        // counted once per band: a shared counter written per pixel would bounce its cache
+        // line between the cores
+        self.control.samples_done.fetch_add(self.this as u64 * pixels as u64, Ordering::Relaxed);
+        self.rays.fetch_add(band.ts.rays, Ordering::Relaxed);
+        if band.bad > 0 {
+            self.bad.fetch_add(band.bad, Ordering::Relaxed);
+            if let Ok(mut v) = self.first_bad.lock() {
+                for b in band.first_bad {
+                    keep_first_bad(&mut v, b);
+                }
+            }
+        }
+    }
+}
+
+/// Renders into `film`, which already holds `start_spp` samples per pixel (0 for a new render),
+/// on worker threads of its own.
 pub fn render(
     scene: &Scene,
     integrator: &Integrator,
@@ -252,10 +430,27 @@ pub fn render(
     render_with(scene, integrator, settings, film, &from, control, &mut |_, _| {})
 }
 
-/// Renders into `film`, which holds what `from` says, calling `after_pass` after every whole
-/// pass with the film (uniform, `stats.spp` samples in every pixel) and the totals so far.
-/// The time spent in `after_pass` counts against a time budget.
+/// [`render_on`] with worker threads of its own (`settings.threads` of them).
 pub fn render_with(
+    scene: &Scene,
+    integrator: &Integrator,
+    settings: &RenderSettings,
+    film: &mut Film,
+    from: &Resume,
+    control: &RenderControl,
+    after_pass: &mut dyn FnMut(&Film, &RenderStats),
+) -> Result<RenderStats, Error> {
+    validate(settings)?;
+    render_on(&Workers::new(settings.threads)?, scene, integrator, settings, film, from, control, after_pass)
+}
+
+/// Renders into `film`, which holds what `from` says, on `workers` (`settings.threads` is
+/// not read), calling `after_pass` after every whole pass with the film (uniform,
+/// `stats.spp` samples in every pixel) and the totals so far. The time spent in
+/// `after_pass` counts against a time budget.
+#[allow(clippy::too_many_arguments)]
+pub fn render_on(
+    workers: &Workers,
     scene: &Scene,
     integrator: &Integrator,
     settings: &RenderSettings,
@@ -269,8 +464,6 @@ pub fn render_with(
     if film.pixels.len() != width * film.height as usize {
         return Err(Error::Invalid(format!("film: {} pixels for {}x{}", film.pixels.len(), film.width, film.height)));
     }
-    let pool =
-        rayon::ThreadPoolBuilder::new().num_threads(settings.threads).build().map_err(|e| Error::Invalid(format!("--threads: {e}")))?;
     let planned = planned_spp(settings.budget);
     let sampler = sampler_for(settings);
     let t0 = Instant::now();
@@ -300,68 +493,30 @@ pub fn render_with(
         let this = pass_spp.min(remaining);
         let first = stats.spp;
         let tp = Instant::now();
-        let rays = AtomicU64::new(0);
-        let bad = AtomicU64::new(0);
-        let first_bad = Mutex::new(Vec::new());
-        let stopped = AtomicBool::new(false);
-        let band_len = ROWS_PER_TASK * width;
-        pool.install(|| {
-            film.pixels.par_chunks(band_len).zip(next_film.par_chunks_mut(band_len)).enumerate().for_each_init(
-                || sampler.clone(),
-                |smp, (band, (old, new))| {
-                    let mut ts = TraceStats::default();
-                    let mut band_bad = 0u64;
-                    let mut band_first = Vec::new();
-                    let mut done = 0u64;
-                    let base = band * band_len;
-                    for (k, (src, dst)) in old.iter().zip(new.iter_mut()).enumerate() {
-                        if control.cancel.load(Ordering::Relaxed) {
-                            stopped.store(true, Ordering::Relaxed);
-                            break;
-                        }
-                        let (x, y) = (((base + k) % width) as u32, ((base + k) / width) as u32);
-                        let mut px = *src;
-                        for s in first..first + this {
-                            let (_, ray) = camera_sample(scene, smp, x, y, s);
-                            let l = integrator.li(scene, ray, smp, &mut ts);
-                            if l.is_valid_sample() {
-                                px.add(l);
-                            } else {
-                                px.add(Rgb::BLACK);
-                                band_bad += 1;
-                                keep_first_bad(&mut band_first, BadSample { x, y, index: s });
-                            }
-                        }
-                        *dst = px;
-                        done += 1;
-                    }
-                    // counted once per band: a shared counter written per pixel would bounce
-                    // its cache line between the cores
-                    control.samples_done.fetch_add(this as u64 * done, Ordering::Relaxed);
-                    rays.fetch_add(ts.rays, Ordering::Relaxed);
-                    if band_bad > 0 {
-                        bad.fetch_add(band_bad, Ordering::Relaxed);
-                        if let Ok(mut v) = first_bad.lock() {
-                            for b in band_first {
-                                keep_first_bad(&mut v, b);
-                            }
-                        }
-                    }
-                },
-            )
-        });
-        if stopped.into_inner() {
+        let pass = ColourPass {
+            scene,
+            integrator,
+            film: &film.pixels,
+            this,
+            control,
+            rays: AtomicU64::new(0),
+            bad: AtomicU64::new(0),
+            first_bad: Mutex::new(Vec::new()),
+        };
+        let samples = Samples { sampler: &sampler, width, range: first..first + this };
+        if !run_pass(workers, scene, samples, &control.cancel, &pass, &mut next_film) {
             // some pixels did not get this pass: drop it, the film keeps the last whole pass
             stats.cancelled = true;
             break;
         }
+        let (rays, bad, first_bad) = (pass.rays.into_inner(), pass.bad.into_inner(), pass.first_bad.into_inner().unwrap_or_default());
         std::mem::swap(&mut film.pixels, &mut next_film);
         let pass_seconds = tp.elapsed().as_secs_f64();
         stats.spp += this;
         stats.samples += this as u64 * film.pixels.len() as u64;
-        stats.rays += rays.into_inner();
-        stats.bad_samples += bad.into_inner();
-        for b in first_bad.into_inner().unwrap_or_default() {
+        stats.rays += rays;
+        stats.bad_samples += bad;
+        for b in first_bad {
             keep_first_bad(&mut stats.first_bad, b);
         }
         control.spp_done.store(stats.spp as u64, Ordering::Relaxed);
@@ -392,6 +547,51 @@ mod tests {
         assert_eq!(v.len(), BAD_SAMPLES_KEPT);
         assert!(v.windows(2).all(|w| w[0].key() < w[1].key()), "{v:?}");
         assert_eq!(v[0], BadSample { x: 0, y: 0, index: 0 });
+    }
+
+    /// Records each pixel's samples (index and first number drawn) and counts pixels per band.
+    struct Record(AtomicU64);
+
+    impl Pass for Record {
+        type Pixel = Vec<(u32, u32)>;
+        type Band = ();
+        fn start_band(&self, _: std::ops::Range<u32>) {}
+        fn start_pixel(&self, _: usize) -> Vec<(u32, u32)> {
+            Vec::new()
+        }
+        fn sample(&self, _: &mut (), smp: &mut Sampler, px: &mut Vec<(u32, u32)>, at: SampleAt) {
+            px.push((at.index, smp.next_1d().to_bits()));
+        }
+        fn end_band(&self, _: (), pixels: usize) {
+            self.0.fetch_add(pixels as u64, Ordering::Relaxed);
+        }
+    }
+
+    #[test]
+    fn the_pixel_loop_does_not_depend_on_the_threads_and_stops_at_cancel() {
+        let scene = crate::scene::load_scene_with(
+            &crate::scene::SceneSource::resolve("cornell").unwrap(),
+            &crate::scene::LoadOptions { film_size: Some((7, 9)), ..Default::default() },
+        )
+        .unwrap();
+        let sampler = Sampler::new(SamplerKind::Independent, 3, MAX_SPP);
+        let run = |threads: usize, cancel: bool| {
+            let pass = Record(AtomicU64::new(0));
+            let mut out = vec![Vec::new(); 63];
+            let samples = Samples { sampler: &sampler, width: 7, range: 2..5 };
+            let whole = run_pass(&Workers::new(threads).unwrap(), &scene, samples, &AtomicBool::new(cancel), &pass, &mut out);
+            (whole, pass.0.into_inner(), out)
+        };
+        let (whole, pixels, one) = run(1, false);
+        assert!(whole);
+        assert_eq!(pixels, 63);
+        assert!(one.iter().all(|p| p.iter().map(|s| s.0).eq(2..5)), "{one:?}");
+        assert_ne!(one[0], one[1], "pixels draw from streams of their own");
+        assert_eq!(run(3, false).2, one);
+        let (whole, pixels, out) = run(2, true);
+        assert!(!whole);
+        assert_eq!(pixels, 0);
+        assert!(out.iter().all(Vec::is_empty));
     }
 
     #[test]
