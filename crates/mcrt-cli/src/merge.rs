@@ -7,6 +7,7 @@
 use crate::render::check_outputs_raw;
 use anyhow::Result;
 use clap::Args;
+use mcrt::aov::{Aovs, EXR_LAYERS};
 use mcrt::image::merge::{merge_files, write_render};
 use mcrt::Error;
 use std::path::{Path, PathBuf};
@@ -36,13 +37,14 @@ pub fn run(a: MergeArgs) -> Result<()> {
     }
     check_outputs_raw(&a.output)?;
     let inputs: Vec<&Path> = a.inputs.iter().map(PathBuf::as_path).collect();
-    let (pooled, dropped) = merge_files(&inputs)?;
-    write_render(&a.output, &pooled)?;
+    let (pooled, dropped) = merge_files(&inputs, &EXR_LAYERS)?;
+    let aovs = Aovs::from_pooled(&pooled).map(|a| a.exr_channels()).unwrap_or_default();
+    write_render(&a.output, &pooled, &aovs)?;
     if !a.quiet {
         let min = pooled.count.iter().copied().fold(f64::INFINITY, f64::min);
         let max = pooled.max_count();
         let spp = if min == max { format!("{max} spp") } else { format!("{min}..{max} spp") };
-        let names: Vec<&str> = pooled.aovs.iter().map(|l| l.name).collect();
+        let names: Vec<&str> = pooled.layers.iter().map(|l| l.name).collect();
         let kept = if names.is_empty() { String::new() } else { format!(", AOV layers {}", names.join(", ")) };
         let left = if dropped.is_empty() { String::new() } else { format!(" (left out, not in every input: {})", dropped.join(", ")) };
         println!("merged {} renders: {}x{}, {spp}{kept}{left} -> {}", inputs.len(), pooled.width, pooled.height, a.output.display());

@@ -261,8 +261,7 @@ fn write_images(outputs: &[PathBuf], film: &Film, aovs: Option<&Aovs>, exposure:
         let mut img = layers.layers(exposure);
         let format = ImageFormat::from_path(o).ok();
         if format == Some(ImageFormat::Exr) {
-            img.extra.extend(aov_channels.rgb.iter().map(|(n, v)| (*n, v.as_slice())));
-            img.mono.extend(aov_channels.mono.iter().map(|(n, v)| (*n, v.as_slice())));
+            aov_channels.add_to(&mut img);
         }
         record(o, write_image_tagged(o, &img, &tags));
         if let (Some(a), Some(ImageFormat::Png)) = (aovs, format) {

@@ -35,6 +35,9 @@
 //! flag is checked before every pixel).
 
 use crate::error::Error;
+use crate::film::to_f32;
+use crate::image::merge::Moments;
+use crate::image::{ExrLayer, ExtraChannels};
 use crate::integrator::{DirectIntegrator, DirectStrategy, Integrator, TraceStats};
 use crate::math::Rgb;
 use crate::render::{self, Pass, RenderControl, RenderSettings, SampleAt, Samples, Workers};
@@ -236,6 +239,30 @@ fn byte(v: f32) -> u8 {
 }
 
 impl Aovs {
+    /// The AOVs among the layers pooled from renders' EXR files (read by [`EXR_LAYERS`]), as
+    /// the images a render writes (`None` without any), so that they are written, and the
+    /// light share derived, as a render does.
+    pub fn from_pooled(m: &Moments) -> Option<Aovs> {
+        if m.layers.is_empty() {
+            return None;
+        }
+        let layer = |name: &str| m.layers.iter().find(|a| a.name == name).map(|a| a.values.iter().map(|&v| to_f32(v)).collect());
+        let (mis_light, mis_bsdf) = match (layer("mis_light"), layer("mis_bsdf")) {
+            (Some(l), Some(b)) => (Some(l), Some(b)),
+            _ => (None, None),
+        };
+        Some(Aovs {
+            width: m.width,
+            height: m.height,
+            spp: m.max_count() as u32,
+            albedo: layer("albedo"),
+            normal: layer("normal"),
+            depth: layer("depth"),
+            mis_light,
+            mis_bsdf,
+        })
+    }
+
     /// The light share `Y(light) / Y(light + bsdf)` per pixel (0 where the sum's luminance
     /// is 0); `None` without `mis`.
     pub fn mis_share(&self) -> Option<Vec<f32>> {
@@ -259,7 +286,7 @@ impl Aovs {
     /// The channels of the AOVs for an EXR file: `(layer, interleaved RGB)` written as
     /// `LAYER.R, .G, .B` (`albedo`, `mis_light`, `mis_bsdf`), and single channels by their
     /// full name (`normal.X`, `normal.Y`, `normal.Z`, `depth.Z`, `mis_share.Y`).
-    pub fn exr_channels(&self) -> AovChannels {
+    pub fn exr_channels(&self) -> ExtraChannels {
         let mut rgb = Vec::new();
         let mut mono = Vec::new();
         if let Some(a) = &self.albedo {
@@ -278,7 +305,7 @@ impl Aovs {
             rgb.push(("mis_bsdf", b.clone()));
             mono.push(("mis_share.Y", s));
         }
-        AovChannels { rgb, mono }
+        ExtraChannels { rgb, mono }
     }
 
     /// The 8-bit RGB picture of an AOV for a PNG file (display values, no transfer function),
@@ -317,20 +344,13 @@ impl Aovs {
 /// The AOV layers of an EXR file as [`Aovs::exr_channels`] names them: (layer, its
 /// channels in component order). `mis` is two layers; the light share `mis_share.Y` is not
 /// among them, being derived from the two (readers such as `mcrt merge` compute it again).
-pub const EXR_LAYERS: [(&str, &[&str]); 5] = [
+pub const EXR_LAYERS: [ExrLayer; 5] = [
     ("albedo", &["albedo.R", "albedo.G", "albedo.B"]),
     ("normal", &["normal.X", "normal.Y", "normal.Z"]),
     ("depth", &["depth.Z"]),
     ("mis_light", &["mis_light.R", "mis_light.G", "mis_light.B"]),
     ("mis_bsdf", &["mis_bsdf.R", "mis_bsdf.G", "mis_bsdf.B"]),
 ];
-
-/// AOV channels ready for an EXR writer (see [`Aovs::exr_channels`]).
-#[derive(Clone, Debug, Default)]
-pub struct AovChannels {
-    pub rgb: Vec<(&'static str, Vec<f32>)>,
-    pub mono: Vec<(&'static str, Vec<f32>)>,
-}
 
 /// Where the PNG of AOV `kind` goes for the PNG output `output`: `X.png` → `X.KIND.png`.
 pub fn png_path(output: &Path, kind: AovKind) -> PathBuf {

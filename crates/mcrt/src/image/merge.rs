@@ -13,8 +13,8 @@
 //! of `Q − n·m²` when the noise is small next to the mean. The result is written back as
 //! `m`, `v = D/((n − 1)·n)` (0 when `n < 2`) and `n`.
 
-use super::io::{read_exr_channels, RenderLayers};
-use crate::aov::{Aovs, EXR_LAYERS};
+use super::io::read_exr_channels;
+use super::layers::{ExrLayer, ExtraChannels, RenderLayers};
 use crate::error::Error;
 use crate::film::to_f32;
 use std::path::Path;
@@ -33,16 +33,15 @@ pub struct Moments {
     pub mean: Vec<f64>,
     /// Interleaved RGB sums of squared deviations from the mean, `D = Σ (L − m)²`.
     pub dev2: Vec<f64>,
-    /// The AOV layers (see [`crate::aov`]) the inputs all have, as pixel means over the same
-    /// samples as the colour; each pools as a mean weighted by the counts.
-    pub aovs: Vec<AovLayer>,
+    /// The extra layers read (AOVs, say) that the inputs all have, as pixel means over the
+    /// same samples as the colour; each pools as a mean weighted by the counts.
+    pub layers: Vec<PooledLayer>,
 }
 
-/// One AOV of a render: its kind and its pixel means, interleaved by component (three for
-/// `albedo`, `normal` and the two `mis` parts, one for `depth`). The `mis` kind is two
-/// layers, `mis_light` and `mis_bsdf`; the light share is derived from them when written.
+/// One extra layer of a render: its name and its pixel means, interleaved by component in
+/// the order of its [`ExrLayer`] channels.
 #[derive(Clone, Debug, PartialEq)]
-pub struct AovLayer {
+pub struct PooledLayer {
     pub name: &'static str,
     pub values: Vec<f64>,
 }
@@ -51,7 +50,7 @@ impl Moments {
     /// No samples anywhere.
     pub fn empty(width: u32, height: u32) -> Self {
         let n = width as usize * height as usize;
-        Moments { width, height, count: vec![0.0; n], mean: vec![0.0; 3 * n], dev2: vec![0.0; 3 * n], aovs: Vec::new() }
+        Moments { width, height, count: vec![0.0; n], mean: vec![0.0; 3 * n], dev2: vec![0.0; 3 * n], layers: Vec::new() }
     }
 
     /// From the layers a render writes: interleaved mean and variance of the mean, and one
@@ -88,9 +87,9 @@ impl Moments {
     pub fn add(&mut self, o: &Moments) {
         assert_eq!((self.width, self.height), (o.width, o.height), "sizes");
         // AOVs first, while the counts are still those of `self`; a layer `o` lacks is dropped
-        self.aovs.retain(|a| o.aovs.iter().any(|b| b.name == a.name));
-        for a in &mut self.aovs {
-            let b = o.aovs.iter().find(|b| b.name == a.name).expect("retained");
+        self.layers.retain(|a| o.layers.iter().any(|b| b.name == a.name));
+        for a in &mut self.layers {
+            let b = o.layers.iter().find(|b| b.name == a.name).expect("retained");
             let k = a.values.len() / self.count.len();
             for p in 0..self.count.len() {
                 let (na, nb) = (self.count[p], o.count[p]);
@@ -142,38 +141,15 @@ impl Moments {
         self.count.iter().map(|&n| n as f32).collect()
     }
 
-    /// The pooled AOVs as the images a render writes (`None` without any), so that they are
-    /// written, and the light share derived, as a render does.
-    pub fn aov_images(&self) -> Option<Aovs> {
-        if self.aovs.is_empty() {
-            return None;
-        }
-        let layer = |name: &str| self.aovs.iter().find(|a| a.name == name).map(|a| a.values.iter().map(|&v| to_f32(v)).collect());
-        let (mis_light, mis_bsdf) = match (layer("mis_light"), layer("mis_bsdf")) {
-            (Some(l), Some(b)) => (Some(l), Some(b)),
-            _ => (None, None),
-        };
-        Some(Aovs {
-            width: self.width,
-            height: self.height,
-            spp: self.max_count() as u32,
-            albedo: layer("albedo"),
-            normal: layer("normal"),
-            depth: layer("depth"),
-            mis_light,
-            mis_bsdf,
-        })
-    }
-
     /// The largest count of any pixel.
     pub fn max_count(&self) -> f64 {
         self.count.iter().copied().fold(0.0, f64::max)
     }
 }
 
-/// Reads a render's EXR file (`R, G, B`, `variance.R/G/B`, `count`, and any AOV layers) into
-/// moments.
-pub fn read_render(path: &Path) -> Result<Moments, Error> {
+/// Reads a render's EXR file (`R, G, B`, `variance.R/G/B`, `count`, and those of `layers`
+/// it has) into moments.
+pub fn read_render(path: &Path, layers: &[ExrLayer]) -> Result<Moments, Error> {
     let io = |reason: String| Error::Io { path: path.display().to_string(), reason };
     let need = "; merge needs the R, G, B, variance.R/G/B and count channels that `mcrt render` writes to EXR";
     let is_exr = path.extension().and_then(|e| e.to_str()).is_some_and(|e| e.eq_ignore_ascii_case("exr"));
@@ -189,7 +165,7 @@ pub fn read_render(path: &Path) -> Result<Moments, Error> {
     let var = ch.interleaved_rgb(path, "variance.").map_err(with_hint)?;
     let count = ch.require(path, "count").map_err(with_hint)?;
     let mut m = Moments::from_layers(ch.width, ch.height, &mean, &var, count).map_err(io)?;
-    for (name, channels) in EXR_LAYERS {
+    for &(name, channels) in layers {
         let found: Vec<&[f32]> = channels.iter().filter_map(|c| ch.get(c)).collect();
         if found.is_empty() {
             continue;
@@ -213,21 +189,22 @@ pub fn read_render(path: &Path) -> Result<Moments, Error> {
                 values.push(v as f64);
             }
         }
-        m.aovs.push(AovLayer { name, values });
+        m.layers.push(PooledLayer { name, values });
     }
     Ok(m)
 }
 
 /// Pools renders read from `paths` (at least one). Errors name the file: unreadable, missing
 /// layers, bad values, or a size different from the first file's.
-/// AOV layers that some inputs have and others lack are left out, and their names returned.
-pub fn merge_files(paths: &[&Path]) -> Result<(Moments, Vec<&'static str>), Error> {
+/// Extra layers of `layers` that some inputs have and others lack are left out, and their
+/// names returned.
+pub fn merge_files(paths: &[&Path], layers: &[ExrLayer]) -> Result<(Moments, Vec<&'static str>), Error> {
     let first = paths.first().expect("at least one input");
-    let mut pooled = read_render(first)?;
-    let mut seen: Vec<&'static str> = pooled.aovs.iter().map(|a| a.name).collect();
+    let mut pooled = read_render(first, layers)?;
+    let mut seen: Vec<&'static str> = pooled.layers.iter().map(|a| a.name).collect();
     for p in &paths[1..] {
-        let m = read_render(p)?;
-        seen.extend(m.aovs.iter().map(|a| a.name).filter(|n| !seen.contains(n)).collect::<Vec<_>>());
+        let m = read_render(p, layers)?;
+        seen.extend(m.layers.iter().map(|a| a.name).filter(|n| !seen.contains(n)).collect::<Vec<_>>());
         if (m.width, m.height) != (pooled.width, pooled.height) {
             return Err(Error::Io {
                 path: p.display().to_string(),
@@ -242,23 +219,22 @@ pub fn merge_files(paths: &[&Path]) -> Result<(Moments, Vec<&'static str>), Erro
             "merge: count: the pooled count reaches {max} samples per pixel, more than f32 holds exactly ({MAX_EXACT_COUNT})"
         )));
     }
-    let dropped = seen.into_iter().filter(|n| !pooled.aovs.iter().any(|a| a.name == *n)).collect();
+    let dropped = seen.into_iter().filter(|n| !pooled.layers.iter().any(|a| a.name == *n)).collect();
     Ok((pooled, dropped))
 }
 
-/// Writes pooled moments as a render's EXR layers (`R, G, B`, `variance.*`, `count`, and the
-/// AOV layers with the light share derived from the pooled `mis` parts).
-pub fn write_render(path: &Path, m: &Moments) -> Result<(), Error> {
+/// Writes pooled moments as a render's EXR layers (`R, G, B`, `variance.*`, `count`) with
+/// `extra` beside them (the pooled layers as their maker writes them).
+pub fn write_render(path: &Path, m: &Moments, extra: &ExtraChannels) -> Result<(), Error> {
     let r = RenderLayers { width: m.width, height: m.height, rgb: m.mean_rgb(), variance: m.variance_rgb(), count: m.count_f32() };
     let mut img = r.layers(0.0);
-    let channels = m.aov_images().map(|a| a.exr_channels()).unwrap_or_default();
-    img.extra.extend(channels.rgb.iter().map(|(n, v)| (*n, v.as_slice())));
-    img.mono.extend(channels.mono.iter().map(|(n, v)| (*n, v.as_slice())));
+    extra.add_to(&mut img);
     super::io::write_image(path, &img)
 }
 
 #[cfg(test)]
 mod tests {
+    use super::super::layers::ImageLayers;
     use super::*;
     use crate::film::PixelSums;
     use crate::math::Rgb;
@@ -344,26 +320,25 @@ mod tests {
         assert!(e.contains("channel `B`: pixel (0,0)"), "{e}");
     }
 
+    const LAYERS: &[ExrLayer] = &[("albedo", &["albedo.R", "albedo.G", "albedo.B"]), ("depth", &["depth.Z"])];
+
     #[test]
-    fn aov_layers_must_be_whole_and_finite() {
+    fn extra_layers_must_be_whole_and_finite() {
         let dir = tempfile::tempdir().unwrap();
         let write = |name: &str, mono: Vec<(&str, &[f32])>| {
             let p = dir.path().join(name);
-            let img = super::super::io::ImageLayers {
-                mono,
-                ..super::super::io::ImageLayers::render(1, 1, &[0.5; 3], Some(&[0.0; 3]), Some(&[4.0]))
-            };
+            let img = ImageLayers { mono, ..ImageLayers::render(1, 1, &[0.5; 3], Some(&[0.0; 3]), Some(&[4.0])) };
             super::super::io::write_image(&p, &img).unwrap();
             p
         };
         let part = write("part.exr", vec![("count", &[4.0]), ("albedo.R", &[0.5]), ("albedo.G", &[0.5])]);
-        let e = read_render(&part).unwrap_err().to_string();
+        let e = read_render(&part, LAYERS).unwrap_err().to_string();
         assert!(e.contains("part.exr") && e.contains("layer `albedo`: has only some of the channels"), "{e}");
         let nan = write("nan.exr", vec![("count", &[4.0]), ("depth.Z", &[f32::NAN])]);
-        let e = read_render(&nan).unwrap_err().to_string();
+        let e = read_render(&nan, LAYERS).unwrap_err().to_string();
         assert!(e.contains("channel `depth.Z`: pixel (0,0): NaN is not a finite number"), "{e}");
         let ok = write("ok.exr", vec![("count", &[4.0]), ("depth.Z", &[2.0])]);
-        let m = read_render(&ok).unwrap();
-        assert_eq!(m.aovs, vec![AovLayer { name: "depth", values: vec![2.0] }]);
+        let m = read_render(&ok, LAYERS).unwrap();
+        assert_eq!(m.layers, vec![PooledLayer { name: "depth", values: vec![2.0] }]);
     }
 }

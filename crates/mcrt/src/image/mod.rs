@@ -9,11 +9,12 @@
 
 pub mod diff;
 mod io;
+mod layers;
 pub mod merge;
 pub mod metrics;
 
 pub use io::{
     read_exr, read_exr_bytes, read_exr_channels, read_exr_channels_bytes, read_pfm, read_rgb, write_image, write_image_tagged,
-    write_png_rgb8, ExrChannels, ExrTag, ImageFormat, ImageLayers, RenderLayers, MAX_EXR_DECODED_BYTES, MAX_EXR_INPUT_BYTES,
-    MAX_EXR_INPUT_SIDE, MAX_EXR_SAMPLES_PER_BYTE,
+    write_png_rgb8, ExrChannels, ExrTag, MAX_EXR_DECODED_BYTES, MAX_EXR_INPUT_BYTES, MAX_EXR_INPUT_SIDE, MAX_EXR_SAMPLES_PER_BYTE,
 };
+pub use layers::{ExrLayer, ExtraChannels, ImageFormat, ImageLayers, RenderLayers};
