@@ -3,11 +3,15 @@
 //! the scene's `[integrator]`) and the sampler. One reading, so that one flag means the same
 //! in every command.
 
-use mcrt::integrator::IntegratorSpec;
+use mcrt::integrator::{DirectStrategy, IntegratorSpec, IrradianceStrategy, Lighting, MisModel, RrMode};
+use mcrt::light::LightSelection;
+use mcrt::names::Named;
+use mcrt::sampling::mis::Heuristic;
 use mcrt::sampling::SamplerKind;
 use mcrt::scene::build::MAX_RESOLUTION;
 use mcrt::scene::{load_scene_with, LoadOptions, SceneSource};
-use mcrt::{Error, Scene};
+use mcrt::{Error, Scene, Setting};
+use toml::{Table, Value};
 
 /// The help of `--size`, the same for every command.
 pub const SIZE_HELP: &str =
@@ -33,43 +37,128 @@ pub fn open_scene(arg: &str, size: Option<(u32, u32)>) -> Result<Scene, Error> {
 /// agree; with neither, `path`.
 pub fn resolve_spec(scene: &Scene, cli: Option<&str>) -> Result<IntegratorSpec, Error> {
     Ok(match (&scene.integrator, cli) {
-        (Some(s), Some(c)) => s.overridden_by(&IntegratorSpec::parse_cli(c)?),
-        (None, Some(c)) => IntegratorSpec::parse_cli(c)?,
+        (Some(s), Some(c)) => s.overridden_by(&parse_integrator(c)?),
+        (None, Some(c)) => parse_integrator(c)?,
         (Some(s), None) => s.clone(),
-        (None, None) => IntegratorSpec::parse_cli("path")?,
+        (None, None) => parse_integrator("path")?,
     })
 }
 
-/// A spec written out in full as `name:key=value,…`, the options in alphabetical order.
-pub fn spec_text(spec: &IntegratorSpec) -> String {
-    let opts: Vec<String> = spec
-        .options
-        .iter()
-        .map(|(k, v)| match v.as_str() {
-            Some(s) => format!("{k}={s}"),
-            None => format!("{k}={v}"),
-        })
-        .collect();
-    if opts.is_empty() {
-        spec.name.clone()
-    } else {
-        format!("{}:{}", spec.name, opts.join(","))
+/// `-i name` or `-i name:key=value,key=value`: the integrator spec it gives (its origin, for
+/// messages, is `-i SPEC`). Values are read as TOML values (numbers, booleans), else taken as
+/// strings.
+pub fn parse_integrator(s: &str) -> Result<IntegratorSpec, Error> {
+    let origin = format!("-i {s}");
+    let (name, rest) = match s.split_once(':') {
+        Some((n, r)) => (n.trim(), r),
+        None => (s.trim(), ""),
+    };
+    let mut options = Table::new();
+    for kv in rest.split(',').map(str::trim).filter(|kv| !kv.is_empty()) {
+        let Some((k, v)) = kv.split_once('=') else {
+            return Err(Error::Invalid(format!("{origin}: {kv}: expected key=value")));
+        };
+        let (k, v) = (k.trim(), v.trim());
+        let value = toml::from_str::<Table>(&format!("x = {v}"))
+            .ok()
+            .and_then(|mut t| t.remove("x"))
+            .unwrap_or_else(|| Value::String(v.to_string()));
+        if options.insert(k.to_string(), value).is_some() {
+            return Err(Error::Invalid(format!("{origin}: {k}: given twice")));
+        }
     }
+    Ok(IntegratorSpec { name: name.to_string(), options, origin })
 }
 
 /// `--sampler`, or the scene's sampler.
 pub fn parse_sampler(scene_default: SamplerKind, arg: Option<&str>) -> Result<SamplerKind, Error> {
     match arg {
         None => Ok(scene_default),
-        Some("independent") => Ok(SamplerKind::Independent),
-        Some("stratified") => Ok(SamplerKind::Stratified),
-        Some(other) => Err(Error::Invalid(format!("--sampler: unknown sampler `{other}`; allowed: {}", SamplerKind::NAMES.join(", ")))),
+        Some(s) => SamplerKind::from_name(s)
+            .ok_or_else(|| Error::Invalid(format!("--sampler: unknown sampler `{s}`; allowed: {}", SamplerKind::allowed()))),
     }
+}
+
+/// The flag that gives a setting the library names in its errors.
+pub fn flag(s: Setting) -> &'static str {
+    match s {
+        Setting::Threads => "--threads",
+        Setting::Spp => "--spp",
+        Setting::Time => "--time",
+        Setting::Seed => "--seed",
+        Setting::Sampler => "--sampler",
+        Setting::Integrator => "-i",
+        Setting::Aov => "--aov",
+        Setting::DebugSample => "--debug-sample",
+    }
+}
+
+/// A library error as the command line says it: every setting spelled as its flag.
+pub fn say(e: &Error) -> String {
+    e.render(&|s| flag(s).to_string())
+}
+
+/// The values of a named option as `a|b|c`.
+fn choices<T: Named>() -> String {
+    T::names().join("|")
+}
+
+/// The help of `--sampler`, its names from the sampler's name table, then `more`.
+pub fn sampler_help(more: &str) -> String {
+    format!("Sampler: {} {more}", SamplerKind::names().join(" or "))
+}
+
+/// The help of `-i`, the values of every named option from its name table.
+pub fn integrator_help() -> String {
+    format!(
+        "Integrator and options, `name:key=value,…` (overrides the scene's `[integrator]` when the names agree; \
+         docs/estimators.md explains each). \
+         `path`: lighting={}, rr={}, rr_depth=K, max_depth=D (path segments including the camera ray: 1 = emitters only, \
+         2 = direct light, -1 = unlimited), heuristic={}, beta=B, light_selection={}, hide_emitters=true|false. \
+         `direct`: strategy={}, light_samples=N, bsdf_samples=M, heuristic=…, beta=B, mis={}, light_selection=…, hide_emitters=…. \
+         `irradiance`: strategy={}, samples=N, light_selection=…. \
+         `distribution`: branching=N, max_depth=D, min_contribution=C, light_selection=…",
+        choices::<Lighting>(),
+        choices::<RrMode>(),
+        choices::<Heuristic>(),
+        choices::<LightSelection>(),
+        choices::<DirectStrategy>(),
+        choices::<MisModel>(),
+        choices::<IrradianceStrategy>(),
+    )
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn every_setting_has_a_flag_of_its_own() {
+        let flags: Vec<&str> = Setting::all().map(flag).collect();
+        assert_eq!(flags.len(), Setting::TABLE.len());
+        for (i, f) in flags.iter().enumerate() {
+            assert!(f.starts_with('-') && !flags[..i].contains(f), "{f}");
+        }
+        let e = Error::setting(Setting::Aov, mcrt::Text::new("mis: needs ").setting(Setting::Integrator, "direct:strategy=mis"));
+        assert_eq!(e.to_string(), "aov: mis: needs integrator direct:strategy=mis");
+        assert_eq!(say(&e), "--aov: mis: needs -i direct:strategy=mis");
+        assert_eq!(say(&Error::Invalid("x: y".into())), "x: y");
+    }
+
+    #[test]
+    fn integrator_specs_are_read_as_toml_values() {
+        let s = parse_integrator("path: max_depth=8, rr=off ,beta=2.5,hide_emitters=true").unwrap();
+        assert_eq!(s.name, "path");
+        assert_eq!(s.origin, "-i path: max_depth=8, rr=off ,beta=2.5,hide_emitters=true");
+        assert_eq!(s.options["max_depth"], Value::Integer(8));
+        assert_eq!(s.options["rr"], Value::String("off".into()));
+        assert_eq!(s.options["beta"], Value::Float(2.5));
+        assert_eq!(s.options["hide_emitters"], Value::Boolean(true));
+        assert_eq!(s.text(), "path:beta=2.5,hide_emitters=true,max_depth=8,rr=off");
+        assert!(parse_integrator("direct").unwrap().options.is_empty());
+        assert_eq!(parse_integrator("path:max_depth").unwrap_err().to_string(), "-i path:max_depth: max_depth: expected key=value");
+        assert_eq!(parse_integrator("path:rr=off,rr=weight").unwrap_err().to_string(), "-i path:rr=off,rr=weight: rr: given twice");
+    }
 
     #[test]
     fn sizes_are_read_and_range_checked() {

@@ -7,7 +7,7 @@
 //!
 //! The progressive renders, the reference and the list parsing are shared with `mcrt study`.
 
-use crate::args::{self, open_scene, parse_sampler, resolve_spec, spec_text};
+use crate::args::{self, open_scene, parse_sampler, resolve_spec};
 use crate::plot::{self, Curve, Panel, Stroke, PALETTE};
 use anyhow::Result;
 use clap::Args;
@@ -15,7 +15,7 @@ use mcrt::film::Film;
 use mcrt::image::metrics::{compare, first_non_finite, Crop, Metrics, RELMSE_EPS};
 use mcrt::image::{read_exr_channels, read_pfm};
 use mcrt::integrator::Integrator;
-use mcrt::render::{render_on, validate, Budget, RenderControl, RenderSettings, Resume, Workers, MAX_SPP};
+use mcrt::render::{render_with, validate, Budget, RenderControl, RenderSettings, Resume, Workers, MAX_SPP};
 use mcrt::sampling::SamplerKind;
 use mcrt::{Error, Scene};
 use std::fmt::Write as _;
@@ -52,9 +52,7 @@ pub struct ConvergeArgs {
     /// Seed of the random number streams (use one the reference was not rendered with).
     #[arg(long, default_value_t = 0)]
     pub seed: u64,
-    /// Sampler: independent or stratified (default: the scene's). A stratified film cannot
-    /// grow, so each step is then a render of its own (needs square spp, and --spp).
-    #[arg(long)]
+    #[arg(long, help = args::sampler_help("(default: the scene's). A stratified film cannot grow, so each step is then a render of its own (needs square spp, and --spp)"))]
     pub sampler: Option<String>,
     /// Measure only the pixels of columns x..x+w and rows y..y+h (row 0 at the top), as
     /// `mcrt compare --crop` does; e.g. to leave out a light seen directly, whose edge pixels
@@ -291,7 +289,7 @@ pub fn run_steps(
     let grows = base.sampler == SamplerKind::Independent;
     let go = |run: &mut Progressive, spp: &mut u32, budget: Budget| -> Result<(), Error> {
         let from = Resume { spp: *spp, ..Resume::default() };
-        let stats = render_on(workers, scene, integrator, &base.settings(budget), &mut run.film, &from, &control, &mut |_, _| {})?;
+        let stats = render_with(workers, scene, integrator, &base.settings(budget), &mut run.film, &from, &control, &mut |_, _| {})?;
         *spp = stats.spp;
         run.seconds += stats.seconds;
         run.rays += stats.rays;
@@ -400,7 +398,7 @@ pub fn run(a: ConvergeArgs) -> Result<()> {
     let mut reference = Reference::load(&ref_path, scene.width, scene.height)?;
     reference.crop = crop;
 
-    let label = spec_text(&spec);
+    let label = spec.text();
     if !a.quiet {
         let region = if crop == Crop::full(scene.width, scene.height) {
             format!("all of {}x{}", scene.width, scene.height)

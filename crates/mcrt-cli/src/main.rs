@@ -95,7 +95,9 @@ fn main() -> ExitCode {
     match result {
         Ok(()) => ExitCode::SUCCESS,
         Err(e) => {
-            eprintln!("error: {e}");
+            // the library names settings; the command line says them as its flags
+            let msg = e.downcast_ref::<mcrt::Error>().map(args::say).unwrap_or_else(|| e.to_string());
+            eprintln!("error: {msg}");
             ExitCode::from(2)
         }
     }

@@ -20,7 +20,8 @@ use mcrt::checkpoint::{self, RenderIdentity};
 use mcrt::film::Film;
 use mcrt::image::{write_image, write_image_tagged, write_png_rgb8, ExrTag, ImageFormat, ImageLayers, RenderLayers};
 use mcrt::integrator::Integrator;
-use mcrt::render::{film_memory_bytes, human_bytes, render_on, Budget, RenderControl, RenderSettings, RenderStats, Resume, Workers};
+use mcrt::names::Named;
+use mcrt::render::{film_memory_bytes, human_bytes, render_with, Budget, RenderControl, RenderSettings, RenderStats, Resume, Workers};
 use mcrt::scene::{load_scene_with, LoadOptions, SceneSource};
 use mcrt::Error;
 use std::io::Write;
@@ -53,20 +54,9 @@ pub struct RenderArgs {
     /// Exposure in stops for PNG output.
     #[arg(long, default_value_t = 0.0, allow_negative_numbers = true)]
     pub exposure: f32,
-    /// Integrator and options, `name:key=value,…` (overrides the scene's `[integrator]`
-    /// when the names agree; docs/estimators.md explains each).
-    /// `path`: lighting=implicit|nee|mis, rr=off|reflectance|weight|throughput, rr_depth=K,
-    /// max_depth=D (path segments including the camera ray: 1 = emitters only, 2 = direct
-    /// light, -1 = unlimited), heuristic=average|balance|power|max, beta=B,
-    /// light_selection=uniform|power, hide_emitters=true|false.
-    /// `direct`: strategy=uniform|cosine|bsdf|light|mis, light_samples=N, bsdf_samples=M,
-    /// heuristic=…, beta=B, mis=multi|one, light_selection=…, hide_emitters=….
-    /// `irradiance`: strategy=uniform|cosine|light, samples=N, light_selection=….
-    /// `distribution`: branching=N, max_depth=D, min_contribution=C, light_selection=….
-    #[arg(short = 'i', long = "integrator")]
+    #[arg(short = 'i', long = "integrator", help = args::integrator_help())]
     pub integrator: Option<String>,
-    /// Sampler: independent or stratified (stratified needs a square spp).
-    #[arg(long)]
+    #[arg(long, help = args::sampler_help("(stratified needs a square spp)"))]
     pub sampler: Option<String>,
     /// No summary line.
     #[arg(long, short = 'q')]
@@ -369,6 +359,7 @@ pub fn run(a: RenderArgs) -> Result<()> {
             let shown = r.display();
             let info = checkpoint::verify(r).map_err(|e| Error::Invalid(format!("--resume: {e}")))?;
             if let Some(diff) = info.identity.difference(id) {
+                let diff = diff.render(&|s| args::flag(s).to_string());
                 return Err(Error::Invalid(format!("--resume: {shown}: {diff}")).into());
             }
             if let Budget::Spp(n) = budget {
@@ -416,7 +407,7 @@ pub fn run(a: RenderArgs) -> Result<()> {
     };
     let stats = std::thread::scope(|s| {
         s.spawn(|| progress::watch(control, &done, budget, pixels, from.spp));
-        let r = render_on(&workers, &scene, &integrator, &settings, &mut film, &from, control, &mut save);
+        let r = render_with(&workers, &scene, &integrator, &settings, &mut film, &from, control, &mut save);
         done.store(true, Ordering::Relaxed);
         r
     })?;
@@ -435,7 +426,7 @@ pub fn run(a: RenderArgs) -> Result<()> {
     let aovs = if aov_set.is_empty() || stats.cancelled || stats.spp == 0 {
         None
     } else {
-        let r = aov::render_aovs_on(&workers, &scene, &integrator, &settings, aov_set, stats.spp, control)?;
+        let r = aov::render_aovs(&workers, &scene, &integrator, &settings, aov_set, stats.spp, control)?;
         aov_dropped = r.is_none();
         r
     };

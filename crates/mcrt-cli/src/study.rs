@@ -7,7 +7,7 @@
 //! Without `--reference`, a reference is rendered first (budget stated on the page and in
 //! the terminal) and saved as `reference.exr`.
 
-use crate::args::{self, open_scene, parse_sampler, resolve_spec, spec_text};
+use crate::args::{self, open_scene, parse_sampler, resolve_spec};
 use crate::converge::{sci, Base, Floor, Progressive, Reference, Steps};
 use crate::plot::{self, Curve, Panel, Stroke, PALETTE};
 use anyhow::Result;
@@ -17,7 +17,7 @@ use mcrt::image::diff::{abs_errors, ramp_colour, robust_max, signed_colour, sign
 use mcrt::image::metrics::{Crop, RELMSE_EPS};
 use mcrt::image::{write_image, write_png_rgb8, ImageLayers};
 use mcrt::integrator::Integrator;
-use mcrt::render::{render_on, validate, Budget, RenderControl, Resume, Workers, MAX_SPP};
+use mcrt::render::{render_with, validate, Budget, RenderControl, Resume, Workers, MAX_SPP};
 use mcrt::sampling::SamplerKind;
 use mcrt::Error;
 use std::fmt::Write as _;
@@ -63,8 +63,7 @@ pub struct StudyArgs {
     /// Seed of the estimators' random number streams; a rendered reference uses seed + 1.
     #[arg(long, default_value_t = 0)]
     pub seed: u64,
-    /// Sampler: independent or stratified (default: the scene's).
-    #[arg(long)]
+    #[arg(long, help = args::sampler_help("(default: the scene's)"))]
     pub sampler: Option<String>,
     /// Exposure in stops of the PNG pictures of the renders.
     #[arg(long, default_value_t = 0.0, allow_negative_numbers = true)]
@@ -159,7 +158,7 @@ pub fn run(a: StudyArgs) -> Result<()> {
     for given in &a.integrators {
         let spec = resolve_spec(&scene, Some(given))?;
         let integrator = Integrator::from_spec(&spec)?;
-        entries.push(Entry { given: given.clone(), full: spec_text(&spec), integrator });
+        entries.push(Entry { given: given.clone(), full: spec.text(), integrator });
     }
     if !a.exposure.is_finite() {
         return Err(Error::Invalid(format!("--exposure: must be a finite number of stops, got {}", a.exposure)).into());
@@ -180,8 +179,8 @@ pub fn run(a: StudyArgs) -> Result<()> {
                 (None, None, Budget::Spp(n)) => Budget::Spp(n.saturating_mul(REFERENCE_SPP_FACTOR).min(MAX_SPP)),
             };
             let rbase = Base { seed: a.seed.wrapping_add(1), ..base };
-            validate(&rbase.settings(rb)).map_err(|e| Error::Invalid(format!("reference: {e}")))?;
-            (None, Some((spec_text(&spec), integrator, rb, rbase)))
+            validate(&rbase.settings(rb)).map_err(|e| Error::Invalid(format!("reference: {}", args::say(&e))))?;
+            (None, Some((spec.text(), integrator, rb, rbase)))
         }
     };
 
@@ -210,7 +209,7 @@ pub fn run(a: StudyArgs) -> Result<()> {
             ));
             let mut film = Film::new(scene.width, scene.height);
             let (from, control) = (Resume::default(), RenderControl::default());
-            let stats = render_on(&workers, &scene, &integrator, &rbase.settings(rb), &mut film, &from, &control, &mut |_, _| {})?;
+            let stats = render_with(&workers, &scene, &integrator, &rbase.settings(rb), &mut film, &from, &control, &mut |_, _| {})?;
             say(format!("reference: {} spp in {:.2} s", stats.spp, stats.seconds));
             let r = Reference::from_film(ref_path.clone(), &film);
             let src = RefSource::Rendered { spec, budget: rb, spp: stats.spp, seconds: stats.seconds, seed: rbase.seed };

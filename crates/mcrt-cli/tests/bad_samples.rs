@@ -10,7 +10,7 @@ use mcrt::debug::debug_sample;
 use mcrt::film::Film;
 use mcrt::integrator::Integrator;
 use mcrt::math::Rgb;
-use mcrt::render::{render, render_with, BadSample, Budget, RenderControl, RenderSettings, RenderStats, Resume};
+use mcrt::render::{render, render_with, BadSample, Budget, RenderControl, RenderSettings, RenderStats, Resume, Workers};
 use mcrt::sampling::SamplerKind;
 use mcrt::scene::load::Source;
 use mcrt::Scene;
@@ -48,7 +48,8 @@ fn nan_wall_scene() -> (Scene, Integrator) {
 }
 
 fn run(scene: &Scene, integrator: &Integrator, s: &RenderSettings, film: &mut Film, from: &Resume) -> RenderStats {
-    render_with(scene, integrator, s, film, from, &RenderControl::default(), &mut |_, _| {}).unwrap()
+    let workers = Workers::new(s.threads).unwrap();
+    render_with(&workers, scene, integrator, s, film, from, &RenderControl::default(), &mut |_, _| {}).unwrap()
 }
 
 #[test]

@@ -34,12 +34,13 @@
 //! skipped when the colour render was cancelled, and a cancel during the pass drops it (the
 //! flag is checked before every pixel).
 
-use crate::error::Error;
+use crate::error::{Error, Setting, Text};
 use crate::film::to_f32;
 use crate::image::merge::Moments;
 use crate::image::{ExrLayer, ExtraChannels};
 use crate::integrator::{DirectIntegrator, DirectStrategy, Integrator, TraceStats};
 use crate::math::Rgb;
+use crate::names::{name_table, Named};
 use crate::render::{self, Pass, RenderControl, RenderSettings, SampleAt, Samples, Workers};
 use crate::sampling::Sampler;
 use crate::scene::Scene;
@@ -54,13 +55,10 @@ pub enum AovKind {
     Mis,
 }
 
+name_table!(AovKind { Albedo => "albedo", Normal => "normal", Depth => "depth", Mis => "mis" });
+
 impl AovKind {
     pub const ALL: [AovKind; 4] = [AovKind::Albedo, AovKind::Normal, AovKind::Depth, AovKind::Mis];
-    pub const NAMES: &'static [&'static str] = &["albedo", "normal", "depth", "mis"];
-
-    pub fn name(self) -> &'static str {
-        Self::NAMES[self as usize]
-    }
 }
 
 /// Which AOVs to render.
@@ -73,27 +71,29 @@ pub struct AovSet {
 }
 
 impl AovSet {
-    /// Parses `--aov` values, each a comma-separated list of kinds (a kind named twice counts
+    /// Parses values of the `aov` setting, each a comma-separated list of kinds (a kind named twice counts
     /// once).
     pub fn parse<S: AsRef<str>>(values: &[S]) -> Result<Self, Error> {
         let mut set = AovSet::default();
         for v in values {
             for item in v.as_ref().split(',').map(str::trim) {
-                match AovKind::NAMES.iter().position(|n| *n == item) {
-                    Some(i) => set.insert(AovKind::ALL[i]),
+                match AovKind::from_name(item) {
+                    Some(k) => set.insert(k),
                     None if item.is_empty() => {
-                        return Err(Error::Invalid(format!(
-                            "--aov: expected a comma-separated list of kinds, got `{}`; allowed: {}",
-                            v.as_ref().escape_debug(),
-                            AovKind::NAMES.join(", ")
-                        )))
+                        return Err(Error::setting(
+                            Setting::Aov,
+                            format!(
+                                "expected a comma-separated list of kinds, got `{}`; allowed: {}",
+                                v.as_ref().escape_debug(),
+                                AovKind::allowed()
+                            ),
+                        ))
                     }
                     None => {
-                        return Err(Error::Invalid(format!(
-                            "--aov: unknown kind `{}`; allowed: {}",
-                            item.escape_debug(),
-                            AovKind::NAMES.join(", ")
-                        )))
+                        return Err(Error::setting(
+                            Setting::Aov,
+                            format!("unknown kind `{}`; allowed: {}", item.escape_debug(), AovKind::allowed()),
+                        ))
                     }
                 }
             }
@@ -151,12 +151,15 @@ impl AovSet {
             Integrator::Direct(d) if d.opt.strategy == DirectStrategy::Mis => Ok(Some(d)),
             other => {
                 let what = match other {
-                    Integrator::Direct(d) => format!("direct with strategy={}", strategy_name(d.opt.strategy)),
+                    Integrator::Direct(d) => format!("direct with strategy={}", d.opt.strategy.name()),
                     Integrator::Irradiance(_) => "irradiance".into(),
                     Integrator::Distribution(_) => "distribution".into(),
                     Integrator::Path(_) => "path".into(),
                 };
-                Err(Error::Invalid(format!("--aov: mis: needs -i direct:strategy=mis (the integrator is {what})")))
+                let reason = Text::new("mis: needs ")
+                    .setting(Setting::Integrator, "direct:strategy=mis")
+                    .then(format!(" (the integrator is {what})"));
+                Err(Error::setting(Setting::Aov, reason))
             }
         }
     }
@@ -167,16 +170,6 @@ impl AovSet {
         let values = 3 * self.albedo as u64 + 3 * self.normal as u64 + self.depth as u64 + 6 * self.mis as u64;
         let share = self.mis as u64;
         width as u64 * height as u64 * (8 * values + 2 * 4 * (values + share))
-    }
-}
-
-fn strategy_name(s: DirectStrategy) -> &'static str {
-    match s {
-        DirectStrategy::Uniform => "uniform",
-        DirectStrategy::Cosine => "cosine",
-        DirectStrategy::Bsdf => "bsdf",
-        DirectStrategy::Light => "light",
-        DirectStrategy::Mis => "mis",
     }
 }
 
@@ -357,18 +350,6 @@ pub fn png_path(output: &Path, kind: AovKind) -> PathBuf {
     output.with_extension(format!("{}.png", kind.name()))
 }
 
-/// [`render_aovs_on`] with worker threads of its own (`settings.threads` of them).
-pub fn render_aovs(
-    scene: &Scene,
-    integrator: &Integrator,
-    settings: &RenderSettings,
-    set: AovSet,
-    spp: u32,
-    control: &RenderControl,
-) -> Result<Option<Aovs>, Error> {
-    render_aovs_on(&Workers::new(settings.threads)?, scene, integrator, settings, set, spp, control)
-}
-
 /// The AOV pass: sums a pixel's AOV samples.
 struct AovPass<'a> {
     scene: &'a Scene,
@@ -418,7 +399,7 @@ impl Pass for AovPass<'_> {
 /// Renders the AOVs in `set` over samples `0..spp` of every pixel on `workers`, with the
 /// sampler streams and camera rays of the colour render of `settings`. `Ok(None)` when
 /// `control.cancel` is set during the pass.
-pub fn render_aovs_on(
+pub fn render_aovs(
     workers: &Workers,
     scene: &Scene,
     integrator: &Integrator,
@@ -460,9 +441,9 @@ mod tests {
         assert_eq!(s.kinds(), [AovKind::Albedo, AovKind::Depth, AovKind::Mis]);
         assert!(AovSet::parse::<&str>(&[]).unwrap().is_empty());
         let e = AovSet::parse(&["albedo,foo"]).unwrap_err().to_string();
-        assert!(e.contains("--aov: unknown kind `foo`; allowed: albedo, normal, depth, mis"), "{e}");
+        assert!(e.contains("aov: unknown kind `foo`; allowed: albedo, normal, depth, mis"), "{e}");
         let e = AovSet::parse(&["albedo,"]).unwrap_err().to_string();
-        assert!(e.contains("--aov: expected a comma-separated list"), "{e}");
+        assert!(e.contains("aov: expected a comma-separated list"), "{e}");
     }
 
     #[test]

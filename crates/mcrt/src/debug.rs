@@ -7,7 +7,7 @@
 //! same as without the hooks; `--debug-sample` passes a [`PathPrinter`].
 
 use crate::bsdf::BsdfSample;
-use crate::error::Error;
+use crate::error::{Error, Setting};
 use crate::geometry::SurfaceInteraction;
 use crate::integrator::lighting::{DirectSample, Emission};
 use crate::integrator::{Integrator, TraceStats};
@@ -175,13 +175,14 @@ pub fn debug_sample(
     index: u32,
 ) -> Result<(String, Rgb), Error> {
     if x >= scene.width || y >= scene.height {
-        return Err(Error::Invalid(format!("--debug-sample: pixel ({x}, {y}) is outside the {}x{} film", scene.width, scene.height)));
+        return Err(Error::setting(Setting::DebugSample, format!("pixel ({x}, {y}) is outside the {}x{} film", scene.width, scene.height)));
     }
     let plan = planned_spp(settings.budget);
     if index >= plan {
-        return Err(Error::Invalid(format!(
-            "--debug-sample: sample index {index} is not below the {plan} samples per pixel of this render (indices start at 0)"
-        )));
+        return Err(Error::setting(
+            Setting::DebugSample,
+            format!("sample index {index} is not below the {plan} samples per pixel of this render (indices start at 0)"),
+        ));
     }
     let mut smp = sampler_for(settings);
     let (film_pos, ray) = camera_sample(scene, &mut smp, x, y, index);

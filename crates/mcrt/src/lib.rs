@@ -19,7 +19,8 @@
 //! [`math`], [`sampling`], [`geometry`], [`accel`] (the BVH), [`bsdf`], [`light`],
 //! [`camera`], [`integrator`], [`film`], [`scene`] (format, loading, built-ins), [`image`],
 //! [`render`] (the one render loop) and [`aov`] (albedo, normal, depth and the direct-MIS
-//! split, in a second pass over the same samples).
+//! split, in a second pass over the same samples). [`names`] holds the one name table of
+//! each enum whose variants have names.
 
 pub mod accel;
 pub mod aov;
@@ -36,9 +37,10 @@ pub mod integrator;
 pub mod light;
 pub mod math;
 pub mod mc;
+pub mod names;
 pub mod render;
 pub mod sampling;
 pub mod scene;
 
-pub use error::{Error, Result};
+pub use error::{Error, Result, Setting, Text};
 pub use scene::Scene;

@@ -17,7 +17,7 @@
 //! (its pixel gets a zero sample in its place) and the first few are reported, ordered by
 //! (sample index, row, column), so the list is the same for any thread count and pass split.
 
-use crate::error::Error;
+use crate::error::{Error, Setting, Text};
 use crate::film::{Film, PixelSums};
 use crate::integrator::{Integrator, TraceStats};
 use crate::math::{Ray, Rgb, Vec2};
@@ -132,10 +132,10 @@ impl RenderStats {
 /// Largest number of worker threads accepted.
 pub const MAX_THREADS: usize = 1024;
 
-/// `--threads N`: 0 (one per core) up to [`MAX_THREADS`].
+/// The `threads` setting: 0 (one per core) up to [`MAX_THREADS`].
 pub fn check_threads(n: usize) -> Result<(), Error> {
     if n > MAX_THREADS {
-        return Err(Error::Invalid(format!("--threads: must be in 0..={MAX_THREADS} (0 = one per core), got {n}")));
+        return Err(Error::setting(Setting::Threads, format!("must be in 0..={MAX_THREADS} (0 = one per core), got {n}")));
     }
     Ok(())
 }
@@ -145,12 +145,12 @@ pub fn validate(settings: &RenderSettings) -> Result<(), Error> {
     check_threads(settings.threads)?;
     if let Budget::Spp(n) = settings.budget {
         if n == 0 || n > MAX_SPP {
-            return Err(Error::Invalid(format!("--spp: must be in 1..={MAX_SPP}, got {n}")));
+            return Err(Error::setting(Setting::Spp, format!("must be in 1..={MAX_SPP}, got {n}")));
         }
     }
     if let Budget::Time(t) = settings.budget {
         if !(t.is_finite() && t > 0.0) {
-            return Err(Error::Invalid(format!("--time: must be a positive number of seconds, got {t}")));
+            return Err(Error::setting(Setting::Time, format!("must be a positive number of seconds, got {t}")));
         }
     }
     if settings.sampler == SamplerKind::Stratified {
@@ -158,13 +158,15 @@ pub fn validate(settings: &RenderSettings) -> Result<(), Error> {
             Budget::Spp(n) => {
                 let r = (n as f64).sqrt().round() as u32;
                 if r * r != n {
-                    return Err(Error::Invalid(format!(
-                        "--spp: the stratified sampler needs a square number of samples (1, 4, 9, 16, …), got {n}"
-                    )));
+                    return Err(Error::setting(
+                        Setting::Spp,
+                        format!("the stratified sampler needs a square number of samples (1, 4, 9, 16, …), got {n}"),
+                    ));
                 }
             }
             Budget::Time(_) => {
-                return Err(Error::Invalid("--time: the stratified sampler needs a planned sample count; use --spp N (a square)".into()))
+                let reason = Text::new("the stratified sampler needs a planned sample count; use ").setting(Setting::Spp, "N (a square)");
+                return Err(Error::setting(Setting::Time, reason));
             }
         }
     }
@@ -252,7 +254,7 @@ impl Workers {
         let pool = rayon::ThreadPoolBuilder::new()
             .num_threads(threads)
             .build()
-            .map_err(|e| Error::Invalid(format!("--threads: cannot start the worker threads: {e}")))?;
+            .map_err(|e| Error::setting(Setting::Threads, format!("cannot start the worker threads: {e}")))?;
         Ok(Workers { pool })
     }
 
@@ -417,7 +419,7 @@ impl Pass for ColourPass<'_> {
 }
 
 /// Renders into `film`, which already holds `start_spp` samples per pixel (0 for a new render),
-/// on worker threads of its own.
+/// on worker threads of its own (`settings.threads` of them).
 pub fn render(
     scene: &Scene,
     integrator: &Integrator,
@@ -426,22 +428,9 @@ pub fn render(
     start_spp: u32,
     control: &RenderControl,
 ) -> Result<RenderStats, Error> {
-    let from = Resume { spp: start_spp, ..Default::default() };
-    render_with(scene, integrator, settings, film, &from, control, &mut |_, _| {})
-}
-
-/// [`render_on`] with worker threads of its own (`settings.threads` of them).
-pub fn render_with(
-    scene: &Scene,
-    integrator: &Integrator,
-    settings: &RenderSettings,
-    film: &mut Film,
-    from: &Resume,
-    control: &RenderControl,
-    after_pass: &mut dyn FnMut(&Film, &RenderStats),
-) -> Result<RenderStats, Error> {
     validate(settings)?;
-    render_on(&Workers::new(settings.threads)?, scene, integrator, settings, film, from, control, after_pass)
+    let from = Resume { spp: start_spp, ..Default::default() };
+    render_with(&Workers::new(settings.threads)?, scene, integrator, settings, film, &from, control, &mut |_, _| {})
 }
 
 /// Renders into `film`, which holds what `from` says, on `workers` (`settings.threads` is
@@ -449,7 +438,7 @@ pub fn render_with(
 /// `stats.spp` samples in every pixel) and the totals so far. The time spent in
 /// `after_pass` counts against a time budget.
 #[allow(clippy::too_many_arguments)]
-pub fn render_on(
+pub fn render_with(
     workers: &Workers,
     scene: &Scene,
     integrator: &Integrator,

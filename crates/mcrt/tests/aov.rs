@@ -8,8 +8,9 @@ mod common;
 
 use mcrt::aov::{render_aovs, AovKind, AovSet, Aovs};
 use mcrt::film::Film;
-use mcrt::integrator::{Integrator, IntegratorSpec, TraceStats};
+use mcrt::integrator::{Integrator, TraceStats};
 use mcrt::math::{Rgb, Vec3};
+use mcrt::render::Workers;
 use mcrt::render::{self, render, Budget, RenderControl, RenderSettings};
 use mcrt::sampling::SamplerKind;
 use mcrt::scene::{load_scene, SceneSource};
@@ -60,7 +61,8 @@ fn settings(spp: u32, seed: u64, threads: usize) -> RenderSettings {
 }
 
 fn aovs(scene: &Scene, integrator: &Integrator, set: AovSet, s: &RenderSettings, spp: u32) -> Aovs {
-    render_aovs(scene, integrator, s, set, spp, &RenderControl::default()).unwrap().expect("not cancelled")
+    let workers = Workers::new(s.threads).unwrap();
+    render_aovs(&workers, scene, integrator, s, set, spp, &RenderControl::default()).unwrap().expect("not cancelled")
 }
 
 fn all_geometric() -> AovSet {
@@ -68,7 +70,7 @@ fn all_geometric() -> AovSet {
 }
 
 fn path() -> Integrator {
-    Integrator::from_spec(&IntegratorSpec::parse_cli("path").unwrap()).unwrap()
+    Integrator::from_spec(&common::spec("path")).unwrap()
 }
 
 #[test]
@@ -128,7 +130,7 @@ fn builtin(name: &str) -> Scene {
 }
 
 fn direct(spec: &str) -> Integrator {
-    Integrator::from_spec(&IntegratorSpec::parse_cli(spec).unwrap()).unwrap()
+    Integrator::from_spec(&common::spec(spec)).unwrap()
 }
 
 fn film_bits(f: &Film) -> Vec<u64> {
@@ -204,8 +206,10 @@ fn li_split_is_the_sample_li_takes() {
 fn mis_needs_the_direct_mis_integrator() {
     let set = AovSet::parse(&["mis"]).unwrap();
     for (spec, named) in [("path", "path"), ("direct:strategy=light", "strategy=light"), ("irradiance", "irradiance")] {
-        let e = set.check(&direct(spec)).unwrap_err().to_string();
-        assert!(e.starts_with("--aov: mis: needs -i direct:strategy=mis") && e.contains(named), "{e}");
+        let e = set.check(&direct(spec)).unwrap_err();
+        assert!(matches!(e, mcrt::Error::Setting { setting: mcrt::Setting::Aov, .. }), "{e:?}");
+        let e = e.to_string();
+        assert!(e.starts_with("aov: mis: needs integrator direct:strategy=mis") && e.contains(named), "{e}");
     }
     set.check(&direct("direct:strategy=mis,mis=one")).unwrap();
     AovSet::parse(&["albedo,normal,depth"]).unwrap().check(&direct("path")).unwrap();

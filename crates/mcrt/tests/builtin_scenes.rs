@@ -5,6 +5,8 @@
 //! Renders are small (64 pixels wide, or 1 to 8 samples per pixel at the scene's own size),
 //! so the whole file takes a few seconds in release mode.
 
+mod common;
+
 use mcrt::film::Film;
 use mcrt::integrator::{Integrator, IntegratorSpec};
 use mcrt::render::{render, Budget, RenderControl, RenderSettings, RenderStats};
@@ -38,12 +40,16 @@ fn scene_files() -> Vec<PathBuf> {
 
 /// The scene's own integrator, or the default (`path`) when it names none.
 fn own_integrator(scene: &Scene) -> Integrator {
-    let spec = scene.integrator.clone().unwrap_or_else(|| IntegratorSpec::parse_cli("path").unwrap());
+    let spec = scene.integrator.clone().unwrap_or_else(|| IntegratorSpec {
+        name: "path".into(),
+        options: Default::default(),
+        origin: "default".into(),
+    });
     Integrator::from_spec(&spec).unwrap_or_else(|e| panic!("{}: {e}", scene.name))
 }
 
 fn integrator(spec: &str) -> Integrator {
-    Integrator::from_spec(&IntegratorSpec::parse_cli(spec).unwrap()).unwrap_or_else(|e| panic!("{spec}: {e}"))
+    Integrator::from_spec(&common::spec(spec)).unwrap_or_else(|e| panic!("{spec}: {e}"))
 }
 
 fn render_film(scene: &Scene, integrator: &Integrator, spp: u32, seed: u64) -> (Film, RenderStats) {

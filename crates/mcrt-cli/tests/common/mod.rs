@@ -208,7 +208,11 @@ pub fn signal(child: &Child, sig: i32) {
 /// Renders `scene` in-process exactly as `mcrt render SCENE --spp SPP --seed SEED` does.
 pub fn film_of(scene: &Path, seed: u64, spp: u32) -> Film {
     let scene = load_scene(&SceneSource::File(scene.to_path_buf())).expect("scene");
-    let spec = scene.integrator.clone().unwrap_or_else(|| IntegratorSpec::parse_cli("path").unwrap());
+    let spec = scene.integrator.clone().unwrap_or_else(|| IntegratorSpec {
+        name: "path".into(),
+        options: Default::default(),
+        origin: "default".into(),
+    });
     let integrator = Integrator::from_spec(&spec).expect("integrator");
     let settings = RenderSettings { budget: Budget::Spp(spp), threads: 0, seed, sampler: scene.sampler };
     let mut film = Film::new(scene.width, scene.height);

@@ -25,19 +25,22 @@ use super::{lighting, IntegratorSpec, TraceStats};
 use crate::error::Error;
 use crate::light::LightSelection;
 use crate::math::{Frame, Ray, Rgb};
+use crate::names::{name_table, serde_by_name};
 use crate::sampling::{warp, Sampler};
 use crate::scene::Scene;
 use serde::Deserialize;
 use std::f32::consts::PI;
 
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Deserialize)]
-#[serde(rename_all = "lowercase")]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub enum IrradianceStrategy {
     Uniform,
     #[default]
     Cosine,
     Light,
 }
+
+name_table!(IrradianceStrategy { Uniform => "uniform", Cosine => "cosine", Light => "light" });
+serde_by_name!(IrradianceStrategy);
 
 fn one() -> u32 {
     1

@@ -2,7 +2,7 @@
 //!
 //! Each integrator is one file whose docs give its estimator as a formula. They are built
 //! from an [`IntegratorSpec`] — a name and options — which is both the `[integrator]` table
-//! of a scene file and the `-i name:key=value,…` flag; the flag's options override the
+//! of a scene file and what a front end reads (the CLI's `-i name:key=value,…` flag); the flag's options override the
 //! file's when the names agree. Unknown names, options and values are errors that list what
 //! is allowed.
 //!
@@ -16,19 +16,28 @@ mod direct;
 mod distribution;
 mod irradiance;
 pub mod lighting;
+mod options;
 mod path;
 
 pub use direct::{DirectIntegrator, DirectOptions, DirectStrategy, MisModel};
 pub use distribution::{DistributionIntegrator, DistributionOptions};
 pub use irradiance::{IrradianceIntegrator, IrradianceOptions, IrradianceStrategy};
+pub use options::{IntegratorOptions, OptionKind};
 pub use path::{Lighting, PathIntegrator, PathOptions, RrMode};
 
 use crate::error::Error;
 use crate::math::{Ray, Rgb};
+use crate::names::name_table;
 use crate::sampling::Sampler;
 use crate::scene::Scene;
-use serde::de::DeserializeOwned;
 use toml::{Table, Value};
+
+// the names of the options' values (serde reads the same names through the derives of
+// direct.rs and path.rs; a test holds the two together)
+name_table!(DirectStrategy { Uniform => "uniform", Cosine => "cosine", Bsdf => "bsdf", Light => "light", Mis => "mis" });
+name_table!(MisModel { Multi => "multi", One => "one" });
+name_table!(Lighting { Implicit => "implicit", Nee => "nee", Mis => "mis" });
+name_table!(RrMode { Off => "off", Reflectance => "reflectance", Weight => "weight", Throughput => "throughput" });
 
 /// Counters an integrator updates while it traces (per thread, summed by the renderer).
 #[derive(Clone, Copy, Debug, Default)]
@@ -48,31 +57,6 @@ pub struct IntegratorSpec {
 
 impl IntegratorSpec {
     pub const NAMES: &'static [&'static str] = &["irradiance", "direct", "distribution", "path"];
-
-    /// Parses the command-line form `name` or `name:key=value,key=value`. Values are read as
-    /// TOML values (numbers, booleans), else taken as strings.
-    pub fn parse_cli(s: &str) -> Result<Self, Error> {
-        let origin = format!("-i {s}");
-        let (name, rest) = match s.split_once(':') {
-            Some((n, r)) => (n.trim(), r),
-            None => (s.trim(), ""),
-        };
-        let mut options = Table::new();
-        for kv in rest.split(',').map(str::trim).filter(|kv| !kv.is_empty()) {
-            let Some((k, v)) = kv.split_once('=') else {
-                return Err(Error::Invalid(format!("{origin}: {kv}: expected key=value")));
-            };
-            let (k, v) = (k.trim(), v.trim());
-            let value = toml::from_str::<Table>(&format!("x = {v}"))
-                .ok()
-                .and_then(|mut t| t.remove("x"))
-                .unwrap_or_else(|| Value::String(v.to_string()));
-            if options.insert(k.to_string(), value).is_some() {
-                return Err(Error::Invalid(format!("{origin}: {k}: given twice")));
-            }
-        }
-        Ok(IntegratorSpec { name: name.to_string(), options, origin })
-    }
 
     /// From a scene's `[integrator]` table (its `type` is the name).
     pub fn from_table(mut t: Table, origin: String) -> Result<Self, Error> {
@@ -94,30 +78,6 @@ impl IntegratorSpec {
             options.insert(k.clone(), v.clone());
         }
         IntegratorSpec { name: self.name.clone(), options, origin: format!("{} + {}", self.origin, o.origin) }
-    }
-
-    /// Deserialises the options into an integrator's option struct, with a one-line error.
-    pub fn options_as<T: DeserializeOwned>(&self) -> Result<T, Error> {
-        let parse = |t: &Table| Value::Table(t.clone()).try_into::<T>().map_err(|e| e.message().trim().replace('\n', " "));
-        parse(&self.options).map_err(|msg| {
-            let named = ["unknown field `", "missing field `"]
-                .iter()
-                .find_map(|p| msg.find(p).map(|i| msg[i + p.len()..].split('`').next().unwrap_or("").to_string()));
-            // otherwise find the option that fails on its own (every option has a default)
-            let (field, msg) = match named {
-                Some(f) => (f, msg),
-                None => self
-                    .options
-                    .iter()
-                    .find_map(|(k, v)| {
-                        let one: Table = [(k.clone(), v.clone())].into_iter().collect();
-                        parse(&one).err().map(|m| (k.clone(), m))
-                    })
-                    .unwrap_or((self.name.clone(), msg)),
-            };
-            let msg = if msg.contains("unit variant") { "expected a name (a string); see `mcrt render --help`".to_string() } else { msg };
-            Error::Invalid(format!("{}: {field}: {msg}", self.origin))
-        })
     }
 
     pub fn invalid(&self, field: &str, reason: impl std::fmt::Display) -> Error {

@@ -7,20 +7,18 @@
 //! ```
 
 use super::Light;
+use crate::names::{name_table, serde_by_name};
 use crate::sampling::Distribution1D;
-use serde::{Deserialize, Serialize};
 
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
-#[serde(rename_all = "lowercase")]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub enum LightSelection {
     #[default]
     Uniform,
     Power,
 }
 
-impl LightSelection {
-    pub const NAMES: &'static [&'static str] = &["uniform", "power"];
-}
+name_table!(LightSelection { Uniform => "uniform", Power => "power" });
+serde_by_name!(LightSelection);
 
 /// A discrete distribution over the scene's lights.
 #[derive(Clone, Debug)]

@@ -9,6 +9,7 @@
 
 use super::integrands::Integrand;
 use super::stats::{integrate, Welford};
+use crate::names::Named;
 use crate::sampling::mis::Heuristic;
 use crate::sampling::Pcg32;
 use crate::{Error, Result};
@@ -28,17 +29,9 @@ pub enum Estimator {
     OneSample(Heuristic),
 }
 
-/// The heuristics, in the order of [`Heuristic::NAMES`].
-const HEURISTICS: [Heuristic; 4] = [Heuristic::Average, Heuristic::Balance, Heuristic::Power, Heuristic::Max];
-
-/// The name of `h` as in [`Heuristic::NAMES`].
+/// The name of `h`, from its name table.
 pub fn heuristic_name(h: Heuristic) -> &'static str {
-    match h {
-        Heuristic::Average => "average",
-        Heuristic::Balance => "balance",
-        Heuristic::Power => "power",
-        Heuristic::Max => "max",
-    }
+    h.name()
 }
 
 impl Estimator {
@@ -375,7 +368,7 @@ pub fn analytic(est: Estimator, ig: &Integrand, params: &MisParams) -> Result<Mo
     Ok(Moments { mean, variance, fourth, samples_per_unit: spu })
 }
 
-/// The heuristics in the order of [`Heuristic::NAMES`].
-pub fn heuristics() -> [Heuristic; 4] {
-    HEURISTICS
+/// The heuristics in the order of their name table.
+pub fn heuristics() -> Vec<Heuristic> {
+    Heuristic::all().collect()
 }

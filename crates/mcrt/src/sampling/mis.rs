@@ -14,11 +14,10 @@
 //!
 //! `[integrator] heuristic = "balance" | "power" | "max" | "average"`, `beta = 2`.
 
-use serde::{Deserialize, Serialize};
+use crate::names::{name_table, serde_by_name};
 
 /// A rule for combining several sampling techniques.
-#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(rename_all = "lowercase")]
+#[derive(Clone, Copy, Debug, PartialEq)]
 pub enum Heuristic {
     Average,
     Balance,
@@ -26,9 +25,10 @@ pub enum Heuristic {
     Max,
 }
 
-impl Heuristic {
-    pub const NAMES: &'static [&'static str] = &["average", "balance", "power", "max"];
+name_table!(Heuristic { Average => "average", Balance => "balance", Power => "power", Max => "max" });
+serde_by_name!(Heuristic);
 
+impl Heuristic {
     /// Weight of technique `k` among techniques with `q_i = n_i p_i(x)` (`q[k] > 0`).
     pub fn weight(self, k: usize, q: &[f32], beta: f32) -> f32 {
         match self {

@@ -14,9 +14,24 @@ pub fn scene(toml: &str) -> Scene {
     build_scene(&src).unwrap_or_else(|e| panic!("{e}"))
 }
 
+/// A spec from the shorthand `name:key=value,…` (the CLI's `-i` form), built as the scene
+/// table `type = "name"`, `key = value` would be: values that read as TOML values are taken
+/// as such, others as strings.
+pub fn spec(text: &str) -> IntegratorSpec {
+    let (name, rest) = text.split_once(':').unwrap_or((text, ""));
+    let mut table = toml::Table::new();
+    table.insert("type".into(), toml::Value::String(name.into()));
+    for kv in rest.split(',').filter(|kv| !kv.is_empty()) {
+        let (k, v) = kv.split_once('=').unwrap_or_else(|| panic!("{text}: {kv} is not key=value"));
+        let value = v.parse::<toml::Value>().unwrap_or_else(|_| toml::Value::String(v.into()));
+        table.insert(k.into(), value);
+    }
+    IntegratorSpec::from_table(table, format!("test {text}")).unwrap()
+}
+
 /// Renders `scene` with the integrator `spec` (the `-i` syntax) and returns the film.
 pub fn render_film(scene: &Scene, spec: &str, spp: u32, seed: u64) -> Film {
-    let spec = IntegratorSpec::parse_cli(spec).unwrap();
+    let spec = self::spec(spec);
     let integrator = Integrator::from_spec(&spec).unwrap_or_else(|e| panic!("{e}"));
     let settings = RenderSettings { budget: Budget::Spp(spp), threads: 0, seed, sampler: SamplerKind::Independent };
     let mut film = Film::new(scene.width, scene.height);
@@ -64,4 +79,5 @@ pub fn block_means(film: &Film, blocks: usize, c: usize) -> Vec<(f64, f64)> {
     out
 }
 
+#[allow(unused_imports)]
 pub use testkit::z_sidak;

@@ -17,19 +17,29 @@ mod stratified;
 pub use independent::IndependentSampler;
 pub use stratified::StratifiedSampler;
 
+use crate::names::{name_table, serde_by_name, Named};
 use glam::Vec2;
-use serde::{Deserialize, Serialize};
 
 /// Which sampler to use.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
-#[serde(rename_all = "lowercase")]
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum SamplerKind {
     Independent,
     Stratified,
 }
 
+name_table!(SamplerKind { Independent => "independent", Stratified => "stratified" });
+serde_by_name!(SamplerKind);
+
 impl SamplerKind {
-    pub const NAMES: &'static [&'static str] = &["independent", "stratified"];
+    /// The sampler named `s` (`independent`, `stratified`).
+    pub fn from_name(s: &str) -> Option<SamplerKind> {
+        <Self as Named>::from_name(s)
+    }
+
+    /// The sampler's name, as [`SamplerKind::from_name`] reads it.
+    pub fn name(self) -> &'static str {
+        <Self as Named>::name(self)
+    }
 }
 
 /// A sampler of one of the kinds above (static dispatch).
