@@ -29,19 +29,22 @@
 //! # Cost
 //! The AOVs are a second pass after the colour render: one closest-hit ray per sample for
 //! `albedo`, `normal` and `depth` together, and one more run of the direct estimator per
-//! sample for `mis` (about the time of the colour render again). The pass runs in parallel
-//! with `settings.threads` threads and its images do not depend on their number. It is
+//! sample for `mis` (about the time of the colour render again). The pass runs in the colour
+//! render's per-pixel loop and its images do not depend on the number of threads. It is
 //! skipped when the colour render was cancelled, and a cancel during the pass drops it (the
 //! flag is checked before every pixel).
 
-use crate::error::Error;
+use crate::error::{Error, Setting, Text};
+use crate::film::to_f32;
+use crate::image::merge::Moments;
+use crate::image::{ExrLayer, ExtraChannels};
 use crate::integrator::{DirectIntegrator, DirectStrategy, Integrator, TraceStats};
 use crate::math::Rgb;
-use crate::render::{self, RenderControl, RenderSettings};
+use crate::names::{name_table, Named};
+use crate::render::{self, Pass, RenderControl, RenderSettings, SampleAt, Samples, Workers};
+use crate::sampling::Sampler;
 use crate::scene::Scene;
-use rayon::prelude::*;
 use std::path::{Path, PathBuf};
-use std::sync::atomic::{AtomicBool, Ordering};
 
 /// One kind of AOV.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -52,13 +55,10 @@ pub enum AovKind {
     Mis,
 }
 
+name_table!(AovKind { Albedo => "albedo", Normal => "normal", Depth => "depth", Mis => "mis" });
+
 impl AovKind {
     pub const ALL: [AovKind; 4] = [AovKind::Albedo, AovKind::Normal, AovKind::Depth, AovKind::Mis];
-    pub const NAMES: &'static [&'static str] = &["albedo", "normal", "depth", "mis"];
-
-    pub fn name(self) -> &'static str {
-        Self::NAMES[self as usize]
-    }
 }
 
 /// Which AOVs to render.
@@ -71,27 +71,29 @@ pub struct AovSet {
 }
 
 impl AovSet {
-    /// Parses `--aov` values, each a comma-separated list of kinds (a kind named twice counts
+    /// Parses values of the `aov` setting, each a comma-separated list of kinds (a kind named twice counts
     /// once).
     pub fn parse<S: AsRef<str>>(values: &[S]) -> Result<Self, Error> {
         let mut set = AovSet::default();
         for v in values {
             for item in v.as_ref().split(',').map(str::trim) {
-                match AovKind::NAMES.iter().position(|n| *n == item) {
-                    Some(i) => set.insert(AovKind::ALL[i]),
+                match AovKind::from_name(item) {
+                    Some(k) => set.insert(k),
                     None if item.is_empty() => {
-                        return Err(Error::Invalid(format!(
-                            "--aov: expected a comma-separated list of kinds, got `{}`; allowed: {}",
-                            v.as_ref().escape_debug(),
-                            AovKind::NAMES.join(", ")
-                        )))
+                        return Err(Error::setting(
+                            Setting::Aov,
+                            format!(
+                                "expected a comma-separated list of kinds, got `{}`; allowed: {}",
+                                v.as_ref().escape_debug(),
+                                AovKind::allowed()
+                            ),
+                        ))
                     }
                     None => {
-                        return Err(Error::Invalid(format!(
-                            "--aov: unknown kind `{}`; allowed: {}",
-                            item.escape_debug(),
-                            AovKind::NAMES.join(", ")
-                        )))
+                        return Err(Error::setting(
+                            Setting::Aov,
+                            format!("unknown kind `{}`; allowed: {}", item.escape_debug(), AovKind::allowed()),
+                        ))
                     }
                 }
             }
@@ -149,12 +151,15 @@ impl AovSet {
             Integrator::Direct(d) if d.opt.strategy == DirectStrategy::Mis => Ok(Some(d)),
             other => {
                 let what = match other {
-                    Integrator::Direct(d) => format!("direct with strategy={}", strategy_name(d.opt.strategy)),
+                    Integrator::Direct(d) => format!("direct with strategy={}", d.opt.strategy.name()),
                     Integrator::Irradiance(_) => "irradiance".into(),
                     Integrator::Distribution(_) => "distribution".into(),
                     Integrator::Path(_) => "path".into(),
                 };
-                Err(Error::Invalid(format!("--aov: mis: needs -i direct:strategy=mis (the integrator is {what})")))
+                let reason = Text::new("mis: needs ")
+                    .setting(Setting::Integrator, "direct:strategy=mis")
+                    .then(format!(" (the integrator is {what})"));
+                Err(Error::setting(Setting::Aov, reason))
             }
         }
     }
@@ -165,16 +170,6 @@ impl AovSet {
         let values = 3 * self.albedo as u64 + 3 * self.normal as u64 + self.depth as u64 + 6 * self.mis as u64;
         let share = self.mis as u64;
         width as u64 * height as u64 * (8 * values + 2 * 4 * (values + share))
-    }
-}
-
-fn strategy_name(s: DirectStrategy) -> &'static str {
-    match s {
-        DirectStrategy::Uniform => "uniform",
-        DirectStrategy::Cosine => "cosine",
-        DirectStrategy::Bsdf => "bsdf",
-        DirectStrategy::Light => "light",
-        DirectStrategy::Mis => "mis",
     }
 }
 
@@ -237,6 +232,30 @@ fn byte(v: f32) -> u8 {
 }
 
 impl Aovs {
+    /// The AOVs among the layers pooled from renders' EXR files (read by [`EXR_LAYERS`]), as
+    /// the images a render writes (`None` without any), so that they are written, and the
+    /// light share derived, as a render does.
+    pub fn from_pooled(m: &Moments) -> Option<Aovs> {
+        if m.layers.is_empty() {
+            return None;
+        }
+        let layer = |name: &str| m.layers.iter().find(|a| a.name == name).map(|a| a.values.iter().map(|&v| to_f32(v)).collect());
+        let (mis_light, mis_bsdf) = match (layer("mis_light"), layer("mis_bsdf")) {
+            (Some(l), Some(b)) => (Some(l), Some(b)),
+            _ => (None, None),
+        };
+        Some(Aovs {
+            width: m.width,
+            height: m.height,
+            spp: m.max_count() as u32,
+            albedo: layer("albedo"),
+            normal: layer("normal"),
+            depth: layer("depth"),
+            mis_light,
+            mis_bsdf,
+        })
+    }
+
     /// The light share `Y(light) / Y(light + bsdf)` per pixel (0 where the sum's luminance
     /// is 0); `None` without `mis`.
     pub fn mis_share(&self) -> Option<Vec<f32>> {
@@ -260,7 +279,7 @@ impl Aovs {
     /// The channels of the AOVs for an EXR file: `(layer, interleaved RGB)` written as
     /// `LAYER.R, .G, .B` (`albedo`, `mis_light`, `mis_bsdf`), and single channels by their
     /// full name (`normal.X`, `normal.Y`, `normal.Z`, `depth.Z`, `mis_share.Y`).
-    pub fn exr_channels(&self) -> AovChannels {
+    pub fn exr_channels(&self) -> ExtraChannels {
         let mut rgb = Vec::new();
         let mut mono = Vec::new();
         if let Some(a) = &self.albedo {
@@ -279,7 +298,7 @@ impl Aovs {
             rgb.push(("mis_bsdf", b.clone()));
             mono.push(("mis_share.Y", s));
         }
-        AovChannels { rgb, mono }
+        ExtraChannels { rgb, mono }
     }
 
     /// The 8-bit RGB picture of an AOV for a PNG file (display values, no transfer function),
@@ -318,7 +337,7 @@ impl Aovs {
 /// The AOV layers of an EXR file as [`Aovs::exr_channels`] names them: (layer, its
 /// channels in component order). `mis` is two layers; the light share `mis_share.Y` is not
 /// among them, being derived from the two (readers such as `mcrt merge` compute it again).
-pub const EXR_LAYERS: [(&str, &[&str]); 5] = [
+pub const EXR_LAYERS: [ExrLayer; 5] = [
     ("albedo", &["albedo.R", "albedo.G", "albedo.B"]),
     ("normal", &["normal.X", "normal.Y", "normal.Z"]),
     ("depth", &["depth.Z"]),
@@ -326,22 +345,62 @@ pub const EXR_LAYERS: [(&str, &[&str]); 5] = [
     ("mis_bsdf", &["mis_bsdf.R", "mis_bsdf.G", "mis_bsdf.B"]),
 ];
 
-/// AOV channels ready for an EXR writer (see [`Aovs::exr_channels`]).
-#[derive(Clone, Debug, Default)]
-pub struct AovChannels {
-    pub rgb: Vec<(&'static str, Vec<f32>)>,
-    pub mono: Vec<(&'static str, Vec<f32>)>,
-}
-
 /// Where the PNG of AOV `kind` goes for the PNG output `output`: `X.png` → `X.KIND.png`.
 pub fn png_path(output: &Path, kind: AovKind) -> PathBuf {
     output.with_extension(format!("{}.png", kind.name()))
 }
 
-/// Renders the AOVs in `set` over samples `0..spp` of every pixel, with the sampler streams
-/// and camera rays of the colour render of `settings`. `Ok(None)` when `control.cancel` is
-/// set during the pass.
+/// The AOV pass: sums a pixel's AOV samples.
+struct AovPass<'a> {
+    scene: &'a Scene,
+    geometric: bool,
+    mis: Option<&'a DirectIntegrator>,
+}
+
+impl Pass for AovPass<'_> {
+    type Pixel = AovSums;
+    type Band = TraceStats;
+
+    fn start_band(&self, _: std::ops::Range<u32>) -> TraceStats {
+        TraceStats::default()
+    }
+
+    fn start_pixel(&self, _: usize) -> AovSums {
+        AovSums::default()
+    }
+
+    fn sample(&self, ts: &mut TraceStats, smp: &mut Sampler, px: &mut AovSums, at: SampleAt) {
+        let (scene, ray) = (self.scene, at.ray);
+        if self.geometric {
+            if let Some(si) = scene.intersect(&ray) {
+                let albedo = scene.bsdf(si.shape).reflectance().to_array();
+                let n = si.frame.n.to_array();
+                let depth = si.t * ray.d.length();
+                if all_finite(albedo) && all_finite(n) && depth.is_finite() {
+                    add3(&mut px.albedo, albedo);
+                    add3(&mut px.normal, n);
+                    px.depth += depth as f64;
+                }
+            }
+        }
+        if let Some(d) = self.mis {
+            let (l, b) = d.li_split(scene, ray, smp, ts);
+            // the colour pass sets a bad sample to 0: so do both parts
+            if l.is_valid_sample() && b.is_valid_sample() && (l + b).is_valid_sample() {
+                add3(&mut px.light, l.to_array());
+                add3(&mut px.bsdf, b.to_array());
+            }
+        }
+    }
+
+    fn end_band(&self, _: TraceStats, _: usize) {}
+}
+
+/// Renders the AOVs in `set` over samples `0..spp` of every pixel on `workers`, with the
+/// sampler streams and camera rays of the colour render of `settings`. `Ok(None)` when
+/// `control.cancel` is set during the pass.
 pub fn render_aovs(
+    workers: &Workers,
     scene: &Scene,
     integrator: &Integrator,
     settings: &RenderSettings,
@@ -351,53 +410,11 @@ pub fn render_aovs(
 ) -> Result<Option<Aovs>, Error> {
     let mis = set.mis_integrator(integrator)?;
     let (w, h) = (scene.width as usize, scene.height as usize);
-    let pool =
-        rayon::ThreadPoolBuilder::new().num_threads(settings.threads).build().map_err(|e| Error::Invalid(format!("--threads: {e}")))?;
     let sampler = render::sampler_for(settings);
-    let geometric = set.geometric();
     let mut sums = vec![AovSums::default(); w * h];
-    let stopped = AtomicBool::new(false);
-    let band_len = render::ROWS_PER_TASK * w.max(1);
-    pool.install(|| {
-        sums.par_chunks_mut(band_len).enumerate().for_each_init(
-            || sampler.clone(),
-            |smp, (band, pixels)| {
-                let mut ts = TraceStats::default();
-                let base = band * band_len;
-                for (k, px) in pixels.iter_mut().enumerate() {
-                    if control.cancel.load(Ordering::Relaxed) {
-                        stopped.store(true, Ordering::Relaxed);
-                        return;
-                    }
-                    let (x, y) = (((base + k) % w) as u32, ((base + k) / w) as u32);
-                    for s in 0..spp {
-                        let (_, ray) = render::camera_sample(scene, smp, x, y, s);
-                        if geometric {
-                            if let Some(si) = scene.intersect(&ray) {
-                                let albedo = scene.bsdf(si.shape).reflectance().to_array();
-                                let n = si.frame.n.to_array();
-                                let depth = si.t * ray.d.length();
-                                if all_finite(albedo) && all_finite(n) && depth.is_finite() {
-                                    add3(&mut px.albedo, albedo);
-                                    add3(&mut px.normal, n);
-                                    px.depth += depth as f64;
-                                }
-                            }
-                        }
-                        if let Some(d) = mis {
-                            let (l, b) = d.li_split(scene, ray, smp, &mut ts);
-                            // the colour pass sets a bad sample to 0: so do both parts
-                            if l.is_valid_sample() && b.is_valid_sample() && (l + b).is_valid_sample() {
-                                add3(&mut px.light, l.to_array());
-                                add3(&mut px.bsdf, b.to_array());
-                            }
-                        }
-                    }
-                }
-            },
-        )
-    });
-    if stopped.into_inner() {
+    let pass = AovPass { scene, geometric: set.geometric(), mis };
+    let samples = Samples { sampler: &sampler, width: w, range: 0..spp };
+    if !render::run_pass(workers, scene, samples, &control.cancel, &pass, &mut sums) {
         return Ok(None);
     }
     let n = spp.max(1) as f64;
@@ -424,9 +441,9 @@ mod tests {
         assert_eq!(s.kinds(), [AovKind::Albedo, AovKind::Depth, AovKind::Mis]);
         assert!(AovSet::parse::<&str>(&[]).unwrap().is_empty());
         let e = AovSet::parse(&["albedo,foo"]).unwrap_err().to_string();
-        assert!(e.contains("--aov: unknown kind `foo`; allowed: albedo, normal, depth, mis"), "{e}");
+        assert!(e.contains("aov: unknown kind `foo`; allowed: albedo, normal, depth, mis"), "{e}");
         let e = AovSet::parse(&["albedo,"]).unwrap_err().to_string();
-        assert!(e.contains("--aov: expected a comma-separated list"), "{e}");
+        assert!(e.contains("aov: expected a comma-separated list"), "{e}");
     }
 
     #[test]

@@ -6,6 +6,8 @@
 //! so the whole file takes a few seconds in release mode, and ten more for the 1024 samples
 //! per pixel with which distribution and path tracing are compared at five depths.
 
+mod common;
+
 use mcrt::film::Film;
 use mcrt::integrator::{Integrator, IntegratorSpec};
 use mcrt::render::{render, Budget, RenderControl, RenderSettings, RenderStats};
@@ -39,12 +41,16 @@ fn scene_files() -> Vec<PathBuf> {
 
 /// The scene's own integrator, or the default (`path`) when it names none.
 fn own_integrator(scene: &Scene) -> Integrator {
-    let spec = scene.integrator.clone().unwrap_or_else(|| IntegratorSpec::parse_cli("path").unwrap());
+    let spec = scene.integrator.clone().unwrap_or_else(|| IntegratorSpec {
+        name: "path".into(),
+        options: Default::default(),
+        origin: "default".into(),
+    });
     Integrator::from_spec(&spec).unwrap_or_else(|e| panic!("{}: {e}", scene.name))
 }
 
 fn integrator(spec: &str) -> Integrator {
-    Integrator::from_spec(&IntegratorSpec::parse_cli(spec).unwrap()).unwrap_or_else(|e| panic!("{spec}: {e}"))
+    Integrator::from_spec(&common::spec(spec)).unwrap_or_else(|e| panic!("{spec}: {e}"))
 }
 
 fn render_film(scene: &Scene, integrator: &Integrator, spp: u32, seed: u64) -> (Film, RenderStats) {
