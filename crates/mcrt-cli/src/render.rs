@@ -20,8 +20,9 @@ use mcrt::checkpoint::{self, RenderIdentity};
 use mcrt::film::Film;
 use mcrt::image::{write_image, write_image_tagged, write_png_rgb8, ExrTag, ImageFormat, ImageLayers, RenderLayers};
 use mcrt::integrator::Integrator;
+use mcrt::memory::{available_memory, human_bytes};
 use mcrt::names::Named;
-use mcrt::render::{film_memory_bytes, human_bytes, render_with, Budget, RenderControl, RenderSettings, RenderStats, Resume, Workers};
+use mcrt::render::{film_memory_bytes, render_with, Budget, RenderControl, RenderSettings, RenderStats, Resume, Workers};
 use mcrt::scene::{load_scene_with, LoadOptions, SceneSource};
 use mcrt::Error;
 use std::io::Write;
@@ -208,7 +209,7 @@ fn check_memory(src: &SceneSource, width: u32, height: u32, aovs: AovSet, max_me
             human_bytes(limit)
         ))),
         Some(_) => Ok(()),
-        None => match mcrt::render::available_memory() {
+        None => match available_memory() {
             Some(avail) if need > avail => {
                 let (file, line) = film_line(src);
                 Err(Error::scene(

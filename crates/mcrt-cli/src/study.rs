@@ -17,8 +17,9 @@ use mcrt::image::diff::{abs_errors, ramp_colour, robust_max, signed_colour, sign
 use mcrt::image::metrics::{Crop, RELMSE_EPS};
 use mcrt::image::{write_image, write_png_rgb8, ImageLayers};
 use mcrt::integrator::Integrator;
-use mcrt::render::{render_with, validate, Budget, RenderControl, Resume, Workers, MAX_SPP};
+use mcrt::render::{render_with, validate, Budget, RenderControl, Resume, Workers};
 use mcrt::sampling::SamplerKind;
+use mcrt::sampling::MAX_SPP;
 use mcrt::Error;
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};

@@ -45,7 +45,7 @@ fn film_memory_is_estimated_before_rendering() {
     // the largest film allowed needs about 45 GB: refused where that much is not available
     let big = BASE.replace("width = 8", "width = 16384").replace("height = 8", "height = 16384");
     d.write("big.toml", &big);
-    match mcrt::render::available_memory() {
+    match mcrt::memory::available_memory() {
         Some(avail) if avail < mcrt::render::film_memory_bytes(16384, 16384) => {
             let line = line_of(&big, "[film]");
             d.fails(
@@ -139,7 +139,7 @@ fn meshes_over_the_triangle_limit_are_refused_before_parsing() {
     let counts = mcrt::scene::load::obj::count_obj_bytes(&std::fs::read(&path).unwrap(), "huge.obj").expect("within the limits");
     assert_eq!(counts.triangles, (faces - 1) * 998);
     let need = mcrt::scene::load::obj::mesh_memory_bytes(&counts, len);
-    match mcrt::render::available_memory() {
+    match mcrt::memory::available_memory() {
         // with a margin, as the memory available changes from one moment to the next
         Some(avail) if need / 5 * 4 > avail => {
             d.fails(

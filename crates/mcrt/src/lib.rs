@@ -34,6 +34,7 @@ pub mod film;
 pub mod geometry;
 pub mod image;
 pub mod integrator;
+pub mod layers;
 pub mod light;
 pub mod math;
 pub mod mc;

@@ -21,15 +21,13 @@ use crate::error::{Error, Setting, Text};
 use crate::film::{Film, PixelSums};
 use crate::integrator::{Integrator, TraceStats};
 use crate::math::{Ray, Rgb, Vec2};
-use crate::sampling::{Sampler, SamplerKind};
+use crate::sampling::{Sampler, SamplerKind, MAX_SPP};
 use crate::scene::Scene;
 use rayon::prelude::*;
 use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
 use std::sync::Mutex;
 use std::time::Instant;
 
-/// Largest number of samples per pixel accepted.
-pub const MAX_SPP: u32 = 1 << 24;
 /// Rows per parallel task (also of the AOV pass).
 pub(crate) const ROWS_PER_TASK: usize = 4;
 /// Target duration of one pass (bounds the latency of progress and cancellation).
@@ -205,40 +203,6 @@ pub fn film_memory_bytes(width: u32, height: u32) -> u64 {
     let film = 2 * std::mem::size_of::<PixelSums>() as u64;
     let images = 2 * (3 + 3 + 1) * 4;
     pixels * (film + images)
-}
-
-/// Memory this process may still use, in bytes: the kernel's estimate of available memory,
-/// lowered to the control group's limit when there is one. `None` where neither is known.
-pub fn available_memory() -> Option<u64> {
-    let meminfo = std::fs::read_to_string("/proc/meminfo").ok();
-    let avail = meminfo.as_deref().and_then(|m| {
-        let line = m.lines().find(|l| l.starts_with("MemAvailable:"))?;
-        let kb: u64 = line.split_whitespace().nth(1)?.parse().ok()?;
-        Some(kb.saturating_mul(1024))
-    });
-    let cgroup = (|| {
-        let max: u64 = std::fs::read_to_string("/sys/fs/cgroup/memory.max").ok()?.trim().parse().ok()?;
-        let cur: u64 = std::fs::read_to_string("/sys/fs/cgroup/memory.current").ok()?.trim().parse().ok()?;
-        Some(max.saturating_sub(cur))
-    })();
-    match (avail, cgroup) {
-        (Some(a), Some(c)) => Some(a.min(c)),
-        (a, c) => a.or(c),
-    }
-}
-
-/// `bytes` for messages: `512 bytes`, `3.4 MB`, `21.0 GB` (powers of 1000).
-pub fn human_bytes(bytes: u64) -> String {
-    let b = bytes as f64;
-    if b < 1e3 {
-        format!("{bytes} bytes")
-    } else if b < 1e6 {
-        format!("{:.1} kB", b / 1e3)
-    } else if b < 1e9 {
-        format!("{:.1} MB", b / 1e6)
-    } else {
-        format!("{:.1} GB", b / 1e9)
-    }
 }
 
 /// The worker threads of a command: made once from the `threads` setting and lent to every
@@ -587,7 +551,5 @@ mod tests {
     fn film_memory_counts_both_buffers() {
         assert_eq!(film_memory_bytes(1, 1), 2 * 56 + 56);
         assert!(film_memory_bytes(16384, 16384) > 40_000_000_000);
-        assert_eq!(human_bytes(999), "999 bytes");
-        assert_eq!(human_bytes(21_000_000_000), "21.0 GB");
     }
 }

@@ -89,20 +89,3 @@ impl Sampler {
         self.next_2d()
     }
 }
-
-#[cfg(test)]
-mod name_tests {
-    use super::SamplerKind;
-
-    #[test]
-    fn every_name_maps_to_its_kind_and_back() {
-        for (i, name) in SamplerKind::NAMES.iter().enumerate() {
-            let kind = SamplerKind::from_name(name).expect("a listed name");
-            assert_eq!(kind, SamplerKind::ALL[i]);
-            // the serde spelling is the same name
-            assert_eq!(toml::Value::try_from(kind).ok().and_then(|v| v.as_str().map(String::from)).as_deref(), Some(*name));
-        }
-        assert_eq!(SamplerKind::from_name("sobol"), None);
-        assert_eq!(SamplerKind::from_name("Independent"), None);
-    }
-}
