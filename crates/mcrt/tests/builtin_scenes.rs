@@ -45,6 +45,7 @@ fn own_integrator(scene: &Scene) -> Integrator {
         name: "path".into(),
         options: Default::default(),
         origin: "default".into(),
+        option_origins: Vec::new(),
     });
     Integrator::from_spec(&spec).unwrap_or_else(|e| panic!("{}: {e}", scene.name))
 }

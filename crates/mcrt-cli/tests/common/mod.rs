@@ -212,6 +212,7 @@ pub fn film_of(scene: &Path, seed: u64, spp: u32) -> Film {
         name: "path".into(),
         options: Default::default(),
         origin: "default".into(),
+        option_origins: Vec::new(),
     });
     let integrator = Integrator::from_spec(&spec).expect("integrator");
     let settings = RenderSettings { budget: Budget::Spp(spp), threads: 0, seed, sampler: scene.sampler };

@@ -41,13 +41,13 @@ use crate::error::Error;
 use crate::geometry::SurfaceInteraction;
 use crate::light::LightSelection;
 use crate::math::{Ray, Rgb, Vec3};
+use crate::names::{name_table, serde_by_name};
 use crate::sampling::mis::Heuristic;
 use crate::sampling::{warp, Sampler};
 use crate::scene::Scene;
 use serde::Deserialize;
 
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Deserialize)]
-#[serde(rename_all = "lowercase")]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub enum DirectStrategy {
     Uniform,
     Cosine,
@@ -57,13 +57,18 @@ pub enum DirectStrategy {
     Mis,
 }
 
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Deserialize)]
-#[serde(rename_all = "lowercase")]
+name_table!(DirectStrategy { Uniform => "uniform", Cosine => "cosine", Bsdf => "bsdf", Light => "light", Mis => "mis" });
+serde_by_name!(DirectStrategy);
+
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub enum MisModel {
     #[default]
     Multi,
     One,
 }
+
+name_table!(MisModel { Multi => "multi", One => "one" });
+serde_by_name!(MisModel);
 
 fn one() -> u32 {
     1

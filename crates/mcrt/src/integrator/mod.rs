@@ -29,16 +29,8 @@ pub use path::{Lighting, PathIntegrator, PathOptions, RrMode};
 
 use crate::error::Error;
 use crate::math::{Ray, Rgb};
-use crate::names::name_table;
 use crate::sampling::Sampler;
 use crate::scene::Scene;
-
-// the names of the options' values (serde reads the same names through the derives of
-// direct.rs and path.rs; a test holds the two together)
-name_table!(DirectStrategy { Uniform => "uniform", Cosine => "cosine", Bsdf => "bsdf", Light => "light", Mis => "mis" });
-name_table!(MisModel { Multi => "multi", One => "one" });
-name_table!(Lighting { Implicit => "implicit", Nee => "nee", Mis => "mis" });
-name_table!(RrMode { Off => "off", Reflectance => "reflectance", Weight => "weight", Throughput => "throughput" });
 
 /// Counters an integrator updates while it traces (per thread, summed by the renderer).
 #[derive(Clone, Copy, Debug, Default)]

@@ -212,28 +212,9 @@ impl IntegratorSpec {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::names::Named;
 
     fn spec(name: &str, options: &str) -> IntegratorSpec {
         IntegratorSpec { name: name.into(), options: toml::from_str(options).unwrap(), origin: "test".into(), option_origins: Vec::new() }
-    }
-
-    /// Every value of every named option reads back through serde (the derives) as the
-    /// variant its name table says.
-    #[test]
-    fn serde_reads_the_names_of_the_tables() {
-        fn check<T: Named + serde::de::DeserializeOwned + std::fmt::Debug>() {
-            for v in T::all() {
-                assert_eq!(Value::String(v.name().into()).try_into::<T>().unwrap(), v);
-            }
-        }
-        check::<DirectStrategy>();
-        check::<MisModel>();
-        check::<Lighting>();
-        check::<RrMode>();
-        check::<Heuristic>();
-        check::<LightSelection>();
-        check::<IrradianceStrategy>();
     }
 
     #[test]

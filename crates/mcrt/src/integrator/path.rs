@@ -41,13 +41,13 @@ use crate::error::Error;
 use crate::geometry::SurfaceInteraction;
 use crate::light::LightSelection;
 use crate::math::{Ray, Rgb, Vec3};
+use crate::names::{name_table, serde_by_name};
 use crate::sampling::mis::Heuristic;
 use crate::sampling::Sampler;
 use crate::scene::Scene;
 use serde::Deserialize;
 
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Deserialize)]
-#[serde(rename_all = "lowercase")]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub enum Lighting {
     Implicit,
     Nee,
@@ -55,8 +55,10 @@ pub enum Lighting {
     Mis,
 }
 
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Deserialize)]
-#[serde(rename_all = "lowercase")]
+name_table!(Lighting { Implicit => "implicit", Nee => "nee", Mis => "mis" });
+serde_by_name!(Lighting);
+
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub enum RrMode {
     Off,
     Reflectance,
@@ -64,6 +66,9 @@ pub enum RrMode {
     #[default]
     Throughput,
 }
+
+name_table!(RrMode { Off => "off", Reflectance => "reflectance", Weight => "weight", Throughput => "throughput" });
+serde_by_name!(RrMode);
 
 fn default_max_depth() -> i64 {
     -1

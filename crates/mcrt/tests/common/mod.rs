@@ -26,7 +26,7 @@ pub fn spec(text: &str) -> IntegratorSpec {
         let value = v.parse::<toml::Value>().unwrap_or_else(|_| toml::Value::String(v.into()));
         table.insert(k.into(), value);
     }
-    IntegratorSpec::from_table(table, format!("test {text}")).unwrap()
+    IntegratorSpec::from_table(table, format!("test {text}"), Vec::new()).unwrap()
 }
 
 /// Renders `scene` with the integrator `spec` (the `-i` syntax) and returns the film.
