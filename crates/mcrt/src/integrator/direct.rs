@@ -70,35 +70,32 @@ pub enum MisModel {
 name_table!(MisModel { Multi => "multi", One => "one" });
 serde_by_name!(MisModel);
 
-fn one() -> u32 {
-    1
-}
-fn balance() -> Heuristic {
-    Heuristic::Balance
-}
-fn two() -> f32 {
-    2.0
+#[derive(Clone, Debug, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct DirectOptions {
+    pub strategy: DirectStrategy,
+    pub light_samples: u32,
+    pub bsdf_samples: u32,
+    pub heuristic: Heuristic,
+    pub beta: f32,
+    pub mis: MisModel,
+    pub light_selection: LightSelection,
+    pub hide_emitters: bool,
 }
 
-#[derive(Clone, Debug, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct DirectOptions {
-    #[serde(default)]
-    pub strategy: DirectStrategy,
-    #[serde(default = "one")]
-    pub light_samples: u32,
-    #[serde(default = "one")]
-    pub bsdf_samples: u32,
-    #[serde(default = "balance")]
-    pub heuristic: Heuristic,
-    #[serde(default = "two")]
-    pub beta: f32,
-    #[serde(default)]
-    pub mis: MisModel,
-    #[serde(default)]
-    pub light_selection: LightSelection,
-    #[serde(default)]
-    pub hide_emitters: bool,
+impl Default for DirectOptions {
+    fn default() -> Self {
+        DirectOptions {
+            strategy: DirectStrategy::Mis,
+            light_samples: 1,
+            bsdf_samples: 1,
+            heuristic: Heuristic::Balance,
+            beta: 2.0,
+            mis: MisModel::Multi,
+            light_selection: LightSelection::Uniform,
+            hide_emitters: false,
+        }
+    }
 }
 
 #[derive(Clone, Debug)]

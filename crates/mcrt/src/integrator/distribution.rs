@@ -35,27 +35,22 @@ use crate::sampling::Sampler;
 use crate::scene::Scene;
 use serde::Deserialize;
 
-fn four() -> u32 {
-    4
-}
-fn three() -> i64 {
-    3
-}
-
 /// Largest number of rays one camera sample may spawn (`Σ branching^k`).
 pub const MAX_RAYS_PER_SAMPLE: f64 = 1e7;
 
 #[derive(Clone, Debug, Deserialize)]
-#[serde(deny_unknown_fields)]
+#[serde(default, deny_unknown_fields)]
 pub struct DistributionOptions {
-    #[serde(default = "four")]
     pub branching: u32,
-    #[serde(default = "three")]
     pub max_depth: i64,
-    #[serde(default)]
     pub min_contribution: f32,
-    #[serde(default)]
     pub light_selection: LightSelection,
+}
+
+impl Default for DistributionOptions {
+    fn default() -> Self {
+        DistributionOptions { branching: 4, max_depth: 3, min_contribution: 0.0, light_selection: LightSelection::Uniform }
+    }
 }
 
 #[derive(Clone, Debug)]

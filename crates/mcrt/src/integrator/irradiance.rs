@@ -42,20 +42,19 @@ pub enum IrradianceStrategy {
 name_table!(IrradianceStrategy { Uniform => "uniform", Cosine => "cosine", Light => "light" });
 serde_by_name!(IrradianceStrategy);
 
-fn one() -> u32 {
-    1
-}
-
 #[derive(Clone, Debug, Deserialize)]
-#[serde(deny_unknown_fields)]
+#[serde(default, deny_unknown_fields)]
 pub struct IrradianceOptions {
-    #[serde(default)]
     pub strategy: IrradianceStrategy,
     /// Directions (or light points) per camera sample.
-    #[serde(default = "one")]
     pub samples: u32,
-    #[serde(default)]
     pub light_selection: LightSelection,
+}
+
+impl Default for IrradianceOptions {
+    fn default() -> Self {
+        IrradianceOptions { strategy: IrradianceStrategy::Cosine, samples: 1, light_selection: LightSelection::Uniform }
+    }
 }
 
 #[derive(Clone, Debug)]

@@ -70,40 +70,34 @@ pub enum RrMode {
 name_table!(RrMode { Off => "off", Reflectance => "reflectance", Weight => "weight", Throughput => "throughput" });
 serde_by_name!(RrMode);
 
-fn default_max_depth() -> i64 {
-    -1
-}
-fn default_rr_depth() -> i64 {
-    5
-}
-fn default_heuristic() -> Heuristic {
-    Heuristic::Power
-}
-fn default_beta() -> f32 {
-    2.0
-}
-
 /// The options of `path` (see the module docs).
 #[derive(Clone, Debug, Deserialize)]
-#[serde(deny_unknown_fields)]
+#[serde(default, deny_unknown_fields)]
 pub struct PathOptions {
-    #[serde(default = "default_max_depth")]
     pub max_depth: i64,
-    #[serde(default = "default_rr_depth")]
     pub rr_depth: i64,
-    #[serde(default)]
     pub lighting: Lighting,
-    #[serde(default)]
     pub rr: RrMode,
-    #[serde(default = "default_heuristic")]
     pub heuristic: Heuristic,
-    #[serde(default = "default_beta")]
     pub beta: f32,
-    #[serde(default)]
     pub light_selection: LightSelection,
     /// Do not show emitters seen directly by the camera.
-    #[serde(default)]
     pub hide_emitters: bool,
+}
+
+impl Default for PathOptions {
+    fn default() -> Self {
+        PathOptions {
+            max_depth: -1,
+            rr_depth: 5,
+            lighting: Lighting::Mis,
+            rr: RrMode::Throughput,
+            heuristic: Heuristic::Power,
+            beta: 2.0,
+            light_selection: LightSelection::Uniform,
+            hide_emitters: false,
+        }
+    }
 }
 
 #[derive(Clone, Debug)]
