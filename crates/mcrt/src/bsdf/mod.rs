@@ -21,7 +21,7 @@
 //! | `dielectric` | [`Dielectric`]: smooth glass, Fresnel reflection + refraction | delta | two | exact (without the `1/η²` radiance scale) |
 //! | `roughconductor` | [`RoughConductor`]: GGX microfacets, `F = 1` | glossy | one | upper bound `R` |
 //!
-//! The chi-square and consistency tests in `tests/bsdfs.rs` and `tests/bsdf_models.rs` check
+//! The chi-square and consistency tests in `tests/suite/bsdfs.rs` and `tests/suite/bsdf_models.rs` check
 //! the models against this contract.
 //!
 //! ```toml

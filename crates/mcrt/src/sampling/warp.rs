@@ -2,7 +2,7 @@
 //!
 //! Densities are per unit solid angle for directions and per unit area for points. Directions
 //! are in a local frame with z up (the normal). Each `square_to_*` has a `*_pdf` beside it; the
-//! chi-square tests in `tests/warps.rs` check that the two agree.
+//! chi-square tests in `tests/suite/warps.rs` check that the two agree.
 
 use crate::math::Vec3;
 use glam::Vec2;

@@ -2,7 +2,7 @@
 //! the first ones are named by pixel and sample index, the same for any thread count or pass
 //! split, and `--debug-sample` recomputes any sample exactly as the render took it.
 
-mod common;
+use crate::common;
 
 use common::Dir;
 use mcrt::bsdf::{Bsdf, Diffuse};

@@ -2,7 +2,7 @@
 //! it leaves bit-identical, the refusals (one line, exit code 2, nothing written) and a
 //! render stopped by a signal, which skips the AOV pass.
 
-mod common;
+use crate::common;
 
 use common::Dir;
 use mcrt::image::{read_exr_channels, ExrChannels};

@@ -12,7 +12,7 @@
 //! case, so the image mean is normal to a very good approximation). Estimators with zero
 //! variance (the implicit estimator without roulette) are compared exactly.
 
-mod common;
+use crate::common;
 use common::*;
 
 const RHO: f64 = 0.5;

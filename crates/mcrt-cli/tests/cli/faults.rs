@@ -4,7 +4,7 @@
 //! half-written under its own name (temporary `.NAME.tmp-PID` files excepted, which the next
 //! run removes).
 
-mod common;
+use crate::common;
 
 use common::{checkpoint_spp, signal, wait_for_spp, Dir};
 use std::path::Path;

@@ -6,7 +6,7 @@
 //! The scene is the Cornell box at 64x64; at 384 spp a render takes one to three seconds on
 //! two cores, long enough to be stopped early, half-way and near its end.
 
-mod common;
+use crate::common;
 
 use common::{checkpoint_spp, signal, wait_for_spp, Dir};
 use std::path::Path;

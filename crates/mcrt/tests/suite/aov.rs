@@ -4,7 +4,7 @@
 //! densities of the two techniques).
 
 #[allow(unused_imports)]
-mod common;
+use crate::common;
 
 use mcrt::aov::{render_aovs, AovKind, AovSet, Aovs};
 use mcrt::film::Film;

@@ -2,7 +2,7 @@
 //! line on stderr, `error: FILE:LINE: field: reason` for scene files (or `error: --flag: …`
 //! for flags), leave no output or temporary file behind, and never panic.
 
-mod common;
+use crate::common;
 
 use common::Dir;
 use std::path::{Path, PathBuf};

@@ -13,7 +13,7 @@
 //! - Bad input fails with exit code 2, one line `error: …` naming the file and field, and
 //!   writes nothing.
 
-mod common;
+use crate::common;
 
 use common::Dir;
 use mcrt::film::{Film, PixelSums};

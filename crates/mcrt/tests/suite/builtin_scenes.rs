@@ -6,7 +6,7 @@
 //! so the whole file takes a few seconds in release mode, and ten more for the 1024 samples
 //! per pixel with which distribution and path tracing are compared at five depths.
 
-mod common;
+use crate::common;
 
 use mcrt::film::Film;
 use mcrt::integrator::{Integrator, IntegratorSpec};

@@ -10,7 +10,7 @@
 //! than once in ten thousand seeds, while a bias of a few standard errors in any block fails.
 //! The weights themselves summing to one is tested in `sampling::mis`.
 
-mod common;
+use crate::common;
 use common::*;
 use mcrt::scene::builtin;
 

@@ -30,7 +30,7 @@
 //! against the very same reference shows that the flattening does not come from the
 //! reference.
 
-mod common;
+use crate::common;
 
 use common::Dir;
 use mcrt::image::{write_image, RenderLayers};

@@ -11,7 +11,7 @@
 //!   can be had).
 //! - Bad input: one line `error: …`, exit code 2, nothing written.
 
-mod common;
+use crate::common;
 
 use common::Dir;
 use std::io::Write as _;

@@ -10,7 +10,7 @@
 //! normal), Šidák-corrected over the cases of the test at family-wise α = 1e-4. The seeds
 //! are fixed, so the outcome never changes between runs.
 
-mod common;
+use crate::common;
 use common::*;
 use std::f64::consts::PI;
 

@@ -3,7 +3,7 @@
 //! states the limit, nothing written. Files "over the size limit" are sparse: they take no
 //! disk space.
 
-mod common;
+use crate::common;
 
 use common::Dir;
 use std::path::Path;

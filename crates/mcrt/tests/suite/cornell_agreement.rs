@@ -5,7 +5,7 @@
 //! independent samples, so z is close to normal; the threshold is Šidák-corrected over all
 //! comparisons at family-wise α = 1e-4, and the seeds are fixed.
 
-mod common;
+use crate::common;
 use common::*;
 use mcrt::film::Film;
 use mcrt::scene::{load_scene, SceneSource};

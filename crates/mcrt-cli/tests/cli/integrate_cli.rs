@@ -1,7 +1,7 @@
 //! `mcrt integrate` through the binary: JSON output, the SVG plot, the integrand list, and
 //! one-line errors with exit code 2 for bad arguments.
 
-mod common;
+use crate::common;
 
 use common::Dir;
 use std::collections::BTreeSet;

@@ -1,0 +1,15 @@
+//! The integration tests, one binary: each module is one subject.
+
+mod aov_cli;
+mod bad_input;
+mod bad_samples;
+mod checkpoint;
+mod common;
+mod compare_merge;
+mod converge;
+mod faults;
+mod integrate_cli;
+mod limits;
+mod scenes_cli;
+mod study;
+mod tutorial;

@@ -1,0 +1,19 @@
+//! The integration tests, one binary: each module is one subject.
+
+mod analytic_lights;
+mod aov;
+mod bsdf_models;
+mod bsdfs;
+mod builtin_scenes;
+mod bvh;
+mod common;
+mod cornell_agreement;
+mod furnace;
+mod fuzz_regressions;
+mod lights;
+mod mc_lab;
+mod mis_one_vs_multi;
+mod mitsuba_reference;
+mod render_determinism;
+mod scene_proptest;
+mod warps;
