@@ -9,6 +9,7 @@ use mcrt::names::Named;
 use mcrt::sampling::mis::Heuristic;
 use mcrt::sampling::SamplerKind;
 use mcrt::scene::build::MAX_RESOLUTION;
+use mcrt::scene::load::xml::XmlOptions;
 use mcrt::scene::{load_scene_with, LoadOptions, SceneSource};
 use mcrt::{Error, Scene, Setting};
 use toml::{Table, Value};
@@ -28,9 +29,48 @@ pub fn parse_size(s: &str) -> Result<(u32, u32), String> {
     }
 }
 
-/// Loads the scene named on the command line, at `size` when `--size` was given.
-pub fn open_scene(arg: &str, size: Option<(u32, u32)>) -> Result<Scene, Error> {
-    load_scene_with(&SceneSource::resolve(arg)?, &LoadOptions { film_size: size, ..LoadOptions::default() })
+/// How a Mitsuba XML scene is read: the same flags in every command that loads a scene.
+#[derive(clap::Args, Clone, Debug, Default)]
+pub struct XmlArgs {
+    /// Set the value of `$NAME` in a Mitsuba XML scene (before its `<default>`s), as
+    /// Mitsuba's own -D. Repeatable.
+    #[arg(short = 'D', value_name = "NAME=VALUE", value_parser = parse_define)]
+    pub defines: Vec<(String, String)>,
+    /// Render a Mitsuba scene even where mcrt lacks a plugin: an unsupported BSDF becomes grey
+    /// diffuse, an unsupported emitter is left out, an unknown property is ignored; one
+    /// warning line each.
+    #[arg(long)]
+    pub lenient: bool,
+}
+
+impl XmlArgs {
+    pub fn options(&self) -> XmlOptions {
+        XmlOptions { defines: self.defines.clone(), lenient: self.lenient }
+    }
+}
+
+/// `NAME=VALUE` (`-D`).
+pub fn parse_define(s: &str) -> Result<(String, String), String> {
+    match s.split_once('=') {
+        Some((k, v)) if !k.trim().is_empty() => Ok((k.trim().to_string(), v.to_string())),
+        _ => Err(format!("expected NAME=VALUE, got `{s}`")),
+    }
+}
+
+/// Loads the scene named on the command line, at `size` when `--size` was given, and prints
+/// the warnings of a lenient read.
+pub fn open_scene(arg: &str, size: Option<(u32, u32)>, xml: &XmlArgs) -> Result<Scene, Error> {
+    let opt = LoadOptions { film_size: size, xml: xml.options(), ..LoadOptions::default() };
+    let scene = load_scene_with(&SceneSource::resolve(arg)?, &opt)?;
+    print_warnings(&scene);
+    Ok(scene)
+}
+
+/// One `warning:` line on stderr per thing a lenient read left out.
+pub fn print_warnings(scene: &Scene) {
+    for w in &scene.warnings {
+        eprintln!("warning: {w}");
+    }
 }
 
 /// The integrator spec of a run: `-i` overrides the scene's `[integrator]` when the names

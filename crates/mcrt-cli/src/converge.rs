@@ -24,7 +24,7 @@ use std::path::{Path, PathBuf};
 
 #[derive(Args, Debug)]
 pub struct ConvergeArgs {
-    /// A scene file (.toml) or the name of a built-in scene (see `mcrt scenes`).
+    /// A scene file (.toml, or Mitsuba .xml) or the name of a built-in scene (see `mcrt scenes`).
     pub scene: String,
     /// Integrator and options, `name:key=value,…`, as for `mcrt render` (default: the scene's).
     #[arg(short = 'i', long = "integrator", value_name = "SPEC")]
@@ -35,6 +35,8 @@ pub struct ConvergeArgs {
     pub reference: Option<PathBuf>,
     #[arg(long, value_name = "WxH", value_parser = args::parse_size, allow_hyphen_values = true, help = args::SIZE_HELP)]
     pub size: Option<(u32, u32)>,
+    #[command(flatten)]
+    pub xml: args::XmlArgs,
     /// Total samples per pixel at each step, e.g. 1,2,4,8; an increasing list renders one
     /// film progressively.
     #[arg(long, value_name = "N1,N2,…", conflicts_with = "time")]
@@ -382,7 +384,7 @@ pub fn run(a: ConvergeArgs) -> Result<()> {
     };
     let crop_arg = a.crop.as_deref().map(|t| Crop::parse(t).map_err(|e| Error::Invalid(format!("--crop: {e}")))).transpose()?;
     plot::check_out_dir("--out", &a.out, &CONVERGE_FILES)?;
-    let scene = open_scene(&a.scene, a.size)?;
+    let scene = open_scene(&a.scene, a.size, &a.xml)?;
     let spec = resolve_spec(&scene, a.integrator.as_deref())?;
     let integrator = Integrator::from_spec(&spec)?;
     let base = Base { threads: a.threads, seed: a.seed, sampler: parse_sampler(scene.sampler, a.sampler.as_deref())? };

@@ -32,7 +32,7 @@ use std::time::Instant;
 
 #[derive(Args, Debug)]
 pub struct RenderArgs {
-    /// A scene file (.toml) or the name of a built-in scene (see `mcrt scenes`).
+    /// A scene file (.toml, or Mitsuba .xml) or the name of a built-in scene (see `mcrt scenes`).
     pub scene: String,
     /// Samples per pixel (default: the scene's `[sampler] spp`).
     #[arg(long, conflicts_with = "time")]
@@ -42,6 +42,8 @@ pub struct RenderArgs {
     pub time: Option<f64>,
     #[arg(long, value_name = "WxH", value_parser = args::parse_size, allow_hyphen_values = true, help = args::SIZE_HELP)]
     pub size: Option<(u32, u32)>,
+    #[command(flatten)]
+    pub xml: args::XmlArgs,
     /// Worker threads (default: one per core).
     #[arg(long, default_value_t = 0)]
     pub threads: usize,
@@ -104,6 +106,7 @@ impl RenderArgs {
             spp: None,
             time: None,
             size: None,
+            xml: args::XmlArgs::default(),
             threads: 0,
             seed: 0,
             outputs: vec!["cornell.exr".into(), "cornell.png".into()],
@@ -330,7 +333,8 @@ pub fn run(a: RenderArgs) -> Result<()> {
         stop::install();
     }
     // meshes are held against --max-memory before they are parsed, the film after the scene
-    let scene = load_scene_with(&src, &LoadOptions { max_memory, film_size: a.size })?;
+    let scene = load_scene_with(&src, &LoadOptions { max_memory, film_size: a.size, xml: a.xml.options() })?;
+    args::print_warnings(&scene);
     let spec = resolve_spec(&scene, a.integrator.as_deref())?;
     let integrator = Integrator::from_spec(&spec)?;
     let sampler = parse_sampler(scene.sampler, a.sampler.as_deref())?;

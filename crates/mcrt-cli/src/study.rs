@@ -26,7 +26,7 @@ use std::path::{Path, PathBuf};
 
 #[derive(Args, Debug)]
 pub struct StudyArgs {
-    /// A scene file (.toml) or the name of a built-in scene (see `mcrt scenes`).
+    /// A scene file (.toml, or Mitsuba .xml) or the name of a built-in scene (see `mcrt scenes`).
     pub scene: String,
     /// An estimator, `name:key=value,…` as for `mcrt render` (merged with the scene's
     /// `[integrator]` when the names agree). Repeat for each estimator to compare.
@@ -34,6 +34,8 @@ pub struct StudyArgs {
     pub integrators: Vec<String>,
     #[arg(long, value_name = "WxH", value_parser = args::parse_size, allow_hyphen_values = true, help = args::SIZE_HELP)]
     pub size: Option<(u32, u32)>,
+    #[command(flatten)]
+    pub xml: args::XmlArgs,
     /// Seconds of rendering for each estimator (equal time).
     #[arg(long, value_name = "SECONDS", conflicts_with = "spp")]
     pub time: Option<f64>,
@@ -140,7 +142,7 @@ pub fn run(a: StudyArgs) -> Result<()> {
     let names = file_names(a.integrators.len(), a.reference.is_none());
     let name_refs: Vec<&str> = names.iter().map(String::as_str).collect();
     plot::check_out_dir("--out", &a.out, &name_refs)?;
-    let scene = open_scene(&a.scene, a.size)?;
+    let scene = open_scene(&a.scene, a.size, &a.xml)?;
     let sampler = parse_sampler(scene.sampler, a.sampler.as_deref())?;
     let base = Base { threads: a.threads, seed: a.seed, sampler };
     validate(&base.settings(budget))?;

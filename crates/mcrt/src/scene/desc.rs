@@ -150,4 +150,8 @@ pub struct SceneDesc {
     pub lights: Vec<Object>,
     /// The environment: a `constant` (radiance) or an `envmap` (file, scale) emitter.
     pub background: Option<Object>,
+    /// Files the front end read besides the scene file (included files).
+    pub files: Vec<std::path::PathBuf>,
+    /// What the front end left out or changed (a lenient read), one line each.
+    pub warnings: Vec<String>,
 }

@@ -60,6 +60,8 @@ pub struct Scene {
     pub spp: u32,
     /// A hash of the scene text, for checkpoints.
     pub source_hash: u64,
+    /// What the scene's front end left out or changed (a lenient Mitsuba read).
+    pub warnings: Vec<String>,
     /// The files the scene read besides its text (meshes, environment maps), in the order
     /// read, as opened (relative to the working directory or absolute).
     pub files: Vec<std::path::PathBuf>,

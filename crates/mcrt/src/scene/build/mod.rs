@@ -22,6 +22,7 @@ pub mod shape;
 pub mod transform;
 
 use super::desc::{Object, SceneDesc, Value};
+use super::load::xml::XmlOptions;
 use super::load::Source;
 use super::{builtin, IntegratorSpec, Scene, ShapeInfo};
 use crate::accel::Bvh;
@@ -49,7 +50,7 @@ impl SceneSource {
     /// `arg` names a built-in scene unless it is an existing path or looks like a file name.
     pub fn resolve(arg: &str) -> Result<Self, Error> {
         let p = Path::new(arg);
-        if p.exists() || arg.ends_with(".toml") || arg.contains('/') {
+        if p.exists() || arg.ends_with(".toml") || arg.ends_with(".xml") || arg.contains('/') {
             return Ok(SceneSource::File(p.to_path_buf()));
         }
         match builtin::find(arg) {
@@ -83,25 +84,27 @@ pub fn load_scene_within(src: &SceneSource, max_memory: Option<u64>) -> Result<S
 }
 
 /// What a caller may change about a scene as it is loaded.
-#[derive(Clone, Copy, Debug, Default)]
+#[derive(Clone, Debug, Default)]
 pub struct LoadOptions {
     /// Memory an OBJ mesh may take (`None`: the memory available); see [`load_scene_within`].
     pub max_memory: Option<u64>,
     /// Film width and height instead of the file's `[film]` (each in `1..=MAX_RESOLUTION`;
     /// the camera keeps its field of view on its `fov_axis`).
     pub film_size: Option<(u32, u32)>,
+    /// How a Mitsuba XML scene is read (`-D`, `--lenient`).
+    pub xml: XmlOptions,
 }
 
 /// [`load_scene`] with [`LoadOptions`].
 pub fn load_scene_with(src: &SceneSource, opt: &LoadOptions) -> Result<Scene, Error> {
     let source = src.source()?;
-    let desc = source.parse()?;
+    let desc = source.parse_with(&opt.xml)?;
     build(desc, &source, opt)
 }
 
 /// Parses and builds the scene in `source`.
 pub fn build_scene(source: &Source) -> Result<Scene, Error> {
-    let desc = source.parse()?;
+    let desc = source.parse_with(&XmlOptions::default())?;
     build(desc, source, &LoadOptions::default())
 }
 
@@ -138,7 +141,7 @@ pub fn build(d: SceneDesc, src: &Source, opt: &LoadOptions) -> Result<Scene, Err
     let mut geo = shape::Geo {
         dir: src.dir.clone(),
         max_memory: opt.max_memory,
-        files: Vec::new(),
+        files: d.files.clone(),
         to_world: crate::math::Transform::IDENTITY,
         flip: false,
         shape: 0,
@@ -226,6 +229,7 @@ pub fn build(d: SceneDesc, src: &Source, opt: &LoadOptions) -> Result<Scene, Err
         spp,
         source_hash,
         files: files.read,
+        warnings: d.warnings.clone(),
     })
 }
 

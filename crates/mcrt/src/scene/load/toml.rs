@@ -215,6 +215,8 @@ fn convert(root: Node, file: &str, text: &str) -> Result<SceneDesc, Error> {
         shapes: Vec::new(),
         lights: Vec::new(),
         background: None,
+        files: Vec::new(),
+        warnings: Vec::new(),
     };
     let mut camera = false;
     for (key, node) in top {

@@ -1,0 +1,813 @@
+//! The third stage: Mitsuba's plugins, each mapped onto the kind of mcrt that computes the
+//! same thing, with Mitsuba's defaults written out where mcrt's differ (a perspective
+//! camera's `fov_axis` is `x`, a film's filter `gaussian`, a dielectric's indices `bk7` and
+//! `air`). Each plugin reads its properties by name; one left unread is an error naming it
+//! and the names the plugin accepts, as Mitsuba reports an unreferenced property.
+//!
+//! | Mitsuba | mcrt |
+//! |---|---|
+//! | `integrator` `path` (`max_depth`, `rr_depth`, `hide_emitters`) | `path` (MIS, throughput roulette) |
+//! | `integrator` `direct` (`emitter_samples`, `bsdf_samples`, `hide_emitters`) | `direct` (power heuristic, multi-sample) |
+//! | `integrator` `moment` | its nested integrator |
+//! | `sensor` `perspective`, its `film` `hdrfilm` and `sampler` | `[camera]`, `[film]`, `[sampler]` |
+//! | `sampler` `independent` / `stratified` | the same |
+//! | `sampler` `multijitter`, `ldsampler`, `orthogonal` | `stratified` at a square count, else `independent` |
+//! | `bsdf` `diffuse` | `diffuse` |
+//! | `bsdf` `conductor` (`material` `none`) | `mirror` |
+//! | `bsdf` `roughconductor` (`material` `none`, `distribution` `ggx`) | `roughconductor` |
+//! | `bsdf` `dielectric` | `dielectric` |
+//! | `shape` `obj`, `ply`, `serialized`, `sphere`, `rectangle`, `disk`, `cube` | the same |
+//! | `emitter` `area` (on a shape), `point`, `constant`, `envmap` | area, `point`, the background |
+//!
+//! With `lenient`, a BSDF mcrt does not have becomes grey diffuse, an emitter it does not
+//! have is left out, and a property it does not read is ignored, each with one warning per
+//! plugin.
+
+use super::props::{Mat4, Named, Obj, Prop};
+use super::tree::{Element, Reader};
+use crate::error::Error;
+use crate::scene::desc::{Item, Kind, Object, Origin, Param, SceneDesc, Value};
+use std::collections::BTreeSet;
+use std::sync::Arc;
+
+/// How the scene is mapped.
+pub struct Mapper<'r> {
+    pub reader: &'r Reader,
+    pub lenient: bool,
+    /// One line per plugin (or property) left out under `lenient`.
+    pub warnings: BTreeSet<String>,
+    /// Top-level objects by id, for `<ref>`.
+    ids: Vec<(String, Obj)>,
+    desc: SceneDesc,
+}
+
+/// The named indices of refraction of Mitsuba's dielectrics.
+pub const IORS: &[(&str, f64)] = &[
+    ("vacuum", 1.0),
+    ("helium", 1.000036),
+    ("hydrogen", 1.000132),
+    ("air", 1.000277),
+    ("carbon dioxide", 1.00045),
+    ("water", 1.3330),
+    ("acetone", 1.36),
+    ("ethanol", 1.361),
+    ("carbon tetrachloride", 1.461),
+    ("glycerol", 1.4729),
+    ("benzene", 1.501),
+    ("silicone oil", 1.52045),
+    ("bromine", 1.661),
+    ("water ice", 1.31),
+    ("fused quartz", 1.458),
+    ("pyrex", 1.470),
+    ("acrylic glass", 1.49),
+    ("polypropylene", 1.49),
+    ("bk7", 1.5046),
+    ("sodium chloride", 1.544),
+    ("amber", 1.55),
+    ("pet", 1.5750),
+    ("diamond", 2.419),
+];
+
+/// The properties of one object, read by name, with a check that all were read.
+struct Props<'a> {
+    obj: &'a Obj,
+    /// The field path of the object in messages (`shape[2]`, `sensor.film`).
+    field: String,
+    used: Vec<bool>,
+    accepted: Vec<&'static str>,
+}
+
+impl<'a> Props<'a> {
+    fn new(obj: &'a Obj, field: impl Into<String>) -> Self {
+        Props { obj, field: field.into(), used: vec![false; obj.props.len()], accepted: Vec::new() }
+    }
+
+    fn get(&mut self, name: &'static str) -> Option<&'a Named> {
+        self.accepted.push(name);
+        let i = self.obj.props.iter().position(|p| p.name.as_deref() == Some(name))?;
+        self.used[i] = true;
+        Some(&self.obj.props[i])
+    }
+
+    /// Reads and drops a property mcrt has no use for (its effect is documented).
+    fn ignore(&mut self, name: &'static str) {
+        self.get(name);
+    }
+
+    fn origin(&self, name: &str, line: u32) -> Origin {
+        Origin { file: self.obj.file.clone(), line, field: format!("{}.{name}", self.field) }
+    }
+
+    fn here(&self) -> Origin {
+        Origin { file: self.obj.file.clone(), line: self.obj.line, field: self.field.clone() }
+    }
+
+    fn err(&self, line: u32, name: &str, reason: impl Into<String>) -> Error {
+        self.origin(name, line).error(reason)
+    }
+
+    /// The property `name` as the parameter `to` of `out`, its value as the description's.
+    fn pass(&mut self, name: &'static str, to: &str, out: &mut Object) -> Result<(), Error> {
+        if let Some(p) = self.get(name) {
+            let value = self.value(p)?;
+            out.params.push(Param { name: to.to_string(), value, origin: self.origin(name, p.line) });
+        }
+        Ok(())
+    }
+
+    fn value(&self, p: &Named) -> Result<Value, Error> {
+        let name = p.name.as_deref().unwrap_or("?");
+        let v = match &p.prop {
+            Prop::Object(o) => {
+                return Err(self.err(
+                    p.line,
+                    name,
+                    format!("{} here is not supported (textures and nested objects come later)", o.shown()),
+                ));
+            }
+            Prop::Ref(id) => return Err(self.err(p.line, name, format!("a reference (to `{id}`) is not supported here"))),
+            other => prop_value(other, p.line),
+        };
+        Ok(v)
+    }
+
+    fn string(&mut self, name: &'static str) -> Result<Option<(String, u32)>, Error> {
+        match self.get(name) {
+            None => Ok(None),
+            Some(Named { prop: Prop::Str(s), line, .. }) => Ok(Some((s.clone(), *line))),
+            Some(p) => Err(self.err(p.line, name, format!("expected a <string>, got <{}>", p.prop.kind()))),
+        }
+    }
+
+    fn number(&mut self, name: &'static str) -> Result<Option<(f64, u32)>, Error> {
+        match self.get(name) {
+            None => Ok(None),
+            Some(Named { prop: Prop::Float(x) | Prop::Constant(x), line, .. }) => Ok(Some((*x, *line))),
+            Some(Named { prop: Prop::Int(i), line, .. }) => Ok(Some((*i as f64, *line))),
+            Some(p) => Err(self.err(p.line, name, format!("expected a <float>, got <{}>", p.prop.kind()))),
+        }
+    }
+
+    fn integer(&mut self, name: &'static str) -> Result<Option<(i64, u32)>, Error> {
+        match self.get(name) {
+            None => Ok(None),
+            Some(Named { prop: Prop::Int(i), line, .. }) => Ok(Some((*i, *line))),
+            Some(p) => Err(self.err(p.line, name, format!("expected an <integer>, got <{}>", p.prop.kind()))),
+        }
+    }
+
+    fn transform(&mut self, name: &'static str) -> Result<Option<(Mat4, u32)>, Error> {
+        match self.get(name) {
+            None => Ok(None),
+            Some(Named { prop: Prop::Transform(m), line, .. }) => Ok(Some((*m, *line))),
+            Some(p) => Err(self.err(p.line, name, format!("expected a <transform>, got <{}>", p.prop.kind()))),
+        }
+    }
+
+    /// The unnamed children (nested objects and references) not read yet.
+    fn children(&mut self) -> Vec<&'a Named> {
+        let mut out = Vec::new();
+        for (i, p) in self.obj.props.iter().enumerate() {
+            if !self.used[i] && (p.name.is_none() || matches!(p.prop, Prop::Object(_) | Prop::Ref(_))) {
+                self.used[i] = true;
+                out.push(p);
+            }
+        }
+        out
+    }
+
+    /// Fails on (or, leniently, warns of) a property no one read.
+    fn finish(self, m: &mut Mapper) -> Result<(), Error> {
+        for (i, p) in self.obj.props.iter().enumerate() {
+            if self.used[i] {
+                continue;
+            }
+            let name = p.name.clone().unwrap_or_else(|| format!("<{}>", p.prop.kind()));
+            let mut accepted = self.accepted.clone();
+            accepted.sort_unstable();
+            accepted.dedup();
+            let accepted = if accepted.is_empty() { "none".to_string() } else { accepted.join(", ") };
+            let why = format!("{} does not take `{name}`; it accepts: {accepted}", self.obj.shown());
+            if m.lenient {
+                m.warnings.insert(format!("{}:{}: {why} (ignored)", self.obj.file, p.line));
+            } else {
+                return Err(self.err(p.line, &name, why));
+            }
+        }
+        Ok(())
+    }
+}
+
+/// A property value as the description's value.
+fn prop_value(p: &Prop, line: u32) -> Value {
+    let f = |x: f64| Item { value: Value::Float(x), line };
+    match p {
+        Prop::Float(x) | Prop::Constant(x) => Value::Float(*x),
+        Prop::Int(i) => Value::Int(*i),
+        Prop::Bool(b) => Value::Bool(*b),
+        Prop::Str(s) => Value::Str(s.clone()),
+        Prop::Rgb(c) | Prop::Vec3(c) => Value::List(c.iter().map(|&x| f(x)).collect()),
+        Prop::Transform(m) => matrix_value(m, line),
+        Prop::Object(_) | Prop::Ref(_) => Value::Str(String::new()),
+    }
+}
+
+fn matrix_value(m: &Mat4, line: u32) -> Value {
+    let row = |r: &[f64; 4]| Item { value: Value::List(r.iter().map(|&x| Item { value: Value::Float(x), line }).collect()), line };
+    Value::List(m.iter().map(row).collect())
+}
+
+fn object(kind: &str, origin: Origin) -> Object {
+    Object { id: None, kind: Some(Kind { name: kind.to_string(), origin: origin.clone() }), params: Vec::new(), origin }
+}
+
+fn param(out: &mut Object, name: &str, value: Value) {
+    let origin = out.origin.clone();
+    out.params.push(Param { name: name.to_string(), value, origin });
+}
+
+fn apply(m: &Mat4, p: [f64; 3], w: f64) -> [f64; 3] {
+    let mut o = [0.0; 3];
+    for (i, x) in o.iter_mut().enumerate() {
+        *x = m[i][0] * p[0] + m[i][1] * p[1] + m[i][2] * p[2] + m[i][3] * w;
+    }
+    o
+}
+
+fn vec3(v: [f64; 3], line: u32) -> Value {
+    Value::List(v.iter().map(|&x| Item { value: Value::Float(x), line }).collect())
+}
+
+impl<'r> Mapper<'r> {
+    pub fn new(reader: &'r Reader, lenient: bool, file: &Arc<str>) -> Self {
+        let origin = Origin { file: file.clone(), line: 1, field: "sensor".into() };
+        Mapper {
+            reader,
+            lenient,
+            warnings: BTreeSet::new(),
+            ids: Vec::new(),
+            desc: SceneDesc {
+                name: None,
+                camera: Object { id: None, kind: None, params: Vec::new(), origin },
+                film: None,
+                sampler: None,
+                integrator: None,
+                materials: Vec::new(),
+                shapes: Vec::new(),
+                lights: Vec::new(),
+                background: None,
+                files: Vec::new(),
+                warnings: Vec::new(),
+            },
+        }
+    }
+
+    /// The description of the scene whose root element is `root`.
+    pub fn scene(mut self, root: &Element) -> Result<(SceneDesc, BTreeSet<String>), Error> {
+        let mut objs = Vec::with_capacity(root.children.len());
+        for c in &root.children {
+            if !super::props::OBJECT_TAGS.contains(&c.tag.as_str()) {
+                return Err(c.error(
+                    c.tag.clone(),
+                    format!("unexpected {} in <scene>: only objects (bsdf, shape, emitter, sensor, integrator, …) go here", c.shown()),
+                ));
+            }
+            objs.push(Obj::read(c)?);
+        }
+        for o in &objs {
+            if let Some(id) = &o.id {
+                if let Some((_, prev)) = self.ids.iter().find(|(k, _)| k == id) {
+                    return Err(o.error_at(
+                        o.line,
+                        format!("{}.id", o.tag),
+                        format!("id `{id}` is already used by {} at line {}", prev.shown(), prev.line),
+                    ));
+                }
+                self.ids.push((id.clone(), o.clone()));
+            }
+        }
+        let mut sensor = false;
+        let (mut shapes, mut emitters) = (0, 0);
+        for o in &objs {
+            match o.tag.as_str() {
+                "integrator" => {
+                    if self.desc.integrator.is_some() {
+                        return Err(o.error_at(o.line, "integrator", "a scene takes one <integrator>"));
+                    }
+                    let i = self.integrator(o, "integrator")?;
+                    self.desc.integrator = Some(i);
+                }
+                "sensor" => {
+                    if sensor {
+                        return Err(o.error_at(o.line, "sensor", "mcrt renders one <sensor>; the scene has several"));
+                    }
+                    sensor = true;
+                    self.sensor(o)?;
+                }
+                "bsdf" => {
+                    let id = o.id.clone().unwrap_or_else(|| format!("bsdf{}", self.desc.materials.len()));
+                    let field = format!("bsdf.{id}");
+                    let mut m = self.bsdf(o, &field)?;
+                    m.id = Some(id);
+                    self.desc.materials.push(m);
+                }
+                "shape" => {
+                    let s = self.shape(o, &format!("shape[{shapes}]"))?;
+                    shapes += 1;
+                    self.desc.shapes.extend(s);
+                }
+                "emitter" => {
+                    self.emitter(o, &format!("emitter[{emitters}]"))?;
+                    emitters += 1;
+                }
+                "texture" => return Err(self.unsupported(o, "texture", "textures are not supported yet")),
+                _ => return Err(o.error_at(o.line, o.tag.clone(), format!("{} is not supported at the top of a scene", o.shown()))),
+            }
+        }
+        if !sensor {
+            return Err(Error::scene(&root.file, root.line as usize, "scene", "the scene has no <sensor>: mcrt needs a camera"));
+        }
+        if self.desc.integrator.is_none() {
+            // Mitsuba's default: a path tracer with its default parameters
+            let origin = Origin { file: root.file.clone(), line: root.line, field: "integrator".into() };
+            self.desc.integrator = Some(object("path", origin));
+        }
+        Ok((self.desc, self.warnings))
+    }
+
+    fn unsupported(&self, o: &Obj, what: &str, why: &str) -> Error {
+        o.error_at(o.line, what.to_string(), format!("{}: {why}", o.shown()))
+    }
+
+    fn integrator(&mut self, o: &Obj, field: &str) -> Result<Object, Error> {
+        let mut p = Props::new(o, field);
+        let mut out = object(&o.kind, p.here());
+        match o.kind.as_str() {
+            "path" => {
+                p.pass("max_depth", "max_depth", &mut out)?;
+                p.pass("rr_depth", "rr_depth", &mut out)?;
+                p.pass("hide_emitters", "hide_emitters", &mut out)?;
+            }
+            "direct" => {
+                // Mitsuba weighs the two strategies by the power heuristic, each pdf times
+                // its sample count: mcrt's multi-sample MIS with beta = 2
+                param(&mut out, "heuristic", Value::Str("power".into()));
+                param(&mut out, "mis", Value::Str("multi".into()));
+                let shading = p.integer("shading_samples")?.map(|(n, _)| n);
+                let count = |p: &mut Props, name: &'static str| -> Result<i64, Error> {
+                    Ok(p.integer(name)?.map(|(n, _)| n).or(shading).unwrap_or(1))
+                };
+                let (l, b) = (count(&mut p, "emitter_samples")?, count(&mut p, "bsdf_samples")?);
+                let strategy = match (l, b) {
+                    (0, 0) => return Err(p.err(o.line, "emitter_samples", "emitter_samples and bsdf_samples are both 0")),
+                    (_, 0) => "light",
+                    (0, _) => "bsdf",
+                    _ => "mis",
+                };
+                param(&mut out, "strategy", Value::Str(strategy.into()));
+                param(&mut out, "light_samples", Value::Int(l.max(1)));
+                param(&mut out, "bsdf_samples", Value::Int(b.max(1)));
+                p.pass("hide_emitters", "hide_emitters", &mut out)?;
+            }
+            "moment" => {
+                let kids = p.children();
+                let nested: Vec<&Obj> = kids.iter().filter_map(|n| if let Prop::Object(o) = &n.prop { Some(&**o) } else { None }).collect();
+                let [inner] = nested.as_slice() else {
+                    return Err(p.err(o.line, "integrator", "<integrator type=\"moment\"> takes exactly one nested integrator"));
+                };
+                let inner = self.integrator(inner, &format!("{field}.integrator"))?;
+                p.finish(self)?;
+                return Ok(inner);
+            }
+            k => {
+                return Err(self.unsupported(o, field, &format!("integrator `{k}` is not supported; supported: path, direct, moment")));
+            }
+        }
+        p.finish(self)?;
+        Ok(out)
+    }
+
+    fn sensor(&mut self, o: &Obj) -> Result<(), Error> {
+        let mut p = Props::new(o, "sensor");
+        if o.kind != "perspective" {
+            return Err(self.unsupported(o, "sensor", &format!("sensor `{}` is not supported; supported: perspective", o.kind)));
+        }
+        let mut cam = object("perspective", p.here());
+        let (m, line) = p.transform("to_world")?.unwrap_or((super::props::IDENTITY, o.line));
+        // camera space looks along +z with +y up; mcrt's camera is given by the same frame
+        let origin = apply(&m, [0.0; 3], 1.0);
+        let dir = apply(&m, [0.0, 0.0, 1.0], 0.0);
+        let up = apply(&m, [0.0, 1.0, 0.0], 0.0);
+        let det = {
+            let c = |i: usize, j: usize| m[i][j];
+            c(0, 0) * (c(1, 1) * c(2, 2) - c(1, 2) * c(2, 1)) - c(0, 1) * (c(1, 0) * c(2, 2) - c(1, 2) * c(2, 0))
+                + c(0, 2) * (c(1, 0) * c(2, 1) - c(1, 1) * c(2, 0))
+        };
+        if det <= 0.0 {
+            return Err(p.err(line, "to_world", "a mirroring camera transform (negative determinant) is not supported yet"));
+        }
+        let to = Origin { file: o.file.clone(), line, field: "sensor.to_world".into() };
+        for (name, v) in [("origin", origin), ("target", [origin[0] + dir[0], origin[1] + dir[1], origin[2] + dir[2]]), ("up", up)] {
+            cam.params.push(Param { name: name.into(), value: vec3(v, line), origin: to.clone() });
+        }
+        match (p.get("fov").is_some(), p.get("focal_length").is_some()) {
+            (true, true) => return Err(p.err(o.line, "fov", "give `fov` or `focal_length`, not both")),
+            (true, false) => p.pass("fov", "fov", &mut cam)?,
+            (false, true) => return Err(p.err(o.line, "focal_length", "`focal_length` is not supported yet; give `fov`")),
+            (false, false) => return Err(p.err(o.line, "fov", "give the field of view `fov` (mcrt has no focal_length default yet)")),
+        }
+        match p.string("fov_axis")? {
+            Some((a, line)) => cam.params.push(Param { name: "fov_axis".into(), value: Value::Str(a), origin: p.origin("fov_axis", line) }),
+            None => param(&mut cam, "fov_axis", Value::Str("x".into())),
+        }
+        match p.number("near_clip")? {
+            Some((x, line)) => {
+                cam.params.push(Param { name: "near_clip".into(), value: Value::Float(x), origin: p.origin("near_clip", line) })
+            }
+            None => param(&mut cam, "near_clip", Value::Float(0.01)),
+        }
+        match p.number("far_clip")? {
+            Some((x, line)) => {
+                cam.params.push(Param { name: "far_clip".into(), value: Value::Float(x), origin: p.origin("far_clip", line) })
+            }
+            None => param(&mut cam, "far_clip", Value::Float(10000.0)),
+        }
+        self.desc.camera = cam;
+        let (mut film, mut sampler) = (None, None);
+        for n in p.children() {
+            match &n.prop {
+                Prop::Object(c) if c.tag == "film" && film.is_none() => film = Some(self.film(c)?),
+                Prop::Object(c) if c.tag == "sampler" && sampler.is_none() => sampler = Some(self.sampler(c)?),
+                Prop::Object(c) => {
+                    return Err(c.error_at(c.line, "sensor", format!("unexpected {} in <sensor> (one film and one sampler)", c.shown())))
+                }
+                _ => return Err(p.err(n.line, "sensor", "unexpected reference in <sensor>")),
+            }
+        }
+        p.finish(self)?;
+        // Mitsuba's defaults: a 768 x 576 hdrfilm with a gaussian filter, 4 independent samples
+        self.desc.film = Some(match film {
+            Some(f) => f,
+            None => {
+                let mut f = object("hdrfilm", Origin { field: "sensor.film".into(), ..self.desc.camera.origin.clone() });
+                f.kind = None;
+                param(&mut f, "width", Value::Int(768));
+                param(&mut f, "height", Value::Int(576));
+                param(&mut f, "filter", Value::Str("gaussian".into()));
+                f
+            }
+        });
+        self.desc.sampler = Some(match sampler {
+            Some(s) => s,
+            None => {
+                let mut s = object("independent", Origin { field: "sensor.sampler".into(), ..self.desc.camera.origin.clone() });
+                param(&mut s, "spp", Value::Int(4));
+                s
+            }
+        });
+        Ok(())
+    }
+
+    fn film(&mut self, o: &Obj) -> Result<Object, Error> {
+        let mut p = Props::new(o, "sensor.film");
+        if o.kind != "hdrfilm" {
+            return Err(self.unsupported(o, "sensor.film", &format!("film `{}` is not supported; supported: hdrfilm", o.kind)));
+        }
+        let mut f = object("hdrfilm", p.here());
+        f.kind = None;
+        for (name, default) in [("width", 768), ("height", 576)] {
+            match p.get(name) {
+                Some(n) => {
+                    let v = p.value(n)?;
+                    f.params.push(Param { name: name.into(), value: v, origin: p.origin(name, n.line) });
+                }
+                None => param(&mut f, name, Value::Int(default)),
+            }
+        }
+        // the output format is chosen by the output file's name
+        for k in ["file_format", "component_format", "banner", "compensate"] {
+            p.ignore(k);
+        }
+        for k in ["crop_offset_x", "crop_offset_y", "crop_width", "crop_height", "pixel_format", "sample_border"] {
+            p.pass(k, k, &mut f)?;
+        }
+        let mut filter = None;
+        for n in p.children() {
+            match &n.prop {
+                Prop::Object(c) if c.tag == "rfilter" && filter.is_none() => filter = Some(self.rfilter(c)?),
+                _ => return Err(p.err(n.line, "film", "unexpected object in <film> (one rfilter)")),
+            }
+        }
+        let filter = filter.unwrap_or(Value::Str("gaussian".into()));
+        param(&mut f, "filter", filter);
+        p.finish(self)?;
+        Ok(f)
+    }
+
+    fn rfilter(&mut self, o: &Obj) -> Result<Value, Error> {
+        let mut p = Props::new(o, "sensor.film.rfilter");
+        let v = match o.kind.as_str() {
+            "box" | "tent" => Value::Str(o.kind.clone()),
+            "gaussian" => match p.number("stddev")? {
+                None => Value::Str("gaussian".into()),
+                Some((s, line)) => Value::Table(vec![
+                    ("type".into(), Item { value: Value::Str("gaussian".into()), line: o.line }),
+                    ("stddev".into(), Item { value: Value::Float(s), line }),
+                ]),
+            },
+            k => return Err(self.unsupported(o, "rfilter", &format!("filter `{k}` is not supported; supported: box, tent, gaussian"))),
+        };
+        p.finish(self)?;
+        Ok(v)
+    }
+
+    fn sampler(&mut self, o: &Obj) -> Result<Object, Error> {
+        let mut p = Props::new(o, "sensor.sampler");
+        let (n, line) = p.integer("sample_count")?.unwrap_or((4, o.line));
+        // the seed shifts the noise only; mcrt's comes from the command line
+        p.ignore("seed");
+        p.ignore("jitter");
+        let square = (n as f64).sqrt().round() as i64;
+        let kind = match o.kind.as_str() {
+            "independent" => "independent",
+            "stratified" => "stratified",
+            // low-discrepancy and jittered patterns: the closest mcrt has
+            "multijitter" | "ldsampler" | "orthogonal" if square * square == n => "stratified",
+            "multijitter" | "ldsampler" | "orthogonal" => "independent",
+            k => {
+                return Err(self.unsupported(
+                    o,
+                    "sampler",
+                    &format!("sampler `{k}` is not supported; supported: independent, stratified, multijitter, ldsampler, orthogonal"),
+                ));
+            }
+        };
+        p.ignore("scramble_seed");
+        p.ignore("strength");
+        let mut s = object(kind, p.here());
+        s.params.push(Param { name: "spp".into(), value: Value::Int(n), origin: p.origin("sample_count", line) });
+        p.finish(self)?;
+        Ok(s)
+    }
+
+    /// The material `o` describes (its id is set by the caller).
+    fn bsdf(&mut self, o: &Obj, field: &str) -> Result<Object, Error> {
+        let mut p = Props::new(o, field);
+        let mut out = object(&o.kind, p.here());
+        match o.kind.as_str() {
+            "diffuse" => p.pass("reflectance", "reflectance", &mut out)?,
+            "conductor" | "roughconductor" => {
+                if let Some((m, line)) = p.string("material")? {
+                    if m != "none" {
+                        return self.lenient_bsdf(
+                            o,
+                            field,
+                            &format!("conductor `material` `{m}` (a Fresnel term) is not supported yet; `none` is"),
+                            line,
+                        );
+                    }
+                }
+                if let Some(n) = p.get("eta").or_else(|| p.get("k")) {
+                    let line = n.line;
+                    return self.lenient_bsdf(o, field, "conductors with `eta` / `k` are not supported yet", line);
+                }
+                if o.kind == "conductor" {
+                    out.kind.as_mut().unwrap().name = "mirror".into();
+                    p.pass("specular_reflectance", "reflectance", &mut out)?;
+                } else {
+                    let dist = p.string("distribution")?;
+                    if dist.as_ref().is_none_or(|(d, _)| d != "ggx") {
+                        let line = dist.as_ref().map_or(o.line, |d| d.1);
+                        let d = dist.map_or("beckmann (Mitsuba's default)".to_string(), |d| d.0);
+                        return self.lenient_bsdf(o, field, &format!("microfacet distribution {d} is not supported yet; ggx is"), line);
+                    }
+                    match (p.number("alpha_u")?, p.number("alpha_v")?) {
+                        (Some((u, lu)), Some((v, _))) => {
+                            if u != v {
+                                return self.lenient_bsdf(o, field, "anisotropic roughness (alpha_u ≠ alpha_v) is not supported yet", lu);
+                            }
+                            out.params.push(Param { name: "alpha".into(), value: Value::Float(u), origin: p.origin("alpha_u", lu) });
+                        }
+                        (None, None) => p.pass("alpha", "alpha", &mut out)?,
+                        _ => return Err(p.err(o.line, "alpha_u", "give both alpha_u and alpha_v")),
+                    }
+                    // visible-normal sampling changes the noise, not the mean
+                    p.ignore("sample_visible");
+                    p.pass("specular_reflectance", "specular_reflectance", &mut out)?;
+                }
+            }
+            "dielectric" => {
+                for (name, default) in [("int_ior", "bk7"), ("ext_ior", "air")] {
+                    let (v, line) = match p.get(name) {
+                        None => (ior(default).unwrap_or(1.0), o.line),
+                        Some(Named { prop: Prop::Str(s), line, .. }) => match ior(s) {
+                            Some(v) => (v, *line),
+                            None => {
+                                let names: Vec<&str> = IORS.iter().map(|x| x.0).collect();
+                                return Err(p.err(*line, name, format!("unknown material `{s}`; known: {}", names.join(", "))));
+                            }
+                        },
+                        Some(Named { prop: Prop::Float(x) | Prop::Constant(x), line, .. }) => (*x, *line),
+                        Some(Named { prop: Prop::Int(i), line, .. }) => (*i as f64, *line),
+                        Some(n) => {
+                            return Err(p.err(n.line, name, format!("expected a <float> or a material name, got <{}>", n.prop.kind())))
+                        }
+                    };
+                    out.params.push(Param { name: name.into(), value: Value::Float(v), origin: p.origin(name, line) });
+                }
+                p.pass("specular_reflectance", "specular_reflectance", &mut out)?;
+                p.pass("specular_transmittance", "specular_transmittance", &mut out)?;
+            }
+            k => {
+                let supported = "diffuse, conductor, roughconductor, dielectric";
+                return self.lenient_bsdf(o, field, &format!("BSDF `{k}` is not supported yet; supported: {supported}"), o.line);
+            }
+        }
+        p.finish(self)?;
+        Ok(out)
+    }
+
+    /// Under `lenient`, grey diffuse for a BSDF mcrt cannot render (one warning per kind);
+    /// otherwise the error.
+    fn lenient_bsdf(&mut self, o: &Obj, field: &str, why: &str, line: u32) -> Result<Object, Error> {
+        if !self.lenient {
+            return Err(o.error_at(line, field.to_string(), format!("{}: {why}", o.shown())));
+        }
+        self.warnings.insert(format!("{}: {why}; rendered as grey diffuse", o.shown()));
+        let mut out = object("diffuse", Origin { file: o.file.clone(), line: o.line, field: field.to_string() });
+        param(&mut out, "reflectance", Value::Float(0.5));
+        Ok(out)
+    }
+
+    fn material_ref(&mut self, id: &str, line: u32, p: &Props) -> Result<String, Error> {
+        match self.ids.iter().find(|(k, _)| k == id) {
+            Some((_, o)) if o.tag == "bsdf" => Ok(id.to_string()),
+            Some((_, o)) => Err(p.err(line, "ref", format!("`{id}` is {}, not a bsdf", o.shown()))),
+            None => Err(p.err(line, "ref", format!("no object has id `{id}`"))),
+        }
+    }
+
+    /// The shapes `o` describes (none when it is left out).
+    fn shape(&mut self, o: &Obj, field: &str) -> Result<Vec<Object>, Error> {
+        let mut p = Props::new(o, field);
+        let mut out = object(&o.kind, p.here());
+        match o.kind.as_str() {
+            "obj" | "ply" | "serialized" => {
+                let Some((file, line)) = p.string("filename")? else {
+                    return Err(p.err(o.line, "filename", format!("{} needs a `filename`", o.shown())));
+                };
+                let path = self.reader.resolve(&file).map_err(|why| p.err(line, "filename", why))?;
+                out.params.push(Param {
+                    name: "file".into(),
+                    value: Value::Str(path.display().to_string()),
+                    origin: p.origin("filename", line),
+                });
+                for k in ["face_normals", "flip_tex_coords", "shape_index"] {
+                    p.pass(k, k, &mut out)?;
+                }
+            }
+            "sphere" => {
+                p.pass("center", "center", &mut out)?;
+                p.pass("radius", "radius", &mut out)?;
+            }
+            "rectangle" | "disk" | "cube" => {}
+            k => {
+                return Err(self.unsupported(
+                    o,
+                    field,
+                    &format!("shape `{k}` is not supported yet; supported: obj, ply, serialized, sphere, rectangle, disk, cube"),
+                ));
+            }
+        }
+        p.pass("to_world", "to_world", &mut out)?;
+        p.pass("flip_normals", "flip_normals", &mut out)?;
+        let mut material = None;
+        let mut emitter = None;
+        for n in p.children() {
+            let dup = |what: &str| p.err(n.line, what, format!("{} has more than one {what}", o.shown()));
+            match &n.prop {
+                Prop::Ref(id) => {
+                    if material.is_some() {
+                        return Err(dup("bsdf"));
+                    }
+                    material = Some((self.material_ref(id, n.line, &p)?, n.line));
+                }
+                Prop::Object(c) if c.tag == "bsdf" => {
+                    if material.is_some() {
+                        return Err(dup("bsdf"));
+                    }
+                    let id = c.id.clone().unwrap_or_else(|| format!("{}.bsdf", field));
+                    let mut m = self.bsdf(c, &format!("{field}.bsdf"))?;
+                    m.id = Some(id.clone());
+                    self.desc.materials.push(m);
+                    material = Some((id, n.line));
+                }
+                Prop::Object(c) if c.tag == "emitter" => {
+                    if emitter.is_some() {
+                        return Err(dup("emitter"));
+                    }
+                    emitter = self.area(c, &format!("{field}.emitter"))?;
+                }
+                Prop::Object(c) => return Err(c.error_at(c.line, field.to_string(), format!("unexpected {} in {}", c.shown(), o.shown()))),
+                other => return Err(p.err(n.line, field, format!("a <{}> needs a `name`", other.kind()))),
+            }
+        }
+        if let Some((id, line)) = material {
+            out.params.push(Param { name: "material".into(), value: Value::Ref(id), origin: p.origin("bsdf", line) });
+        }
+        if let Some(e) = emitter {
+            out.params.push(Param { name: "emitter".into(), value: e, origin: p.origin("emitter", o.line) });
+        }
+        p.finish(self)?;
+        Ok(vec![out])
+    }
+
+    /// An area emitter on a shape, as the inline table of the shape's `emitter`.
+    fn area(&mut self, o: &Obj, field: &str) -> Result<Option<Value>, Error> {
+        if o.kind != "area" {
+            return self.lenient_emitter(o, field, &format!("emitter `{}` on a shape is not supported; area is", o.kind)).map(|_| None);
+        }
+        let mut p = Props::new(o, field);
+        let mut entries = vec![("type".to_string(), Item { value: Value::Str("area".into()), line: o.line })];
+        let Some(n) = p.get("radiance") else { return Err(p.err(o.line, "radiance", "an area emitter needs `radiance`")) };
+        entries.push(("radiance".into(), Item { value: p.value(n)?, line: n.line }));
+        p.finish(self)?;
+        Ok(Some(Value::Table(entries)))
+    }
+
+    fn lenient_emitter(&mut self, o: &Obj, field: &str, why: &str) -> Result<(), Error> {
+        if !self.lenient {
+            return Err(o.error_at(o.line, field.to_string(), format!("{}: {why}", o.shown())));
+        }
+        self.warnings.insert(format!("{}: {why}; left out", o.shown()));
+        Ok(())
+    }
+
+    fn emitter(&mut self, o: &Obj, field: &str) -> Result<(), Error> {
+        let mut p = Props::new(o, field);
+        match o.kind.as_str() {
+            "point" => {
+                let mut out = object("point", p.here());
+                let pos = p.get("position");
+                let tw = p.transform("to_world")?;
+                let (v, line) = match (pos, tw) {
+                    (Some(_), Some((_, line))) => return Err(p.err(line, "to_world", "give `position` or `to_world`, not both")),
+                    (Some(Named { prop: Prop::Vec3(v), line, .. }), None) => (*v, *line),
+                    (Some(n), None) => return Err(p.err(n.line, "position", format!("expected a <point>, got <{}>", n.prop.kind()))),
+                    (None, Some((m, line))) => (apply(&m, [0.0; 3], 1.0), line),
+                    (None, None) => ([0.0; 3], o.line),
+                };
+                out.params.push(Param { name: "position".into(), value: vec3(v, line), origin: p.origin("position", line) });
+                match p.get("intensity") {
+                    Some(n) => {
+                        let v = p.value(n)?;
+                        out.params.push(Param { name: "intensity".into(), value: v, origin: p.origin("intensity", n.line) });
+                    }
+                    None => param(&mut out, "intensity", Value::Float(1.0)),
+                }
+                p.finish(self)?;
+                self.desc.lights.push(out);
+            }
+            "constant" | "envmap" => {
+                if self.desc.background.is_some() {
+                    return Err(p.err(o.line, field, "mcrt takes one environment emitter (constant or envmap); the scene has several"));
+                }
+                let mut out = object(&o.kind, p.here());
+                if o.kind == "constant" {
+                    match p.get("radiance") {
+                        Some(n) => {
+                            let v = p.value(n)?;
+                            out.params.push(Param { name: "radiance".into(), value: v, origin: p.origin("radiance", n.line) });
+                        }
+                        None => param(&mut out, "radiance", Value::Float(1.0)),
+                    }
+                } else {
+                    let Some((file, line)) = p.string("filename")? else {
+                        return Err(p.err(o.line, "filename", "an envmap needs a `filename`"));
+                    };
+                    let path = self.reader.resolve(&file).map_err(|why| p.err(line, "filename", why))?;
+                    out.params.push(Param {
+                        name: "file".into(),
+                        value: Value::Str(path.display().to_string()),
+                        origin: p.origin("filename", line),
+                    });
+                    p.pass("scale", "scale", &mut out)?;
+                    p.pass("to_world", "to_world", &mut out)?;
+                    p.ignore("filter_type");
+                }
+                p.finish(self)?;
+                self.desc.background = Some(out);
+            }
+            k => self.lenient_emitter(
+                o,
+                field,
+                &format!("emitter `{k}` is not supported yet; supported: point, constant, envmap, and area on shapes"),
+            )?,
+        }
+        Ok(())
+    }
+}
+
+fn ior(name: &str) -> Option<f64> {
+    IORS.iter().find(|(n, _)| *n == name).map(|(_, v)| *v)
+}
