@@ -5,18 +5,26 @@
 //! it looks up pixel `(u W, v H)` with `u = 1/2 + φ/(2π)`, `v = θ/π` (the top row is straight
 //! up, the centre column looks along −z). Pixels are piecewise constant.
 //!
+//! **Orientation and filtering.** `to_world` (a rotation) turns the map: a world direction
+//! is looked up at `to_worldᵀ d`. Pixels are piecewise constant (`filter = "nearest"`), or
+//! interpolated bilinearly as Mitsuba's `envmap` does (`"bilinear"`): along `u` between
+//! pixel centres `(i + ½)/W`, wrapping around, along `v` between rows placed at `j/(H − 1)`
+//! (the first row at the top pole, the last at the bottom). Sampling follows the pixels
+//! either way; its density is what the estimators divide by, so both are unbiased.
+//!
 //! **Sampling.** A pixel is chosen with probability proportional to its luminance times
 //! `sin θ` of its row (the solid angle a row covers), a point uniform inside it, so the
 //! density in `(u, v)` is `p_uv = P(pixel) W H` and per unit solid angle
 //! `p(ω) = p_uv / (2π² sin θ)`.
 //!
 //! ```toml
-//! background = { type = "envmap", file = "sky.exr", scale = 1.0 }
+//! background = { type = "envmap", file = "sky.exr", scale = 1.0, filter = "nearest", to_world = [{ rotate = { axis = [0, 1, 0], angle = 90 } }] }
 //! ```
 
 use super::LightSample;
 use crate::math::{Rgb, Vec2, Vec3};
 use crate::sampling::distrib::Distribution2D;
+use glam::Mat3;
 use std::f32::consts::PI;
 
 #[derive(Clone, Debug)]
@@ -26,6 +34,9 @@ pub struct EnvMap {
     texels: Vec<Rgb>,
     dist: Option<Distribution2D>,
     mean_radiance: f32,
+    /// World to map directions and back (`None`: the map is not turned).
+    rotation: Option<(Mat3, Mat3)>,
+    bilinear: bool,
 }
 
 impl EnvMap {
@@ -45,7 +56,48 @@ impl EnvMap {
             }
         }
         let dist = Distribution2D::new(&weights, width, height);
-        EnvMap { width, height, texels, dist, mean_radiance: (mean / solid.max(1e-30)) as f32 }
+        EnvMap { width, height, texels, dist, mean_radiance: (mean / solid.max(1e-30)) as f32, rotation: None, bilinear: false }
+    }
+
+    /// The map turned by the rotation `to_world` (orthonormal, determinant 1).
+    pub fn rotated(mut self, to_world: Mat3) -> Self {
+        self.rotation = Some((to_world.transpose(), to_world));
+        self
+    }
+
+    /// The map interpolated bilinearly between pixels, as Mitsuba's `envmap`.
+    pub fn bilinear(mut self) -> Self {
+        self.bilinear = true;
+        self
+    }
+
+    #[inline]
+    fn local(&self, d: Vec3) -> Vec3 {
+        match &self.rotation {
+            Some((to_local, _)) => *to_local * d,
+            None => d,
+        }
+    }
+
+    #[inline]
+    fn texel(&self, x: usize, y: usize) -> Rgb {
+        self.texels[y * self.width + x]
+    }
+
+    /// Mitsuba's bilinear lookup at `uv`.
+    fn interpolated(&self, uv: Vec2) -> Rgb {
+        let (w, h) = (self.width, self.height);
+        let x = uv.x * w as f32 - 0.5;
+        let x0 = x.floor();
+        let tx = x - x0;
+        let i0 = (x0 as i64).rem_euclid(w as i64) as usize;
+        let i1 = (i0 + 1) % w;
+        let y = (uv.y * (h - 1) as f32).clamp(0.0, (h - 1) as f32);
+        let j0 = (y.floor() as usize).min(h - 1);
+        let ty = y - j0 as f32;
+        let j1 = (j0 + 1).min(h - 1);
+        let row = |j: usize| self.texel(i0, j) * (1.0 - tx) + self.texel(i1, j) * tx;
+        row(j0) * (1.0 - ty) + row(j1) * ty
     }
 
     #[inline]
@@ -65,8 +117,12 @@ impl EnvMap {
     /// Radiance arriving from direction `d` (unit, pointing away from the scene).
     #[inline]
     pub fn le(&self, d: Vec3) -> Rgb {
-        let (x, y) = self.texel_of(Self::to_uv(d));
-        self.texels[y * self.width + x]
+        let uv = Self::to_uv(self.local(d));
+        if self.bilinear {
+            return self.interpolated(uv);
+        }
+        let (x, y) = self.texel_of(uv);
+        self.texel(x, y)
     }
 
     #[inline(never)]
@@ -80,23 +136,20 @@ impl EnvMap {
             return None;
         }
         let (sp, cp) = phi.sin_cos();
-        let wi = Vec3::new(st * sp, ct, -st * cp);
+        let local = Vec3::new(st * sp, ct, -st * cp);
+        let wi = match &self.rotation {
+            Some((_, to_world)) => *to_world * local,
+            None => local,
+        };
         let pdf = p * (self.width * self.height) as f32 / (2.0 * PI * PI * st);
-        Some(LightSample {
-            wi,
-            dist: f32::INFINITY,
-            p: Vec3::ZERO,
-            n: Vec3::ZERO,
-            li: self.texels[y * self.width + x],
-            pdf,
-            is_delta: false,
-        })
+        let li = if self.bilinear { self.interpolated(uv) } else { self.texel(x, y) };
+        Some(LightSample { wi, dist: f32::INFINITY, p: Vec3::ZERO, n: Vec3::ZERO, li, pdf, is_delta: false })
     }
 
     #[inline]
     pub fn pdf_li(&self, wi: Vec3) -> f32 {
         let Some(dist) = &self.dist else { return 0.0 };
-        let uv = Self::to_uv(wi);
+        let uv = Self::to_uv(self.local(wi));
         let st = (PI * uv.y).sin();
         if st <= 0.0 {
             return 0.0;

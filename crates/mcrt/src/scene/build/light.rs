@@ -48,7 +48,12 @@ pub const BACKGROUNDS: &[KindDef<Option<Light>, Files>] = &[
     },
     KindDef {
         name: "envmap",
-        params: &[Param::new("file", Ty::Str, Required), Param::new("scale", Ty::Float(NON_NEGATIVE), Num(1.0))],
+        params: &[
+            Param::new("file", Ty::Str, Required),
+            Param::new("scale", Ty::Float(NON_NEGATIVE), Num(1.0)),
+            Param::new("to_world", Ty::Transform, Absent),
+            Param::new("filter", Ty::Name(&["nearest", "bilinear"], "filter"), Name("nearest")),
+        ],
         build: envmap,
     },
 ];
@@ -71,7 +76,21 @@ fn envmap(a: &Args, files: &mut Files) -> Result<Option<Light>, Error> {
     }
     let scale = a.float("scale");
     rgb.iter_mut().for_each(|v| *v *= scale);
-    Ok(Some(Light::EnvMap(EnvMap::new(w as usize, h as usize, &rgb))))
+    let mut map = EnvMap::new(w as usize, h as usize, &rgb);
+    if a.given("to_world").is_some() {
+        // directions only: the rotation part, which must be one (no scale, no mirror)
+        let t = a.transform("to_world");
+        let m = glam::Mat3::from_mat4(t.m);
+        let ortho = (m.transpose() * m - glam::Mat3::IDENTITY).to_cols_array().iter().all(|x| x.abs() < 1e-4);
+        if !ortho || m.determinant() < 0.0 {
+            return a.err("to_world", "an environment map's transform must be a rotation (no scale or mirror)");
+        }
+        map = map.rotated(m);
+    }
+    if a.name("filter") == "bilinear" {
+        map = map.bilinear();
+    }
+    Ok(Some(Light::EnvMap(map)))
 }
 
 /// The environment light `obj` describes, if it gives any light.

@@ -792,8 +792,14 @@ impl<'r> Mapper<'r> {
                         origin: p.origin("filename", line),
                     });
                     p.pass("scale", "scale", &mut out)?;
-                    p.pass("to_world", "to_world", &mut out)?;
-                    p.ignore("filter_type");
+                    // Mitsuba looks a direction up at u = atan2(x, -z) / 2π, half a turn
+                    // from mcrt's u = 1/2 + atan2(x, -z) / 2π: turning the map by 180°
+                    // about y first gives Mitsuba's image
+                    let (m, line) = p.transform("to_world")?.unwrap_or((super::props::IDENTITY, o.line));
+                    let half_turn = [[-1.0, 0.0, 0.0, 0.0], [0.0, 1.0, 0.0, 0.0], [0.0, 0.0, -1.0, 0.0], [0.0, 0.0, 0.0, 1.0]];
+                    let m = super::props::mul(&m, &half_turn);
+                    out.params.push(Param { name: "to_world".into(), value: matrix_value(&m, line), origin: p.origin("to_world", line) });
+                    param(&mut out, "filter", Value::Str("bilinear".into()));
                 }
                 p.finish(self)?;
                 self.desc.background = Some(out);
