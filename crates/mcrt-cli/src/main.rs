@@ -6,6 +6,8 @@
 mod args;
 mod compare;
 mod converge;
+mod convert;
+mod info;
 mod integrate;
 mod merge;
 mod plot;
@@ -42,6 +44,10 @@ enum Command {
     Converge(converge::ConvergeArgs),
     /// Several estimators at equal time or spp, side by side on a self-contained HTML page.
     Study(study::StudyArgs),
+    /// Write a scene (a Mitsuba XML file, or TOML) as mcrt's TOML format.
+    Convert(convert::ConvertArgs),
+    /// What a scene holds: film, camera, integrator, shapes, triangles, memory, lights, bounds.
+    Info(info::InfoArgs),
 }
 
 fn main() -> ExitCode {
@@ -91,6 +97,8 @@ fn main() -> ExitCode {
         Some(Command::Merge(a)) => merge::run(a),
         Some(Command::Converge(a)) => converge::run(a),
         Some(Command::Study(a)) => study::run(a),
+        Some(Command::Convert(a)) => convert::run(a),
+        Some(Command::Info(a)) => info::run(a),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -2,13 +2,15 @@
 //! [`Scene`] the integrators query.
 //!
 //! - [`desc`]: serde structs of the TOML format (docs/scene-format.md);
-//! - [`load`]: TOML text and OBJ meshes;
+//! - [`load`]: TOML and Mitsuba XML text, OBJ meshes;
+//! - [`convert`]: a description written back as TOML (`mcrt convert`);
 //! - [`build`]: description → [`Scene`], with every check that names file, line and field;
 //! - [`builtin`]: named scenes, stored as TOML text and loaded like files;
 //! - [`integrator_spec`]: the `[integrator]` table as data, checked when it is built.
 
 pub mod build;
 pub mod builtin;
+pub mod convert;
 pub mod desc;
 pub mod integrator_spec;
 pub mod load;

@@ -1,0 +1,81 @@
+//! `mcrt info SCENE`: what a scene holds, without rendering it: film, camera, sampler and
+//! integrator, shapes by kind, triangles and the memory of meshes and BVH, materials, lights
+//! by kind, the bounding box and the files read.
+
+use crate::args::{self, XmlArgs};
+use anyhow::Result;
+use clap::Args;
+use mcrt::geometry::Prim;
+use mcrt::light::Light;
+use mcrt::memory::human_bytes;
+use std::collections::BTreeMap;
+
+#[derive(Args, Debug)]
+pub struct InfoArgs {
+    /// The scene: a Mitsuba .xml file, a .toml file or a built-in name.
+    pub scene: String,
+    #[command(flatten)]
+    pub xml: XmlArgs,
+}
+
+pub fn run(a: InfoArgs) -> Result<()> {
+    let scene = args::open_scene(&a.scene, None, &a.xml)?;
+    let spec = args::resolve_spec(&scene, None)?;
+    let integrator = mcrt::integrator::Integrator::from_spec(&spec)?;
+    println!("scene       {}", scene.name);
+    println!("film        {} x {}", scene.width, scene.height);
+    println!("sampler     {} at {} spp", mcrt::names::Named::name(scene.sampler), scene.spp);
+    let c = &scene.camera;
+    println!("camera      perspective at [{:.4}, {:.4}, {:.4}]", c.origin.x, c.origin.y, c.origin.z);
+    println!("integrator  {}", integrator.canonical());
+    let mut kinds: BTreeMap<&str, usize> = BTreeMap::new();
+    for p in scene.accel.prims() {
+        let k = match p {
+            Prim::Triangle(_) => "triangles",
+            Prim::Sphere(_) => "spheres",
+            Prim::Planar(_) => "planar",
+        };
+        *kinds.entry(k).or_default() += 1;
+    }
+    let prims: Vec<String> = kinds.iter().map(|(k, n)| format!("{n} {k}")).collect();
+    println!("shapes      {} ({})", scene.shapes.len(), if prims.is_empty() { "empty".to_string() } else { prims.join(", ") });
+    let mesh_bytes: usize =
+        scene.meshes.iter().map(|m| m.positions.len() * 12 + m.indices.len() * 12 + m.normals.as_ref().map_or(0, |n| n.len() * 12)).sum();
+    let tris: usize = scene.meshes.iter().map(|m| m.indices.len()).sum();
+    println!("meshes      {} with {} triangles, {}", scene.meshes.len(), tris, human_bytes(mesh_bytes as u64));
+    let st = scene.accel.stats();
+    println!(
+        "bvh         {} nodes, {} leaves, depth {}, {} ({} nodes + {} primitives)",
+        st.nodes,
+        st.leaves,
+        st.max_depth,
+        human_bytes((st.node_bytes + st.prim_bytes) as u64),
+        human_bytes(st.node_bytes as u64),
+        human_bytes(st.prim_bytes as u64)
+    );
+    println!("instances   0");
+    println!("textures    0");
+    println!("materials   {}", scene.materials.len());
+    let mut lights: BTreeMap<&str, usize> = BTreeMap::new();
+    for l in &scene.lights {
+        let k = match l {
+            Light::Area(_) => "area",
+            Light::Point(_) => "point",
+            Light::Background(_) => "constant background",
+            Light::EnvMap(_) => "envmap",
+        };
+        *lights.entry(k).or_default() += 1;
+    }
+    let ls: Vec<String> = lights.iter().map(|(k, n)| format!("{n} {k}")).collect();
+    println!("lights      {}", if ls.is_empty() { "none".to_string() } else { ls.join(", ") });
+    let b = &scene.bounds;
+    if b.is_empty() {
+        println!("bounds      empty");
+    } else {
+        println!("bounds      [{:.4}, {:.4}, {:.4}] to [{:.4}, {:.4}, {:.4}]", b.min.x, b.min.y, b.min.z, b.max.x, b.max.y, b.max.z);
+    }
+    for f in &scene.files {
+        println!("file        {}", f.display());
+    }
+    Ok(())
+}
