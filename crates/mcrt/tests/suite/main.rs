@@ -14,6 +14,7 @@ mod lights;
 mod mc_lab;
 mod mis_one_vs_multi;
 mod mitsuba_reference;
+mod mitsuba_scenes;
 mod render_determinism;
 mod scene_proptest;
 mod warps;

@@ -193,15 +193,23 @@ impl Reader {
         self.files.push(path);
         self.texts.push(text.clone());
         let mut root = parse_text(&text, &shown)?;
-        if root.tag == "scene" {
-            if let Some(v) = root.attr("version") {
+        // as in the scene file, the root names its version (a <scene> may leave it out)
+        match root.attr("version") {
+            Some(v) => {
                 let Some(version) = parse_version(v) else {
-                    return Err(root.error("scene.version", format!("`{v}` is not a version number of three parts")));
+                    return Err(root.error(format!("{}.version", root.tag), format!("`{v}` is not a version number of three parts")));
                 };
                 if version < (2, 0, 0) {
                     upgrade(&mut root);
                 }
+                root.attrs.retain(|(k, _)| k != "version");
             }
+            None if root.tag != "scene" => {
+                return Err(root.error(root.tag.clone(), format!("missing attribute `version` of the root element {}", root.shown())));
+            }
+            None => {}
+        }
+        if root.tag == "scene" {
             let kids = std::mem::take(&mut root.children);
             self.expand(kids, depth, includes + 1)
         } else {
@@ -406,7 +414,7 @@ mod tests {
         std::fs::write(dir.join("sub/a.xml"), r#"<scene version="3.0.0"><include filename="b.xml"/><float name="a" value="1"/></scene>"#)
             .unwrap();
         // b.xml is found from the scene's folder, not from sub/
-        std::fs::write(dir.join("b.xml"), r#"<float name="b" value="2"/>"#).unwrap();
+        std::fs::write(dir.join("b.xml"), r#"<float name="b" value="2" version="3.0.0"/>"#).unwrap();
         let main = r#"<scene version="3.0.0"><include filename="sub/a.xml"/><float name="c" value="3"/></scene>"#;
         let mut r = Reader::new(&[], &dir);
         let e = r.read_scene(main, "main.xml").unwrap();
