@@ -10,6 +10,7 @@ mod converge;
 mod faults;
 mod integrate_cli;
 mod limits;
+mod mitsuba_xml;
 mod scenes_cli;
 mod study;
 mod tutorial;
