@@ -247,12 +247,23 @@ impl Reader {
 
 /// A file's text, held against the scene size limit before it is read.
 pub fn read_text(path: &Path) -> Result<String, String> {
+    use std::io::Read;
     let limit = super::super::toml::MAX_SCENE_BYTES;
     let meta = std::fs::metadata(path).map_err(|e| format!("{}: {e}", path.display()))?;
+    if !meta.is_file() {
+        return Err(format!("{}: not a regular file", path.display()));
+    }
     if meta.len() > limit {
         return Err(format!("{}: {} bytes; the limit is {limit}", path.display(), meta.len()));
     }
-    std::fs::read_to_string(path).map_err(|e| format!("{}: {e}", path.display()))
+    // the length read is bounded too: a file may grow between the two calls
+    let mut bytes = Vec::with_capacity(meta.len() as usize);
+    let file = std::fs::File::open(path).map_err(|e| format!("{}: {e}", path.display()))?;
+    file.take(limit + 1).read_to_end(&mut bytes).map_err(|e| format!("{}: {e}", path.display()))?;
+    if bytes.len() as u64 > limit {
+        return Err(format!("{}: more than {limit} bytes", path.display()));
+    }
+    String::from_utf8(bytes).map_err(|_| format!("{}: not UTF-8 text", path.display()))
 }
 
 fn parse_version(v: &str) -> Option<(u32, u32, u32)> {
