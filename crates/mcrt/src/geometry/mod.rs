@@ -4,11 +4,13 @@
 //! - [`sphere`]: analytic spheres;
 //! - [`planar`]: rectangles and disks (a parallelogram or ellipse in a plane, from `to_world`);
 //! - [`mesh`]: triangle meshes (vertices, indices, optional normals) and the built-in cube;
+//! - [`normals`]: vertex normals for meshes without them, angle-weighted as Mitsuba's;
 //! - [`prim`]: the [`Prim`] enum over all kinds, which the BVH is built on;
 //! - [`interaction`]: what a hit tells the integrator (point, normals, shape).
 
 pub mod interaction;
 pub mod mesh;
+pub mod normals;
 pub mod planar;
 pub mod prim;
 pub mod sphere;
