@@ -26,7 +26,9 @@
 //! strings, each a `u32` length and UTF-8 bytes: the mcrt version, the scene's name, the
 //! integrator as given (`name:key=value,…`) and the integrator as built
 //! ([`Integrator::canonical`]: every option, defaults included, in alphabetical order). Then `width × height` pixels, row-major from the top-left: the sums
-//! of R, G, B (`f64`), the sums of their squares (`f64`), the count (`u64`).
+//! of R, G, B (`f64`, weighted by the filter: `Σ w L`), the sums of their squares (`f64`,
+//! `Σ w² L²`), the count (`u64`), the sum of the weights and of their squares (`f64`), the
+//! sums `Σ w² L` of R, G, B (`f64`) and the weighted sum of alpha (`f64`) (see `film`).
 //!
 //! A file is written to a temporary name beside its target (`.NAME.tmp-PID`), flushed to
 //! disk, renamed over the target, and the folder is flushed, so a checkpoint on disk is
@@ -53,10 +55,12 @@ pub const MAGIC: [u8; 8] = *b"MCRTCKPT";
 /// The format version this mcrt writes and reads.
 /// Version 2 stores the integrator as built in its canonical text
 /// ([`Integrator::canonical`]); version 1 stored a debug dump of it and is not read.
-pub const VERSION: u32 = 2;
+/// Version 3 adds the filter's weight sums and alpha to every pixel (104 bytes instead of
+/// 56); version 2 is not read.
+pub const VERSION: u32 = 3;
 const HEADER_BYTES: u64 = 24;
 const TRAILER_BYTES: u64 = 8;
-const PIXEL_BYTES: u64 = 56;
+const PIXEL_BYTES: u64 = 104;
 /// Longest string field accepted when reading.
 const MAX_STRING: usize = 1 << 16;
 /// Size of the buffers files are read and written through.
@@ -298,6 +302,9 @@ fn write_to(tmp: &Path, id: &RenderIdentity, state: &Resume, film: &Film) -> std
                 chunk.extend_from_slice(&v.to_le_bytes());
             }
             chunk.extend_from_slice(&p.count.to_le_bytes());
+            for v in [p.weight, p.weight_sq].iter().chain(&p.sum_w2).chain([&p.alpha]) {
+                chunk.extend_from_slice(&v.to_le_bytes());
+            }
         }
         w.put(&chunk)?;
     }

@@ -17,6 +17,8 @@
 //! (its pixel gets a zero sample in its place) and the first few are reported, ordered by
 //! (sample index, row, column), so the list is the same for any thread count and pass split.
 
+mod splat;
+
 use crate::error::{Error, Setting, Text};
 use crate::film::{Film, PixelSums};
 use crate::integrator::{Integrator, TraceStats};
@@ -185,14 +187,31 @@ pub fn sampler_for(settings: &RenderSettings) -> Sampler {
     Sampler::new(settings.sampler, settings.seed, planned_spp(settings.budget))
 }
 
-/// Starts sample `s` of pixel `(x, y)` and returns its camera ray (with the film position it
-/// goes through). The render loop and `--debug-sample` both start a sample here.
+/// Starts sample `s` of pixel `(x, y)` of the image (the crop window) and returns its camera
+/// ray with the position it goes through on the full film. The sample's streams are keyed by
+/// the pixel's place in the full film, so a crop is a window of the whole image (with the box
+/// filter). A camera with a lens draws its aperture point from the two dimensions right
+/// after the film position; the others draw nothing more. The render loop and
+/// `--debug-sample` both start a sample here.
 #[inline(always)]
 pub fn camera_sample(scene: &Scene, smp: &mut Sampler, x: u32, y: u32, s: u32) -> (Vec2, Ray) {
+    let (x, y) = (x + scene.crop_offset.0, y + scene.crop_offset.1);
     smp.start_pixel_sample(x, y, s);
     let u = smp.pixel_2d();
     let film = Vec2::new(x as f32 + u.x, y as f32 + u.y);
-    (film, scene.camera.generate_ray(film))
+    let lens = if scene.camera.has_lens() { smp.next_2d() } else { Vec2::ZERO };
+    (film, scene.camera.generate_ray(film, lens))
+}
+
+/// The alpha of a sample, as Mitsuba's: 1 when its camera ray hits a surface or the scene
+/// has a background (which every escaping ray sees), 0 otherwise.
+#[inline]
+pub(crate) fn alpha_of(scene: &Scene, at: &SampleAt) -> f64 {
+    if scene.background.is_some() || scene.occluded(&at.ray) {
+        1.0
+    } else {
+        0.0
+    }
 }
 
 /// Memory a render of a `width × height` film needs beyond the scene, in bytes: the film and
@@ -256,13 +275,12 @@ pub(crate) trait Pass: Sync {
 }
 
 /// Where one sample of a pass is: sample `index` of pixel `(x, y)`, through film position
-/// `film`, along camera ray `ray`.
+/// `film` (of the full film), along camera ray `ray`.
 #[derive(Clone, Copy, Debug)]
 pub(crate) struct SampleAt {
     pub x: u32,
     pub y: u32,
     pub index: u32,
-    #[allow(dead_code)]
     pub film: Vec2,
     pub ray: Ray,
 }
@@ -335,7 +353,7 @@ struct ColourPass<'a> {
 
 /// What a band of the colour pass counts.
 #[derive(Default)]
-struct ColourBand {
+pub(crate) struct ColourBand {
     ts: TraceStats,
     bad: u64,
     first_bad: Vec<BadSample>,
@@ -363,6 +381,9 @@ impl Pass for ColourPass<'_> {
             px.add(Rgb::BLACK);
             band.bad += 1;
             keep_first_bad(&mut band.first_bad, BadSample { x: at.x, y: at.y, index: at.index });
+        }
+        if self.scene.alpha {
+            px.alpha += alpha_of(self.scene, &at);
         }
     }
 
@@ -440,30 +461,42 @@ pub fn render_with(
             stats.cancelled = true;
             break;
         }
-        if next_film.len() != film.pixels.len() {
+        if next_film.len() != film.pixels.len() && scene.filter.is_box() {
             next_film = vec![PixelSums::default(); film.pixels.len()];
         }
-        let this = pass_spp.min(remaining);
+        // a splatting pass takes one sample per pixel, so that the film's sums do not depend
+        // on how a render was split into passes (render/splat.rs)
+        let this = if scene.filter.is_box() { pass_spp.min(remaining) } else { 1 };
         let first = stats.spp;
         let tp = Instant::now();
-        let pass = ColourPass {
-            scene,
-            integrator,
-            film: &film.pixels,
-            this,
-            control,
-            rays: AtomicU64::new(0),
-            bad: AtomicU64::new(0),
-            first_bad: Mutex::new(Vec::new()),
-        };
         let samples = Samples { sampler: &sampler, width, range: first..first + this };
-        if !run_pass(workers, scene, samples, &control.cancel, &pass, &mut next_film) {
-            // some pixels did not get this pass: drop it, the film keeps the last whole pass
-            stats.cancelled = true;
-            break;
-        }
-        let (rays, bad, first_bad) = (pass.rays.into_inner(), pass.bad.into_inner(), pass.first_bad.into_inner().unwrap_or_default());
-        std::mem::swap(&mut film.pixels, &mut next_film);
+        let (rays, bad, first_bad) = if scene.filter.is_box() {
+            let pass = ColourPass {
+                scene,
+                integrator,
+                film: &film.pixels,
+                this,
+                control,
+                rays: AtomicU64::new(0),
+                bad: AtomicU64::new(0),
+                first_bad: Mutex::new(Vec::new()),
+            };
+            if !run_pass(workers, scene, samples, &control.cancel, &pass, &mut next_film) {
+                // some pixels did not get this pass: drop it, the film keeps the last whole pass
+                stats.cancelled = true;
+                break;
+            }
+            let counts = (pass.rays.into_inner(), pass.bad.into_inner(), pass.first_bad.into_inner().unwrap_or_default());
+            std::mem::swap(&mut film.pixels, &mut next_film);
+            counts
+        } else {
+            let Some((pixels, rays, bad, first_bad)) = splat::run(workers, scene, integrator, samples, control, &film.pixels) else {
+                stats.cancelled = true;
+                break;
+            };
+            film.pixels = pixels;
+            (rays, bad, first_bad)
+        };
         let pass_seconds = tp.elapsed().as_secs_f64();
         stats.spp += this;
         stats.samples += this as u64 * film.pixels.len() as u64;
@@ -549,7 +582,7 @@ mod tests {
 
     #[test]
     fn film_memory_counts_both_buffers() {
-        assert_eq!(film_memory_bytes(1, 1), 2 * 56 + 56);
+        assert_eq!(film_memory_bytes(1, 1), 2 * 104 + 56);
         assert!(film_memory_bytes(16384, 16384) > 40_000_000_000);
     }
 }

@@ -117,8 +117,9 @@ fn unknown_shape_field() {
 #[test]
 fn missing_required_field() {
     let d = Dir::new();
-    let text = base_with("fov = 40\n", "");
-    d.scene_fails(&text, 1, "camera.fov", &["missing field `fov`"]);
+    // (the camera's fov is not required: Mitsuba's 50 mm lens stands in for it)
+    let text = base_with("origin = [0, 0, 4]\n", "");
+    d.scene_fails(&text, 1, "camera.origin", &["missing field `origin`", "to_world"]);
 }
 
 #[test]

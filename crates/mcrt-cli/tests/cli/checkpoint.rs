@@ -243,7 +243,7 @@ fn damaged_checkpoints_are_refused() {
     // a file of the format before (1: the integrator as a debug dump) or after this one
     for (v, said) in [(1u8, "format version 1"), (3, "format version 3")] {
         b[8] = v;
-        check(&b, &[said, "reads version 2"]);
+        check(&b, &[said, "reads version 3"]);
     }
     let mut longer = good.clone();
     longer.extend_from_slice(b"trailing garbage");

@@ -32,10 +32,10 @@ fn line_of(text: &str, needle: &str) -> usize {
 #[test]
 fn film_memory_is_estimated_before_rendering() {
     let d = new_dir();
-    // 256x256 at 168 bytes per pixel (two films of 56 bytes, the images and their copies)
+    // 256x256 at 264 bytes per pixel (two films of 104 bytes, the images and their copies)
     d.fails(
         &["render", "cornell", "-o", "out.exr", "--max-memory", "1M"],
-        &["--max-memory: a 256x256 film needs about 11.0 MB (168 bytes per pixel), more than the 1.0 MB allowed"],
+        &["--max-memory: a 256x256 film needs about 17.3 MB (264 bytes per pixel), more than the 1.0 MB allowed"],
     );
     for bad in ["0", "abc", "-5", "1X", "", "nanG"] {
         let flag = format!("--max-memory={bad}");

@@ -189,12 +189,20 @@ fn read_film_inner(path: &Path, info: &CheckpointInfo) -> Result<Film, String> {
                 v.copy_from_slice(&b[8 * i..8 * i + 8]);
                 u64::from_le_bytes(v)
             };
-            let mut px = PixelSums { count: word(6), ..Default::default() };
+            let f = |i: usize| f64::from_bits(word(i));
+            let mut px = PixelSums { count: word(6), weight: f(7), weight_sq: f(8), alpha: f(12), ..Default::default() };
             for c in 0..3 {
-                px.sum[c] = f64::from_bits(word(c));
-                px.sum_sq[c] = f64::from_bits(word(3 + c));
+                px.sum[c] = f(c);
+                px.sum_sq[c] = f(3 + c);
+                px.sum_w2[c] = f(9 + c);
             }
-            let finite = px.sum.iter().chain(&px.sum_sq).all(|v| v.is_finite() && *v >= 0.0);
+            let finite = px
+                .sum
+                .iter()
+                .chain(&px.sum_sq)
+                .chain(&px.sum_w2)
+                .chain(&[px.weight, px.weight_sq, px.alpha])
+                .all(|v| v.is_finite() && *v >= 0.0);
             if px.count != spp || !finite {
                 let (x, y) = (index % w as usize, index / w as usize);
                 return Err(format!("damaged: pixel ({x}, {y}) does not hold {spp} samples of finite, non-negative values"));

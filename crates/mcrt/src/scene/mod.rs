@@ -17,7 +17,8 @@ pub use build::{load_scene, load_scene_with, load_scene_within, LoadOptions, Sce
 
 use crate::accel::{Accel, Bvh};
 use crate::bsdf::Bsdf;
-use crate::camera::Pinhole;
+use crate::camera::Camera;
+use crate::film::Filter;
 use crate::geometry::{Mesh, Prim, SurfaceInteraction};
 use crate::light::{Light, LightSelection, LightSelector};
 use crate::math::{offset_origin, Aabb, Frame, Ray, Rgb, Vec3};
@@ -41,9 +42,18 @@ pub struct ShapeInfo {
 /// A scene ready to render.
 pub struct Scene {
     pub name: String,
-    pub camera: Pinhole,
+    pub camera: Camera,
+    /// The size of the image rendered: the crop window of the film (all of it by default).
     pub width: u32,
     pub height: u32,
+    /// Where the crop window starts in the full film (pixels).
+    pub crop_offset: (u32, u32),
+    /// The full film the camera frames.
+    pub full_size: (u32, u32),
+    /// The film's reconstruction filter.
+    pub filter: Filter,
+    /// Whether images keep an alpha channel (`pixel_format = "rgba"`).
+    pub alpha: bool,
     pub accel: Bvh<Prim>,
     pub shapes: Vec<ShapeInfo>,
     pub meshes: Vec<Mesh>,

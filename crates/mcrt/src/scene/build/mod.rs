@@ -88,7 +88,8 @@ pub struct LoadOptions {
     /// Memory an OBJ mesh may take (`None`: the memory available); see [`load_scene_within`].
     pub max_memory: Option<u64>,
     /// Film width and height instead of the file's `[film]` (each in `1..=MAX_RESOLUTION`;
-    /// the camera keeps its field of view on its `fov_axis`).
+    /// the camera keeps its field of view on its `fov_axis`; a crop window is dropped and
+    /// the whole film rendered).
     pub film_size: Option<(u32, u32)>,
 }
 
@@ -107,18 +108,17 @@ pub fn build_scene(source: &Source) -> Result<Scene, Error> {
 
 /// The description `d` of the scene in `src`, built.
 pub fn build(d: SceneDesc, src: &Source, opt: &LoadOptions) -> Result<Scene, Error> {
-    let (width, height) = film::film(d.film.as_ref())?;
-    let (width, height) = match opt.film_size {
-        Some((w, h)) => {
-            let ok = |x: u32| (1..=MAX_RESOLUTION).contains(&(x as i64));
-            if !(ok(w) && ok(h)) {
-                return Err(Error::Invalid(format!("film size: must be in 1..={MAX_RESOLUTION} on each side, got {w}x{h}")));
-            }
-            (w, h)
+    let mut spec = film::film(d.film.as_ref())?;
+    if let Some((w, h)) = opt.film_size {
+        let ok = |x: u32| (1..=MAX_RESOLUTION).contains(&(x as i64));
+        if !(ok(w) && ok(h)) {
+            return Err(Error::Invalid(format!("film size: must be in 1..={MAX_RESOLUTION} on each side, got {w}x{h}")));
         }
-        None => (width, height),
-    };
-    let camera = film::camera(&d.camera, width, height)?;
+        // another size renders the whole of it: a crop window is of the file's size
+        spec = film::FilmSpec { width: w, height: h, crop: [0, 0, w, h], ..spec };
+    }
+    let camera = film::camera(&d.camera, spec.width, spec.height)?;
+    let [crop_x, crop_y, width, height] = spec.crop;
     let (sampler, spp) = film::sampler(d.sampler.as_ref())?;
     let integrator = d.integrator.as_ref().map(integrator).transpose()?;
 
@@ -213,6 +213,10 @@ pub fn build(d: SceneDesc, src: &Source, opt: &LoadOptions) -> Result<Scene, Err
         camera,
         width,
         height,
+        crop_offset: (crop_x, crop_y),
+        full_size: (spec.width, spec.height),
+        filter: spec.filter,
+        alpha: spec.alpha,
         accel,
         shapes,
         meshes,

@@ -48,6 +48,9 @@ pub enum Ty {
     Transform,
     /// A nested object (an emitter).
     Object,
+    /// A nested object given by its kind's name alone (`"gaussian"`) or as a table with its
+    /// `type` and parameters (`{ type = "gaussian", stddev = 0.5 }`): a filter.
+    Kind,
     /// A list of `[x, y, z]` (vertices, normals), each finite.
     Points,
     /// A list of `[i, j, k]` integers (triangles).
@@ -398,6 +401,12 @@ fn read_value(v: &Value, ty: Ty, at: &Origin) -> Result<Val, Error> {
         (Ty::Transform, v) => return Err(bad(invalid(v, "a 4x4 matrix or a list of steps such as [{ translate = [x, y, z] }]"))),
         (Ty::Object, Value::Table(t)) => Val::Object(Object::from_entries(t.clone(), at.clone())?),
         (Ty::Object, v) => return Err(bad(invalid(v, "a table"))),
+        (Ty::Kind, Value::Str(s)) => {
+            let kind = Some(crate::scene::desc::Kind { name: s.clone(), origin: at.clone() });
+            Val::Object(Object { id: None, kind, params: Vec::new(), origin: at.clone() })
+        }
+        (Ty::Kind, Value::Table(t)) => Val::Object(Object::from_entries(t.clone(), at.clone())?),
+        (Ty::Kind, v) => return Err(bad(invalid(v, "a name or a table with `type`"))),
         (Ty::Points, Value::List(l)) => Val::Points(each(l, at, |v| three(v).map(Vec3::from_array))?),
         (Ty::Triples, Value::List(l)) => {
             let read = |v: &Value| match v {
