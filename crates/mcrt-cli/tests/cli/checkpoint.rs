@@ -240,8 +240,9 @@ fn damaged_checkpoints_are_refused() {
         check(&b, &["damaged", "checksum mismatch"]);
     }
     let mut b = good.clone();
-    // a file of the format before (1: the integrator as a debug dump) or after this one
-    for (v, said) in [(1u8, "format version 1"), (3, "format version 3")] {
+    // files of the formats before (1: the integrator as a debug dump; 2: pixels without the
+    // filter's weights) or after this one
+    for (v, said) in [(1u8, "format version 1"), (2, "format version 2"), (4, "format version 4")] {
         b[8] = v;
         check(&b, &[said, "reads version 3"]);
     }

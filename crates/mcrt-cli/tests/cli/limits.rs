@@ -41,8 +41,8 @@ fn film_memory_is_estimated_before_rendering() {
         let flag = format!("--max-memory={bad}");
         d.fails(&["render", "s.toml", "-o", "out.exr", &flag], &["--max-memory: expected a size in bytes"]);
     }
-    d.ok(&["render", "s.toml", "-o", "out.exr", "--max-memory", "16K"]);
-    // the largest film allowed needs about 45 GB: refused where that much is not available
+    d.ok(&["render", "s.toml", "-o", "out.exr", "--max-memory", "24K"]);
+    // the largest film allowed needs about 70.9 GB: refused where that much is not available
     let big = BASE.replace("width = 8", "width = 16384").replace("height = 8", "height = 16384");
     d.write("big.toml", &big);
     match mcrt::memory::available_memory() {
@@ -50,7 +50,7 @@ fn film_memory_is_estimated_before_rendering() {
             let line = line_of(&big, "[film]");
             d.fails(
                 &["render", "big.toml", "-o", "big.exr"],
-                &[&format!("big.toml:{line}: film: 16384x16384 pixels need about 45.1 GB of memory"), "available"],
+                &[&format!("big.toml:{line}: film: 16384x16384 pixels need about 70.9 GB of memory"), "available"],
             );
         }
         other => println!("skipped the 16384x16384 case: {other:?} bytes of memory are available"),

@@ -8,6 +8,7 @@ mod common;
 mod compare_merge;
 mod converge;
 mod faults;
+mod filters_cli;
 mod integrate_cli;
 mod limits;
 mod scenes_cli;

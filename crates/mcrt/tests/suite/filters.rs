@@ -1,0 +1,134 @@
+//! Reconstruction filters: the box filter keeps the images of before, bit for bit; a wide
+//! filter normalises (a constant scene stays that constant), splats the same film for any
+//! number of threads, and a crop window is a window of the whole film.
+
+use mcrt::film::{Film, PixelSums};
+use mcrt::integrator::Integrator;
+use mcrt::render::{render, Budget, RenderControl, RenderSettings};
+use mcrt::scene::{load_scene_with, LoadOptions, SceneSource};
+use mcrt::Scene;
+
+use super::common::scene;
+
+fn render_with(scene: &Scene, spp: u32, threads: usize, seed: u64) -> Film {
+    let spec = scene.integrator.clone().expect("the scene names its integrator");
+    let integrator = Integrator::from_spec(&spec).unwrap_or_else(|e| panic!("{e}"));
+    let settings = RenderSettings { budget: Budget::Spp(spp), threads, seed, sampler: scene.sampler };
+    let mut film = Film::new(scene.width, scene.height);
+    render(scene, &integrator, &settings, &mut film, 0, &RenderControl::default()).unwrap();
+    film
+}
+
+fn fnv1a(bytes: impl Iterator<Item = u8>) -> u64 {
+    bytes.fold(0xcbf2_9ce4_8422_2325, |h, b| (h ^ b as u64).wrapping_mul(0x0000_0100_0000_01b3))
+}
+
+/// Renders of built-in scenes (64 × 48, 8 spp, 2 threads, seed 0) hash as the EXR files
+/// that mcrt wrote before it had filters (commit be40aa3; `scripts/box_reference_hashes.py`
+/// made the numbers from those files): FNV-1a over the f32 R, G, B and variance of each pixel.
+#[test]
+fn the_box_filter_gives_the_images_of_before() {
+    let reference = [
+        ("cornell", 0xe85a_9ebb_e01f_102d_u64),
+        ("cornell-spheres", 0xca57_dc49_d121_27fe),
+        ("veach-mis", 0xd429_727e_5e17_9e79),
+        ("cornell-glossy", 0xa1a4_34a4_9cfb_0c58),
+    ];
+    for (name, want) in reference {
+        let opt = LoadOptions { film_size: Some((64, 48)), ..Default::default() };
+        let scene = load_scene_with(&SceneSource::resolve(name).unwrap(), &opt).unwrap();
+        assert!(scene.filter.is_box());
+        let film = render_with(&scene, 8, 2, 0);
+        let (mean, var) = (film.mean_rgb(), film.variance_rgb());
+        let values =
+            (0..film.pixels.len()).flat_map(|p| mean[3 * p..3 * p + 3].iter().chain(&var[3 * p..3 * p + 3]).copied().collect::<Vec<_>>());
+        let got = fnv1a(values.flat_map(f32::to_le_bytes));
+        assert_eq!(got, want, "{name}: {got:#018x}");
+    }
+}
+
+/// Under a constant sky every sample is `c`, so a weighted mean `Σ w c / Σ w` is `c` up to
+/// rounding, whatever the weights: a film that forgot to divide by its weights, or divided
+/// by the count, would be off by the weights' sum (about 1.0 for tent, 1.57 for gaussian,
+/// and less at the border).
+#[test]
+fn a_constant_scene_stays_that_constant_under_every_filter() {
+    for filter in ["\"box\"", "\"tent\"", "\"gaussian\"", "{ type = \"gaussian\", stddev = 1.5 }", "{ type = \"tent\", radius = 2.5 }"] {
+        let text = format!(
+            "background = 0.7\n[camera]\norigin = [0, 0, 0]\ntarget = [0, 0, -1]\nup = [0, 1, 0]\nfov = 60\n\
+             [film]\nwidth = 13\nheight = 11\nfilter = {filter}\n[sampler]\nspp = 3\n[integrator]\ntype = \"path\"\n"
+        );
+        let s = scene(&text);
+        let film = render_with(&s, 3, 2, 5);
+        for (i, p) in film.pixels.iter().enumerate() {
+            for (c, m) in p.mean().iter().enumerate() {
+                assert!((m - 0.7).abs() < 1e-6, "{filter}: pixel {i} channel {c}: {m}");
+            }
+            assert_eq!(p.count, 3, "{filter}: each pixel counts its own samples");
+            assert!(p.variance_of_mean().iter().all(|v| *v < 1e-12), "{filter}: {:?}", p.variance_of_mean());
+        }
+    }
+}
+
+fn bits(p: &PixelSums) -> Vec<u64> {
+    let f = [p.weight, p.weight_sq, p.alpha];
+    p.sum.iter().chain(&p.sum_sq).chain(&p.sum_w2).chain(&f).map(|v| v.to_bits()).chain([p.count]).collect()
+}
+
+fn small_cornell(film: &str) -> Scene {
+    let text = mcrt::scene::builtin::find("cornell").unwrap().toml.replace("filter = \"box\"", film);
+    assert_ne!(text, mcrt::scene::builtin::find("cornell").unwrap().toml);
+    let src = mcrt::scene::load::Source { name: "t.toml".into(), text, dir: std::env::temp_dir() };
+    let desc = src.parse().unwrap();
+    mcrt::scene::build::build(desc, &src, &LoadOptions { film_size: Some((23, 19)), ..Default::default() }).unwrap()
+}
+
+#[test]
+fn splatted_films_do_not_depend_on_the_threads() {
+    for filter in ["filter = \"gaussian\"", "filter = \"tent\"\npixel_format = \"rgba\""] {
+        let s = small_cornell(filter);
+        let one = render_with(&s, 3, 1, 7);
+        for threads in [2, 3] {
+            let other = render_with(&s, 3, threads, 7);
+            assert!(one.pixels.iter().zip(&other.pixels).all(|(a, b)| bits(a) == bits(b)), "{filter}: {threads} threads");
+        }
+        // the splat reached beyond each sample's own pixel: weights differ from counts
+        assert!(one.pixels.iter().all(|p| p.count == 3 && p.weight != 3.0 && p.weight > 0.0));
+    }
+}
+
+/// A crop window renders the pixels of the full film at its place, bit for bit (box filter:
+/// the sample streams are keyed by the pixel's place in the full film).
+#[test]
+fn a_crop_window_is_a_window_of_the_full_film() {
+    let full_text = "[camera]\norigin = [0, 0, 3.9]\ntarget = [0, 0, 0]\nup = [0, 1, 0]\nfov = 39.3\n\
+        [film]\nwidth = 30\nheight = 20\nCROP\n[[shapes]]\ntype = \"sphere\"\ncenter = [0, 0, 0]\nradius = 1\n\
+        emitter = { radiance = 2 }\n[integrator]\ntype = \"path\"\n";
+    let full = scene(&full_text.replace("CROP", ""));
+    let crop = scene(&full_text.replace("CROP", "crop_offset_x = 7\ncrop_offset_y = 4\ncrop_width = 11\ncrop_height = 9"));
+    assert_eq!((crop.width, crop.height, crop.crop_offset, crop.full_size), (11, 9, (7, 4), (30, 20)));
+    let (a, b) = (render_with(&full, 2, 2, 1), render_with(&crop, 2, 2, 1));
+    for y in 0..9 {
+        for x in 0..11 {
+            assert_eq!(bits(&b.pixels[y * 11 + x]), bits(&a.pixels[(y + 4) * 30 + x + 7]), "({x}, {y})");
+        }
+    }
+}
+
+/// Alpha is the share of the filter weight whose camera rays hit a surface: 1 inside a
+/// sphere's silhouette, 0 far from it, and with a gaussian filter strictly between at its
+/// edge.
+#[test]
+fn alpha_is_the_weight_share_of_rays_that_hit() {
+    let text = "[camera]\norigin = [0, 0, 4]\ntarget = [0, 0, 0]\nup = [0, 1, 0]\nfov = 40\n\
+        [film]\nwidth = 32\nheight = 32\npixel_format = \"rgba\"\nfilter = \"gaussian\"\n\
+        [[shapes]]\ntype = \"sphere\"\ncenter = [0, 0, 0]\nradius = 0.6\n[integrator]\ntype = \"path\"\n";
+    let s = scene(text);
+    assert!(s.alpha);
+    let film = render_with(&s, 4, 2, 3);
+    let alpha = film.alpha_f32();
+    assert_eq!(alpha[16 * 32 + 16], 1.0);
+    assert_eq!(alpha[0], 0.0);
+    let between = alpha.iter().filter(|a| **a > 0.0 && **a < 1.0).count();
+    assert!(between >= 8, "{between} pixels of partial alpha");
+}
