@@ -236,8 +236,10 @@ struct Written {
     first_error: Option<Error>,
 }
 
-fn write_images(outputs: &[PathBuf], film: &Film, aovs: Option<&Aovs>, exposure: f32, spp: u32, done: &mut Written) {
+/// The images of `film` (with an alpha channel `A` in EXR files when `alpha`).
+fn write_images(outputs: &[PathBuf], film: &Film, alpha: bool, aovs: Option<&Aovs>, exposure: f32, spp: u32, done: &mut Written) {
     let layers = RenderLayers::from_film(film);
+    let alpha = alpha.then(|| film.alpha_f32());
     let aov_channels = aovs.map(Aovs::exr_channels).unwrap_or_default();
     // one attribute only: the EXR writer orders several by a hash map, which would make the
     // bytes of the file differ from run to run
@@ -252,6 +254,9 @@ fn write_images(outputs: &[PathBuf], film: &Film, aovs: Option<&Aovs>, exposure:
         let mut img = layers.layers(exposure);
         let format = ImageFormat::from_path(o).ok();
         if format == Some(ImageFormat::Exr) {
+            if let Some(a) = &alpha {
+                img.mono.push(("A", a));
+            }
             aov_channels.add_to(&mut img);
         }
         record(o, write_image_tagged(o, &img, &tags));
@@ -433,7 +438,7 @@ pub fn run(a: RenderArgs) -> Result<()> {
     };
     let aov_seconds = t_aov.elapsed().as_secs_f64();
     if stats.spp > 0 {
-        write_images(&outputs, &film, aovs.as_ref(), a.exposure, stats.spp, &mut written);
+        write_images(&outputs, &film, scene.alpha, aovs.as_ref(), a.exposure, stats.spp, &mut written);
     }
     let signal = stop::received().filter(|_| stats.cancelled || aov_dropped);
     if !a.quiet {

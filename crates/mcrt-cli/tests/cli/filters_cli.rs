@@ -21,3 +21,23 @@ fn a_gaussian_render_is_the_same_for_any_threads_and_across_a_resume() {
     assert!(read("resumed.exr") == read("one.exr"), "a resumed render differs from one render");
     assert!(read("part.exr") != read("one.exr"));
 }
+
+/// `pixel_format = "rgba"` adds the alpha channel `A` to EXR files: 1 where the camera sees
+/// the box, 0 where its rays leave through the open front (none here: the crop is the
+/// middle of the image), and a crop renders at the window's size.
+#[test]
+fn rgba_films_write_alpha_and_crops_their_window() {
+    let d = Dir::new();
+    let text = cornell_toml(32).replace(
+        "filter = \"box\"",
+        "filter = \"tent\"\npixel_format = \"rgba\"\ncrop_offset_x = 8\ncrop_offset_y = 4\ncrop_width = 16\ncrop_height = 12",
+    );
+    d.write("a.toml", text);
+    d.ok(&["render", "a.toml", "--spp", "2", "-o", "a.exr"]);
+    let ch = mcrt::image::read_exr_channels(&d.file("a.exr")).expect("exr");
+    let alpha = ch.get("A").expect("an A channel");
+    assert_eq!(alpha.len(), 16 * 12);
+    assert!(alpha.iter().all(|a| *a == 1.0), "{alpha:?}");
+    d.ok(&["render", "cornell", "--size", "8x8", "--spp", "1", "-o", "b.exr"]);
+    assert!(mcrt::image::read_exr_channels(&d.file("b.exr")).expect("exr").get("A").is_none());
+}
