@@ -132,3 +132,37 @@ fn alpha_is_the_weight_share_of_rays_that_hit() {
     let between = alpha.iter().filter(|a| **a > 0.0 && **a < 1.0).count();
     assert!(between >= 8, "{between} pixels of partial alpha");
 }
+
+/// The variance layer under a gaussian filter is calibrated: over 30 renders of other seeds,
+/// the spread of each pixel's value (its empirical variance across seeds) matches the
+/// variance the film estimates for it. Statistic: the ratio of the two pooled over 437
+/// pixels and one channel. Each pixel's empirical variance has a relative spread of about
+/// √(2/29) = 0.26 (more with the heavy tails of light transport); neighbouring pixels share
+/// samples, but even pooled as only ~40 independent pixels the ratio's spread is about 0.05,
+/// so the band [0.75, 1.33] is more than 5 of them wide (the ratio is 0.92 with these
+/// seeds). An estimate that took the count of samples for their effective number would be off
+/// by `W²/Σw² / n`, which is 3.5 here. Seeds are fixed.
+#[test]
+fn the_variance_of_a_gaussian_pixel_is_calibrated() {
+    let s = small_cornell("filter = \"gaussian\"");
+    let spec = super::common::spec("direct");
+    let integrator = Integrator::from_spec(&spec).unwrap();
+    let seeds = 30u64;
+    let films: Vec<Film> = (0..seeds)
+        .map(|seed| {
+            let settings = RenderSettings { budget: Budget::Spp(4), threads: 2, seed: 100 + seed, sampler: s.sampler };
+            let mut film = Film::new(s.width, s.height);
+            render(&s, &integrator, &settings, &mut film, 0, &RenderControl::default()).unwrap();
+            film
+        })
+        .collect();
+    let (mut empirical, mut estimated) = (0.0, 0.0);
+    for p in 0..films[0].pixels.len() {
+        let m: Vec<f64> = films.iter().map(|f| f.pixels[p].mean()[1]).collect();
+        let mean = m.iter().sum::<f64>() / seeds as f64;
+        empirical += m.iter().map(|x| (x - mean).powi(2)).sum::<f64>() / (seeds - 1) as f64;
+        estimated += films.iter().map(|f| f.pixels[p].variance_of_mean()[1]).sum::<f64>() / seeds as f64;
+    }
+    let ratio = empirical / estimated;
+    assert!((0.75..=1.33).contains(&ratio), "empirical / estimated variance = {ratio} ({empirical} / {estimated})");
+}
