@@ -32,17 +32,17 @@ fn line_of(text: &str, needle: &str) -> usize {
 #[test]
 fn film_memory_is_estimated_before_rendering() {
     let d = new_dir();
-    // 256x256 at 168 bytes per pixel (two films of 56 bytes, the images and their copies)
+    // 256x256 at 264 bytes per pixel (two films of 104 bytes, the images and their copies)
     d.fails(
         &["render", "cornell", "-o", "out.exr", "--max-memory", "1M"],
-        &["--max-memory: a 256x256 film needs about 11.0 MB (168 bytes per pixel), more than the 1.0 MB allowed"],
+        &["--max-memory: a 256x256 film needs about 17.3 MB (264 bytes per pixel), more than the 1.0 MB allowed"],
     );
     for bad in ["0", "abc", "-5", "1X", "", "nanG"] {
         let flag = format!("--max-memory={bad}");
         d.fails(&["render", "s.toml", "-o", "out.exr", &flag], &["--max-memory: expected a size in bytes"]);
     }
-    d.ok(&["render", "s.toml", "-o", "out.exr", "--max-memory", "16K"]);
-    // the largest film allowed needs about 45 GB: refused where that much is not available
+    d.ok(&["render", "s.toml", "-o", "out.exr", "--max-memory", "24K"]);
+    // the largest film allowed needs about 70.9 GB: refused where that much is not available
     let big = BASE.replace("width = 8", "width = 16384").replace("height = 8", "height = 16384");
     d.write("big.toml", &big);
     match mcrt::memory::available_memory() {
@@ -50,7 +50,7 @@ fn film_memory_is_estimated_before_rendering() {
             let line = line_of(&big, "[film]");
             d.fails(
                 &["render", "big.toml", "-o", "big.exr"],
-                &[&format!("big.toml:{line}: film: 16384x16384 pixels need about 45.1 GB of memory"), "available"],
+                &[&format!("big.toml:{line}: film: 16384x16384 pixels need about 70.9 GB of memory"), "available"],
             );
         }
         other => println!("skipped the 16384x16384 case: {other:?} bytes of memory are available"),
