@@ -5,6 +5,7 @@
 use crate::args::{self, XmlArgs};
 use anyhow::Result;
 use clap::Args;
+use mcrt::camera::Camera;
 use mcrt::geometry::Prim;
 use mcrt::light::Light;
 use mcrt::memory::human_bytes;
@@ -25,8 +26,13 @@ pub fn run(a: InfoArgs) -> Result<()> {
     println!("scene       {}", scene.name);
     println!("film        {} x {}", scene.width, scene.height);
     println!("sampler     {} at {} spp", mcrt::names::Named::name(scene.sampler), scene.spp);
-    let c = &scene.camera;
-    println!("camera      perspective at [{:.4}, {:.4}, {:.4}]", c.origin.x, c.origin.y, c.origin.z);
+    let kind = match &scene.camera {
+        Camera::Perspective(_) => "perspective",
+        Camera::ThinLens(_) => "thinlens",
+        Camera::Orthographic(_) => "orthographic",
+    };
+    let f = scene.camera.forward();
+    println!("camera      {kind} looking along [{:.4}, {:.4}, {:.4}]", f.x, f.y, f.z);
     println!("integrator  {}", integrator.canonical());
     let mut kinds: BTreeMap<&str, usize> = BTreeMap::new();
     for p in scene.accel.prims() {

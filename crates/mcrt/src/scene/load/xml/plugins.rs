@@ -389,48 +389,56 @@ impl<'r> Mapper<'r> {
 
     fn sensor(&mut self, o: &Obj) -> Result<(), Error> {
         let mut p = Props::new(o, "sensor");
-        if o.kind != "perspective" {
-            return Err(self.unsupported(o, "sensor", &format!("sensor `{}` is not supported; supported: perspective", o.kind)));
+        if !["perspective", "thinlens", "orthographic"].contains(&o.kind.as_str()) {
+            return Err(self.unsupported(
+                o,
+                "sensor",
+                &format!("sensor `{}` is not supported; supported: perspective, thinlens, orthographic", o.kind),
+            ));
         }
-        let mut cam = object("perspective", p.here());
-        let (m, line) = p.transform("to_world")?.unwrap_or((super::props::IDENTITY, o.line));
-        // camera space looks along +z with +y up; mcrt's camera is given by the same frame
-        let origin = apply(&m, [0.0; 3], 1.0);
-        let dir = apply(&m, [0.0, 0.0, 1.0], 0.0);
-        let up = apply(&m, [0.0, 1.0, 0.0], 0.0);
-        let det = {
-            let c = |i: usize, j: usize| m[i][j];
-            c(0, 0) * (c(1, 1) * c(2, 2) - c(1, 2) * c(2, 1)) - c(0, 1) * (c(1, 0) * c(2, 2) - c(1, 2) * c(2, 0))
-                + c(0, 2) * (c(1, 0) * c(2, 1) - c(1, 1) * c(2, 0))
-        };
-        if det <= 0.0 {
-            return Err(p.err(line, "to_world", "a mirroring camera transform (negative determinant) is not supported yet"));
-        }
-        let to = Origin { file: o.file.clone(), line, field: "sensor.to_world".into() };
-        for (name, v) in [("origin", origin), ("target", [origin[0] + dir[0], origin[1] + dir[1], origin[2] + dir[2]]), ("up", up)] {
-            cam.params.push(Param { name: name.into(), value: vec3(v, line), origin: to.clone() });
-        }
-        match (p.get("fov").is_some(), p.get("focal_length").is_some()) {
-            (true, true) => return Err(p.err(o.line, "fov", "give `fov` or `focal_length`, not both")),
-            (true, false) => p.pass("fov", "fov", &mut cam)?,
-            (false, true) => return Err(p.err(o.line, "focal_length", "`focal_length` is not supported yet; give `fov`")),
-            (false, false) => return Err(p.err(o.line, "fov", "give the field of view `fov` (mcrt has no focal_length default yet)")),
-        }
-        match p.string("fov_axis")? {
-            Some((a, line)) => cam.params.push(Param { name: "fov_axis".into(), value: Value::Str(a), origin: p.origin("fov_axis", line) }),
-            None => param(&mut cam, "fov_axis", Value::Str("x".into())),
-        }
-        match p.number("near_clip")? {
-            Some((x, line)) => {
-                cam.params.push(Param { name: "near_clip".into(), value: Value::Float(x), origin: p.origin("near_clip", line) })
+        let mut cam = object(&o.kind, p.here());
+        p.pass("to_world", "to_world", &mut cam)?;
+        p.pass("near_clip", "near_clip", &mut cam)?;
+        p.pass("far_clip", "far_clip", &mut cam)?;
+        if o.kind != "orthographic" {
+            p.pass("fov", "fov", &mut cam)?;
+            p.pass("fov_axis", "fov_axis", &mut cam)?;
+            // Mitsuba writes it as a string with its unit ("35mm") or as a number
+            match p.get("focal_length") {
+                None => {}
+                Some(n) => {
+                    let mm = match &n.prop {
+                        Prop::Str(s) => s.trim().trim_end_matches("mm").trim().parse::<f64>().ok(),
+                        Prop::Float(x) => Some(*x),
+                        Prop::Int(i) => Some(*i as f64),
+                        _ => None,
+                    };
+                    let Some(mm) = mm else {
+                        return Err(p.err(n.line, "focal_length", "expected a length in millimetres such as \"50mm\""));
+                    };
+                    cam.params.push(Param {
+                        name: "focal_length".into(),
+                        value: Value::Float(mm),
+                        origin: p.origin("focal_length", n.line),
+                    });
+                }
             }
-            None => param(&mut cam, "near_clip", Value::Float(0.01)),
+            p.pass("principal_point_offset_x", "principal_point_offset_x", &mut cam)?;
+            p.pass("principal_point_offset_y", "principal_point_offset_y", &mut cam)?;
         }
-        match p.number("far_clip")? {
-            Some((x, line)) => {
-                cam.params.push(Param { name: "far_clip".into(), value: Value::Float(x), origin: p.origin("far_clip", line) })
+        if o.kind == "thinlens" {
+            p.pass("aperture_radius", "aperture_radius", &mut cam)?;
+            p.pass("focus_distance", "focus_distance", &mut cam)?;
+        } else {
+            // a pinhole has no focus; Mitsuba's perspective camera takes it and ignores it
+            p.ignore("focus_distance");
+        }
+        for k in ["shutter_open", "shutter_close"] {
+            if let Some((t, line)) = p.number(k)? {
+                if t != 0.0 {
+                    return Err(p.err(line, k, "motion blur is not supported: the shutter must stay at 0"));
+                }
             }
-            None => param(&mut cam, "far_clip", Value::Float(10000.0)),
         }
         self.desc.camera = cam;
         let (mut film, mut sampler) = (None, None);
@@ -488,8 +496,11 @@ impl<'r> Mapper<'r> {
         for k in ["file_format", "component_format", "banner", "compensate"] {
             p.ignore(k);
         }
-        for k in ["crop_offset_x", "crop_offset_y", "crop_width", "crop_height", "pixel_format", "sample_border"] {
+        for k in ["crop_offset_x", "crop_offset_y", "crop_width", "crop_height", "pixel_format"] {
             p.pass(k, k, &mut f)?;
+        }
+        if let Some(Named { prop: Prop::Bool(true), line, .. }) = p.get("sample_border") {
+            return Err(p.err(*line, "sample_border", "sample_border = true is not supported"));
         }
         let mut filter = None;
         for n in p.children() {
@@ -507,7 +518,14 @@ impl<'r> Mapper<'r> {
     fn rfilter(&mut self, o: &Obj) -> Result<Value, Error> {
         let mut p = Props::new(o, "sensor.film.rfilter");
         let v = match o.kind.as_str() {
-            "box" | "tent" => Value::Str(o.kind.clone()),
+            "box" => Value::Str(o.kind.clone()),
+            "tent" => match p.number("radius")? {
+                None => Value::Str("tent".into()),
+                Some((r, line)) => Value::Table(vec![
+                    ("type".into(), Item { value: Value::Str("tent".into()), line: o.line }),
+                    ("radius".into(), Item { value: Value::Float(r), line }),
+                ]),
+            },
             "gaussian" => match p.number("stddev")? {
                 None => Value::Str("gaussian".into()),
                 Some((s, line)) => Value::Table(vec![
