@@ -8,6 +8,7 @@ mod compare;
 mod converge;
 mod integrate;
 mod merge;
+mod part;
 mod plot;
 mod progress;
 mod raybench;

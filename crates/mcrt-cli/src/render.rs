@@ -18,11 +18,13 @@ use clap::Args;
 use mcrt::aov::{self, AovKind, AovSet, Aovs};
 use mcrt::checkpoint::{self, RenderIdentity};
 use mcrt::film::Film;
+use mcrt::image::part::PartInfo;
 use mcrt::image::{write_image, write_image_tagged, write_png_rgb8, ExrTag, ImageFormat, ImageLayers, RenderLayers};
 use mcrt::integrator::Integrator;
 use mcrt::memory::{available_memory, human_bytes};
 use mcrt::names::Named;
 use mcrt::render::{film_memory_bytes, render_with, Budget, RenderControl, RenderSettings, RenderStats, Resume, Workers};
+use mcrt::sampling::SamplerKind;
 use mcrt::scene::{load_scene_with, LoadOptions, SceneSource};
 use mcrt::Error;
 use std::io::Write;
@@ -94,6 +96,11 @@ pub struct RenderArgs {
     /// colour, skipped if a signal stops the render (docs/study-tools.md).
     #[arg(long = "aov", value_name = "LIST")]
     pub aov: Vec<String>,
+    /// Render only part K (from 0) of P: the samples K·N/P .. (K+1)·N/P of every pixel, of
+    /// the N of --spp. The EXR output records the part; `mcrt merge` of all P parts gives the
+    /// image of the whole render (docs/cluster.md). Needs a sample count (not --time).
+    #[arg(long, value_name = "K/P", value_parser = crate::part::parse_part)]
+    pub part: Option<(u32, u32)>,
 }
 
 impl RenderArgs {
@@ -117,6 +124,7 @@ impl RenderArgs {
             debug_sample: None,
             max_memory: None,
             aov: Vec::new(),
+            part: None,
         }
     }
 }
@@ -229,6 +237,37 @@ fn check_memory(src: &SceneSource, width: u32, height: u32, aovs: AovSet, max_me
     }
 }
 
+/// The samples of part `part` of the render `budget` asks for, after checking what a part
+/// needs: a sample count, the independent sampler, no AOVs, an EXR output.
+fn part_plan(
+    part: (u32, u32),
+    budget: Budget,
+    sampler: SamplerKind,
+    a: &RenderArgs,
+    outputs: &[PathBuf],
+) -> Result<std::ops::Range<u32>, Error> {
+    let (k, p) = part;
+    let Budget::Spp(n) = budget else {
+        return Err(Error::Invalid(format!(
+            "--part: {k}/{p}: a part is a slice of a planned number of samples, and --time plans none; give --spp N \
+             (for equal time, give each part its own --time and --seed and pool them with mcrt merge)"
+        )));
+    };
+    if sampler == SamplerKind::Stratified {
+        return Err(Error::Invalid(format!(
+            "--part: {k}/{p}: the stratified sampler's strata span all the samples of a pixel; use --sampler independent"
+        )));
+    }
+    if !a.aov.is_empty() {
+        return Err(Error::Invalid(format!("--part: {k}/{p}: AOVs are not rendered by parts; render them in a render of their own")));
+    }
+    if !outputs.iter().any(|o| ImageFormat::from_path(o).ok() == Some(ImageFormat::Exr)) {
+        return Err(Error::Invalid(format!("--part: {k}/{p}: needs an .exr output (-o PART.exr): only EXR holds what mcrt merge needs")));
+    }
+    mcrt::render::validate(&RenderSettings { budget, threads: a.threads, seed: a.seed, sampler })?;
+    crate::part::range(part, n)
+}
+
 /// What the end of a render writes, and how it went.
 struct Written {
     outputs: Vec<String>,
@@ -236,7 +275,15 @@ struct Written {
     first_error: Option<Error>,
 }
 
-fn write_images(outputs: &[PathBuf], film: &Film, aovs: Option<&Aovs>, exposure: f32, spp: u32, done: &mut Written) {
+fn write_images(
+    outputs: &[PathBuf],
+    film: &Film,
+    aovs: Option<&Aovs>,
+    exposure: f32,
+    spp: u32,
+    part: Option<&PartInfo>,
+    done: &mut Written,
+) {
     let layers = RenderLayers::from_film(film);
     let aov_channels = aovs.map(Aovs::exr_channels).unwrap_or_default();
     // one attribute only: the EXR writer orders several by a hash map, which would make the
@@ -254,7 +301,10 @@ fn write_images(outputs: &[PathBuf], film: &Film, aovs: Option<&Aovs>, exposure:
         if format == Some(ImageFormat::Exr) {
             aov_channels.add_to(&mut img);
         }
-        record(o, write_image_tagged(o, &img, &tags));
+        match part.filter(|_| format == Some(ImageFormat::Exr)) {
+            Some(info) => record(o, mcrt::image::part::write_part(o, &img, &tags, film, info)),
+            None => record(o, write_image_tagged(o, &img, &tags)),
+        }
         if let (Some(a), Some(ImageFormat::Png)) = (aovs, format) {
             write_aov_pngs(o, a, &mut record);
         }
@@ -339,6 +389,17 @@ pub fn run(a: RenderArgs) -> Result<()> {
         (Some(n), None) => Budget::Spp(n),
         (None, None) => Budget::Spp(scene.spp),
     };
+    let budget_asked = budget;
+    // a part renders samples range.start..range.end: a film holding `range.start` samples
+    // (none, in fact) taken on to `range.end`
+    let part_range = match a.part {
+        Some(p) => Some(part_plan(p, budget, sampler, &a, &outputs)?),
+        None => None,
+    };
+    let budget = match &part_range {
+        Some(r) => Budget::Spp(r.end),
+        None => budget,
+    };
     let settings = RenderSettings { budget, threads: a.threads, seed: a.seed, sampler };
     mcrt::render::validate(&settings)?;
     let aov_set = AovSet::parse(&a.aov)?;
@@ -351,9 +412,9 @@ pub fn run(a: RenderArgs) -> Result<()> {
     }
     check_memory(&src, scene.width, scene.height, aov_set, max_memory)?;
 
-    let identity = match &ckpt {
-        Some(_) => Some(RenderIdentity::new(&scene, checkpoint::scene_fingerprint(&src, &scene)?, &spec, &integrator, &settings)),
-        None => None,
+    let identity = match ckpt.is_some() || part_range.is_some() {
+        true => Some(RenderIdentity::new(&scene, checkpoint::scene_fingerprint(&src, &scene)?, &spec, &integrator, &settings)),
+        false => None,
     };
     let (mut film, from) = match (&a.resume, &identity) {
         (Some(r), Some(id)) => {
@@ -374,9 +435,12 @@ pub fn run(a: RenderArgs) -> Result<()> {
                 }
             }
             let film = checkpoint::read_film(r, &info).map_err(|e| Error::Invalid(format!("--resume: {e}")))?;
+            if let Some(range) = &part_range {
+                crate::part::check_resumed(r, range, &info.state, &film)?;
+            }
             (film, info.state)
         }
-        _ => (Film::new(scene.width, scene.height), Resume::default()),
+        _ => (Film::new(scene.width, scene.height), Resume { spp: part_range.as_ref().map_or(0, |r| r.start), ..Default::default() }),
     };
     // temporary files of an earlier run that was killed while it wrote them
     let aov_pngs: Vec<PathBuf> = outputs
@@ -432,12 +496,29 @@ pub fn run(a: RenderArgs) -> Result<()> {
         r
     };
     let aov_seconds = t_aov.elapsed().as_secs_f64();
-    if stats.spp > 0 {
-        write_images(&outputs, &film, aovs.as_ref(), a.exposure, stats.spp, &mut written);
+    let part_info = match (a.part, &part_range, &identity) {
+        (Some((index, parts)), Some(r), Some(id)) => Some(PartInfo {
+            index,
+            parts,
+            spp: match budget_asked {
+                Budget::Spp(n) => n,
+                Budget::Time(_) => unreachable!("refused by part_plan"),
+            },
+            samples: r.start..stats.spp,
+            identity: crate::part::identity_fields(id),
+        }),
+        _ => None,
+    };
+    let held = stats.spp - part_range.as_ref().map_or(0, |r| r.start);
+    if held > 0 {
+        write_images(&outputs, &film, aovs.as_ref(), a.exposure, stats.spp, part_info.as_ref(), &mut written);
     }
     let signal = stop::received().filter(|_| stats.cancelled || aov_dropped);
     if !a.quiet {
         let mut line = format!("{}: {} spp", scene.name, stats.spp);
+        if let Some(p) = &part_info {
+            line = format!("{}: {}", scene.name, p.label());
+        }
         if let Some(sig) = signal.filter(|_| stats.cancelled) {
             let asked = match budget {
                 Budget::Spp(n) => format!("{n} spp"),
@@ -455,7 +536,7 @@ pub fn run(a: RenderArgs) -> Result<()> {
             stats.rays as f64 / stats.samples.max(1) as f64,
             spec.name
         );
-        if from.spp > 0 {
+        if a.resume.is_some() && from.spp > 0 {
             line += &format!(", resumed at {} spp", from.spp);
         }
         if !aov_set.is_empty() {
@@ -475,7 +556,7 @@ pub fn run(a: RenderArgs) -> Result<()> {
             );
         }
         let mut to = written.outputs.clone();
-        if stats.spp == 0 {
+        if held == 0 {
             to.push("no image (no whole pass)".into());
         }
         if let Some(c) = &written.checkpoint {

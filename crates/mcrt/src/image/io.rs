@@ -27,7 +27,7 @@ pub enum ExrTag {
 pub fn write_image_tagged(path: &Path, img: &ImageLayers, tags: &[(&str, ExrTag)]) -> Result<(), Error> {
     let fmt = ImageFormat::from_path(path)?;
     write_through_temp(path, |tmp| match fmt {
-        ImageFormat::Exr => write_exr(tmp, img, tags),
+        ImageFormat::Exr => write_exr(tmp, img, tags, &ExrExtras::default()),
         ImageFormat::Png => write_png(tmp, img),
         ImageFormat::Pfm => write_pfm(tmp, img),
     })
@@ -42,9 +42,23 @@ pub fn write_png_rgb8(path: &Path, width: u32, height: u32, rgb8: Vec<u8>) -> Re
     })
 }
 
+/// What an EXR file may hold beside an image's layers: channels of raw `u32` values (bit
+/// patterns that must survive exactly) and one text attribute of the image.
+#[derive(Clone, Debug, Default)]
+pub(crate) struct ExrExtras {
+    pub raw: Vec<(String, Vec<u32>)>,
+    pub note: Option<(&'static str, String)>,
+}
+
+/// Writes `img` to the EXR file `path` with `tags` and `extras`, through a temporary file and
+/// a rename.
+pub(crate) fn write_exr_with(path: &Path, img: &ImageLayers, tags: &[(&str, ExrTag)], extras: &ExrExtras) -> Result<(), Error> {
+    write_through_temp(path, |tmp| write_exr(tmp, img, tags, extras))
+}
+
 /// One EXR part: channels `R, G, B`, for each extra layer `NAME.R, NAME.G, NAME.B`, and each
 /// single channel under its own name.
-fn write_exr(path: &Path, img: &ImageLayers, tags: &[(&str, ExrTag)]) -> Result<(), String> {
+fn write_exr(path: &Path, img: &ImageLayers, tags: &[(&str, ExrTag)], extras: &ExrExtras) -> Result<(), String> {
     use exr::prelude::*;
     let (w, h) = (img.width as usize, img.height as usize);
     let chan = |name: String, data: &[f32], c: usize| {
@@ -60,6 +74,9 @@ fn write_exr(path: &Path, img: &ImageLayers, tags: &[(&str, ExrTag)]) -> Result<
     for (name, data) in &img.mono {
         channels.push(AnyChannel::new(*name, FlatSamples::F32(data.to_vec())));
     }
+    for (name, data) in &extras.raw {
+        channels.push(AnyChannel::new(name.as_str(), FlatSamples::U32(data.clone())));
+    }
     let mut attributes = LayerAttributes::default();
     for (name, value) in tags {
         let value = match value {
@@ -72,7 +89,14 @@ fn write_exr(path: &Path, img: &ImageLayers, tags: &[(&str, ExrTag)]) -> Result<
     // put the tiles in order whatever thread finishes first, so the same image is the same bytes
     let encoding = Encoding { line_order: LineOrder::Increasing, ..Encoding::FAST_LOSSLESS };
     let layer = Layer::new((w, h), attributes, encoding, AnyChannels::sort(channels.into()));
-    Image::from_layer(layer).write().to_file(path).map_err(|e| e.to_string())
+    let mut image = Image::from_layer(layer);
+    // the note is the image's one attribute (the layer's map holds the tags): a map of one
+    // entry is written in the same order every time
+    if let Some((name, text)) = &extras.note {
+        let value = AttributeValue::Text(Text::new_or_none(text).ok_or_else(|| format!("attribute `{name}`: not EXR text"))?);
+        image.attributes.other.insert(Text::new_or_none(*name).ok_or_else(|| format!("attribute `{name}`: not an EXR name"))?, value);
+    }
+    image.write().to_file(path).map_err(|e| e.to_string())
 }
 
 /// Linear to sRGB transfer function.
@@ -378,6 +402,10 @@ pub struct ExrChannels {
     pub height: u32,
     /// (channel name, values), in the file's (alphabetical) channel order.
     pub channels: Vec<(String, Vec<f32>)>,
+    /// The channels of `u32` samples again, as they are (their bits exact).
+    pub raw: Vec<(String, Vec<u32>)>,
+    /// The text attributes of the header, (name, text).
+    pub texts: Vec<(String, String)>,
 }
 
 impl ExrChannels {
@@ -424,6 +452,13 @@ fn decode_exr_channels(input: impl std::io::Read + std::io::Seek, shown: &str) -
         .map_err(|e| exr_err(shown, e))?;
     let layer = img.layer_data;
     let (w, h) = (layer.size.width(), layer.size.height());
+    let mut texts = Vec::new();
+    for (name, value) in layer.attributes.other.iter().chain(img.attributes.other.iter()) {
+        if let AttributeValue::Text(t) = value {
+            texts.push((name.to_string(), t.to_string()));
+        }
+    }
+    let mut raw = Vec::new();
     let mut channels = Vec::new();
     for ch in layer.channel_data.list.iter() {
         let values: Vec<f32> = ch.sample_data.values_as_f32().collect();
@@ -431,9 +466,12 @@ fn decode_exr_channels(input: impl std::io::Read + std::io::Seek, shown: &str) -
             // subsampled channels (chroma) are not something a renderer writes
             return Err(shown_err(shown, format!("channel `{}`: subsampled channels are not supported", ch.name)));
         }
+        if let FlatSamples::U32(v) = &ch.sample_data {
+            raw.push((ch.name.to_string(), v.clone()));
+        }
         channels.push((ch.name.to_string(), values));
     }
-    Ok(ExrChannels { width: w as u32, height: h as u32, channels })
+    Ok(ExrChannels { width: w as u32, height: h as u32, channels, raw, texts })
 }
 
 /// Reads every channel of the first layer of an EXR file (any sample type, as `f32`).

@@ -12,6 +12,7 @@ mod io;
 mod layers;
 pub mod merge;
 pub mod metrics;
+pub mod part;
 
 pub use io::{
     read_exr, read_exr_bytes, read_exr_channels, read_exr_channels_bytes, read_pfm, read_rgb, write_image, write_image_tagged,
