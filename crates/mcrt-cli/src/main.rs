@@ -13,6 +13,7 @@ mod plot;
 mod progress;
 mod raybench;
 mod render;
+mod slurm;
 mod study;
 
 use clap::{Parser, Subcommand};
@@ -43,6 +44,8 @@ enum Command {
     Converge(converge::ConvergeArgs),
     /// Several estimators at equal time or spp, side by side on a self-contained HTML page.
     Study(study::StudyArgs),
+    /// Spread one render over a Slurm cluster (a job array of parts and a merge), and follow it.
+    Slurm(slurm::SlurmArgs),
 }
 
 fn main() -> ExitCode {
@@ -92,6 +95,7 @@ fn main() -> ExitCode {
         Some(Command::Merge(a)) => merge::run(a),
         Some(Command::Converge(a)) => converge::run(a),
         Some(Command::Study(a)) => study::run(a),
+        Some(Command::Slurm(a)) => slurm::run(a),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
