@@ -3,7 +3,6 @@
 //! puts the parts together into the image of the whole render (`mcrt::image::part`).
 
 use mcrt::checkpoint::RenderIdentity;
-use mcrt::film::Film;
 use mcrt::image::part::PartInfo;
 use mcrt::render::Resume;
 use mcrt::Error;
@@ -47,15 +46,13 @@ pub fn identity_fields(id: &RenderIdentity) -> Vec<(String, String)> {
     ]
 }
 
-/// Checks that a checkpoint resumed by part `range` is one of this part: it holds samples
-/// `range.start..state.spp` (the checkpoint does not store where its samples start, but
-/// every pixel's count tells).
-pub fn check_resumed(path: &Path, range: &Range<u32>, state: &Resume, film: &Film) -> Result<(), Error> {
-    let count = film.pixels.first().map_or(0, |p| p.count);
-    let holds = state.spp as u64 - count.min(state.spp as u64);
-    if state.spp < range.start || state.spp > range.end || holds != range.start as u64 || count + holds != state.spp as u64 {
+/// Checks that a checkpoint resumed by part `range` may be one of this part: it is at a
+/// sample count inside the part's range. (Its film is then read as holding samples
+/// `range.start..state.spp`, and every pixel's count must say so.)
+pub fn check_resumed(path: &Path, range: &Range<u32>, state: &Resume) -> Result<(), Error> {
+    if state.spp < range.start || state.spp > range.end {
         return Err(Error::Invalid(format!(
-            "--resume: {}: holds samples {holds}..{} of every pixel, which is not a start of this part's samples {}..{}",
+            "--resume: {}: at sample {} of every pixel, outside this part's samples {}..{}: the checkpoint of another part or render",
             path.display(),
             state.spp,
             range.start,

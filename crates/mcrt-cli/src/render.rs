@@ -434,10 +434,11 @@ pub fn run(a: RenderArgs) -> Result<()> {
                     .into());
                 }
             }
-            let film = checkpoint::read_film(r, &info).map_err(|e| Error::Invalid(format!("--resume: {e}")))?;
             if let Some(range) = &part_range {
-                crate::part::check_resumed(r, range, &info.state, &film)?;
+                crate::part::check_resumed(r, range, &info.state)?;
             }
+            let first = part_range.as_ref().map_or(0, |r| r.start);
+            let film = checkpoint::read_film_from(r, &info, first).map_err(|e| Error::Invalid(format!("--resume: {e}")))?;
             (film, info.state)
         }
         _ => (Film::new(scene.width, scene.height), Resume { spp: part_range.as_ref().map_or(0, |r| r.start), ..Default::default() }),

@@ -46,7 +46,7 @@ mod checksum;
 mod read;
 
 pub use checksum::Checksum;
-pub use read::{read_film, verify, CheckpointInfo};
+pub use read::{read_film, read_film_from, verify, CheckpointInfo};
 
 /// The first eight bytes of every checkpoint.
 pub const MAGIC: [u8; 8] = *b"MCRTCKPT";

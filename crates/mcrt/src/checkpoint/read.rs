@@ -165,10 +165,16 @@ fn verify_inner(path: &Path) -> Result<CheckpointInfo, String> {
 /// computed again (the file may have changed since), and every pixel must hold `spp`
 /// finite, non-negative sums.
 pub fn read_film(path: &Path, info: &CheckpointInfo) -> Result<Film, Error> {
-    read_film_inner(path, info).map_err(|e| io_err(path, e))
+    read_film_inner(path, info, 0).map_err(|e| io_err(path, e))
 }
 
-fn read_film_inner(path: &Path, info: &CheckpointInfo) -> Result<Film, String> {
+/// [`read_film`] of the checkpoint of a part of a render (`mcrt render --part`), whose film
+/// holds samples `first..spp`: every pixel must hold `spp − first`.
+pub fn read_film_from(path: &Path, info: &CheckpointInfo, first: u32) -> Result<Film, Error> {
+    read_film_inner(path, info, first).map_err(|e| io_err(path, e))
+}
+
+fn read_film_inner(path: &Path, info: &CheckpointInfo, first: u32) -> Result<Film, String> {
     let file = File::open(path).map_err(|e| e.to_string())?;
     let mut r = BufReader::with_capacity(IO_BUFFER, file);
     let mut sum = Checksum::new();
@@ -178,7 +184,7 @@ fn read_film_inner(path: &Path, info: &CheckpointInfo) -> Result<Film, String> {
     let mut film = Film::new(w, h);
     let per_chunk = IO_BUFFER / PIXEL_BYTES as usize;
     let mut buf = vec![0u8; per_chunk * PIXEL_BYTES as usize];
-    let spp = info.state.spp as u64;
+    let spp = info.state.spp.saturating_sub(first) as u64;
     let mut index = 0usize;
     for pixels in film.pixels.chunks_mut(per_chunk) {
         let bytes = &mut buf[..pixels.len() * PIXEL_BYTES as usize];
