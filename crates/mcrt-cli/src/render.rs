@@ -438,7 +438,14 @@ pub fn run(a: RenderArgs) -> Result<()> {
                 crate::part::check_resumed(r, range, &info.state)?;
             }
             let first = part_range.as_ref().map_or(0, |r| r.start);
-            let film = checkpoint::read_film_from(r, &info, first).map_err(|e| Error::Invalid(format!("--resume: {e}")))?;
+            let film = checkpoint::read_film_from(r, &info, first).map_err(|e| match &part_range {
+                // a film of other samples (another part's, a whole render's) is not damaged
+                Some(range) if checkpoint::read_film(r, &info).is_ok() => Error::Invalid(format!(
+                    "--resume: {shown}: holds samples 0..{} of every pixel, not {}..{} of this part: the checkpoint of another part or render",
+                    info.state.spp, range.start, info.state.spp
+                )),
+                _ => Error::Invalid(format!("--resume: {e}")),
+            })?;
             (film, info.state)
         }
         _ => (Film::new(scene.width, scene.height), Resume { spp: part_range.as_ref().map_or(0, |r| r.start), ..Default::default() }),

@@ -10,6 +10,7 @@ mod converge;
 mod faults;
 mod integrate_cli;
 mod limits;
+mod parts;
 mod scenes_cli;
 mod study;
 mod tutorial;
