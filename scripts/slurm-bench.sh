@@ -22,8 +22,10 @@ t1=$(now)
 "$MCRT" slurm submit cornell --size 256x256 --spp "$SPP" --parts 4 --dir "$WORK/job" -o "$WORK/merged.exr" >/dev/null
 while [ ! -e "$WORK/job/merge.state" ]; do sleep 0.05; done
 t2=$(now)
-cmp "$WORK/merged.exr" "$WORK/local.exr"
-echo "cornell 256x256 at $SPP spp: local --threads 2 $(echo "$t1 - $t0" | bc) s; 4 parts through Slurm, submit to merged $(echo "$t2 - $t1" | bc) s; the same file"
+same="the same file"
+cmp -s "$WORK/merged.exr" "$WORK/local.exr" || same="files that differ: $("$MCRT" compare "$WORK/merged.exr" "$WORK/local.exr" 2>&1 | tr '\n' ' ')"
+cp "$WORK/merged.exr" "$WORK/local.exr" /var/tmp/ 2>/dev/null || true
+echo "cornell 256x256 at $SPP spp: local --threads 2 $(echo "$t1 - $t0" | bc) s; 4 parts through Slurm, submit to merged $(echo "$t2 - $t1" | bc) s; $same"
 
 # fixed cost of a part: the time of a part of 1 and of 2 spp, extrapolated to 0 spp
 python3 - "$WORK/sphere.obj" <<'PY'
@@ -56,7 +58,7 @@ cost() {
 for scene in cornell "$WORK/mesh1m.toml"; do
     a=$(cost "$scene" 1); b=$(cost "$scene" 2)
     # merging 4 parts of this film, per part
-    for k in 0 1 2 3; do "$MCRT" render "$scene" --size 256x256 --spp 4 --part $k/4 --threads 1 -o "$WORK/m$k.exr" -q; done
-    s=$(now); "$MCRT" merge "$WORK"/m?.exr -o "$WORK/mm.exr" -q; e=$(now)
+    for k in 0 1 2 3; do "$MCRT" render "$scene" --size 256x256 --spp 4 --part $k/4 --threads 1 -o "$WORK/part$k.exr" -q; done
+    s=$(now); "$MCRT" merge "$WORK"/part?.exr -o "$WORK/all.exr" -q; e=$(now)
     echo "$(basename "$scene") 256x256: a part of 1 spp $a s, of 2 spp $b s: fixed cost $(echo "2 * $a - $b" | bc) s; merge of 4 parts $(echo "$e - $s" | bc) s"
 done

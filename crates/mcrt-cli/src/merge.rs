@@ -80,6 +80,12 @@ fn read_parts<'a>(inputs: &[&'a Path]) -> Result<Option<Vec<PartFile<'a>>>> {
     let mut parts = Vec::new();
     let mut whole = None;
     for p in inputs {
+        let is_exr = p.extension().and_then(|e| e.to_str()).is_some_and(|e| e.eq_ignore_ascii_case("exr"));
+        if !is_exr {
+            // not a part: the pooling of whole renders says what is wrong with it
+            whole = whole.or(Some(*p));
+            continue;
+        }
         match read_part(p)? {
             Some((info, film)) => parts.push((*p, info, film)),
             None => whole = whole.or(Some(*p)),
