@@ -4,7 +4,8 @@
 //!
 //! Besides reading and writing ([`io`]), this module holds the study tools behind
 //! `mcrt compare` and `mcrt merge`: error metrics against a reference ([`metrics`]),
-//! false-colour error maps ([`diff`]) and the exact pooling of independent renders ([`merge`]).
+//! false-colour error maps ([`diff`]), the exact pooling of independent renders ([`merge`]) and
+//! the parts of one render with their merge into the whole render's image ([`part`]).
 //! `docs/study-tools.md` gives the formulas.
 
 pub mod diff;
