@@ -12,7 +12,8 @@ MCRT=$(pwd)/target/release/mcrt
 WORK=$(mktemp -d /var/tmp/mcrt-slurm-bench.XXXXXX)
 export MCRT_SLURM_ROOT=$WORK/cluster
 trap 'scripts/slurm-cluster.sh stop >/dev/null 2>&1 || true; rm -rf "$WORK"' EXIT
-eval "$(scripts/slurm-cluster.sh start)"
+ENV_LINE=$(scripts/slurm-cluster.sh start)
+eval "$ENV_LINE"
 export SLURM_CONF
 now() { date +%s.%N; }
 

@@ -46,7 +46,9 @@ start_munge() {
     if munge -n </dev/null >/dev/null 2>&1; then
         return
     fi
-    runuser -u munge -- /usr/sbin/munged --pid-file="$ROOT/munged.pid"
+    # the pid file where the munge user may write it; its pid is kept in $ROOT for stop
+    runuser -u munge -- /usr/sbin/munged --pid-file=/run/munge/mcrt-munged.pid
+    cp /run/munge/mcrt-munged.pid "$ROOT/munged.pid"
     for _ in $(seq 50); do
         munge -n </dev/null >/dev/null 2>&1 && return
         sleep 0.1

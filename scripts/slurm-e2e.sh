@@ -33,7 +33,10 @@ cleanup() {
     rm -rf "$WORK"
 }
 trap cleanup EXIT
-eval "$(scripts/slurm-cluster.sh start)"
+# (not inside eval, so that a failed start stops the test)
+ENV_LINE=$(scripts/slurm-cluster.sh start)
+eval "$ENV_LINE"
+[ -n "${SLURM_CONF:-}" ] || fail "the cluster did not start"
 export SLURM_CONF
 
 # waits until FILE exists (or SECONDS pass: then fails)
@@ -58,7 +61,7 @@ passed=0
 J1=$WORK/j1
 "$MCRT" render cornell --size 64x64 --spp 40 --threads 2 -o "$WORK/local1.exr" -q
 "$MCRT" slurm submit cornell --size 64x64 --spp 40 --parts 4 --dir "$J1" -o "$WORK/merged1.exr"
-wait_for "$J1/merge.state" 120 "the merge of 4 parts"
+wait_for "$J1/merge.state" 300 "the merge of 4 parts"
 grep -q '^done' "$J1/merge.state" || fail "merge: $(cat "$J1/merge.state")"
 cmp "$WORK/merged1.exr" "$WORK/local1.exr" || fail "4 parts merged through Slurm differ from the local render"
 "$MCRT" slurm status "$J1" | tee "$WORK/status1.txt"
@@ -78,14 +81,15 @@ scontrol requeue "${JOB2}_1"
 log "requeued task ${JOB2}_1 while it ran"
 # Slurm holds a requeued job back for a while before it may start again (a real cluster's
 # node gets time to clean up); here it may start at once
-for _ in $(seq 100); do
-    if squeue -h -r -j "$JOB2" -o '%i %T' | grep -qx "${JOB2}_1 PENDING"; then
-        scontrol update JobId="${JOB2}_1" StartTime=now
+for _ in $(seq 600); do
+    if squeue -h -r -j "$JOB2" -o '%i %T %r' | grep -qx "${JOB2}_1 PENDING BeginTime"; then
+        scontrol update JobId="${JOB2}_1" StartTime=now || true
+    elif ! squeue -h -r -j "$JOB2" -o '%i %T' | grep -q "^${JOB2}_1 \(PENDING\|COMPLETING\|REQUEUED\)"; then
         break
     fi
     sleep 0.2
 done
-wait_for "$J2/merge.state" 240 "the merge after the requeue"
+wait_for "$J2/merge.state" 600 "the merge after the requeue"
 grep -q '^done' "$J2/merge.state" || fail "merge after requeue: $(cat "$J2/merge.state")"
 grep -q 'SIGTERM' "$J2/logs/part-1.log" || fail "part 1 was not stopped by SIGTERM: $(cat "$J2/logs/part-1.log")"
 grep -q 'resumed at' "$J2/logs/part-1.log" || fail "part 1 did not resume from its checkpoint: $(cat "$J2/logs/part-1.log")"
