@@ -10,10 +10,12 @@ mod convert;
 mod info;
 mod integrate;
 mod merge;
+mod part;
 mod plot;
 mod progress;
 mod raybench;
 mod render;
+mod slurm;
 mod study;
 
 use clap::{Parser, Subcommand};
@@ -48,6 +50,8 @@ enum Command {
     Convert(convert::ConvertArgs),
     /// What a scene holds: film, camera, integrator, shapes, triangles, memory, lights, bounds.
     Info(info::InfoArgs),
+    /// Spread one render over a Slurm cluster (a job array of parts and a merge), and follow it.
+    Slurm(slurm::SlurmArgs),
 }
 
 fn main() -> ExitCode {
@@ -99,6 +103,7 @@ fn main() -> ExitCode {
         Some(Command::Study(a)) => study::run(a),
         Some(Command::Convert(a)) => convert::run(a),
         Some(Command::Info(a)) => info::run(a),
+        Some(Command::Slurm(a)) => slurm::run(a),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -12,6 +12,7 @@ mod filters_cli;
 mod integrate_cli;
 mod limits;
 mod mitsuba_xml;
+mod parts;
 mod scenes_cli;
 mod study;
 mod tutorial;

@@ -4,7 +4,8 @@
 //!
 //! Besides reading and writing ([`io`]), this module holds the study tools behind
 //! `mcrt compare` and `mcrt merge`: error metrics against a reference ([`metrics`]),
-//! false-colour error maps ([`diff`]) and the exact pooling of independent renders ([`merge`]).
+//! false-colour error maps ([`diff`]), the exact pooling of independent renders ([`merge`]) and
+//! the parts of one render with their merge into the whole render's image ([`part`]).
 //! `docs/study-tools.md` gives the formulas.
 
 pub mod diff;
@@ -12,6 +13,7 @@ mod io;
 mod layers;
 pub mod merge;
 pub mod metrics;
+pub mod part;
 
 pub use io::{
     read_exr, read_exr_bytes, read_exr_channels, read_exr_channels_bytes, read_pfm, read_rgb, write_image, write_image_tagged,
