@@ -3,7 +3,8 @@
 //! - [`triangle`]: the watertight ray–triangle test (Woop, Benthin & Wald 2013);
 //! - [`sphere`]: analytic spheres;
 //! - [`planar`]: rectangles and disks (a parallelogram or ellipse in a plane, from `to_world`);
-//! - [`mesh`]: triangle meshes (vertices, indices, optional normals) and the built-in cube;
+//! - [`mesh`]: triangle meshes (vertices, indices, optional normals and UVs, named attributes
+//!   beside them) and the built-in cube;
 //! - [`prim`]: the [`Prim`] enum over all kinds, which the BVH is built on;
 //! - [`interaction`]: what a hit tells the integrator (point, normals, shape).
 
@@ -15,7 +16,7 @@ pub mod sphere;
 pub mod triangle;
 
 pub use interaction::SurfaceInteraction;
-pub use mesh::Mesh;
+pub use mesh::{Mesh, MeshAttribute, MeshAttributes, MeshShading};
 pub use planar::{Planar, PlanarKind};
 pub use prim::{Prim, PrimHit, Primitive, RayPre};
 pub use sphere::Sphere;

@@ -16,6 +16,9 @@ pub use glam::{Mat4, Vec2};
 /// the Cornell box.) Triangles, the bulk of a scene's memory, keep their own packed
 /// `[f32; 9]` storage.
 pub type Vec3 = glam::Vec3A;
+/// Three `f32` without padding (12 bytes, glam's scalar `Vec3`): how meshes store their
+/// vertices, where the 4 bytes a [`Vec3`] pads with would be a quarter of the memory.
+pub type PackedVec3 = glam::Vec3;
 pub use ray::Ray;
 pub use rgb::Rgb;
 pub use transform::Transform;

@@ -123,15 +123,9 @@ impl Scene {
         let (p, ng, frame) = match prim {
             Prim::Triangle(t) => {
                 let (b1, b2) = (h.hit.u, h.hit.v);
-                let b0 = 1.0 - b1 - b2;
                 let p = t.point(b1, b2);
                 let ng = t.normal_unnormalized().normalize();
-                let ns = self.shapes[t.shape as usize].mesh.and_then(|m| {
-                    let mesh = &self.meshes[m as usize];
-                    let n = mesh.normals.as_ref()?;
-                    let [i0, i1, i2] = mesh.indices[t.index as usize];
-                    (n[i0 as usize] * b0 + n[i1 as usize] * b1 + n[i2 as usize] * b2).try_normalize()
-                });
+                let ns = self.shapes[t.shape as usize].mesh.and_then(|m| self.meshes[m as usize].shading_normal(t.index as usize, b1, b2));
                 match ns {
                     // keep the geometric normal on the shading normal's side
                     Some(ns) => (p, if ng.dot(ns) < 0.0 { -ng } else { ng }, Frame::from_normal(ns)),

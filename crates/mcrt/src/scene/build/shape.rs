@@ -18,10 +18,12 @@ use super::MAX_TRIANGLES;
 use crate::error::Error;
 use crate::geometry::{Mesh, Planar, PlanarKind, Prim, Sphere};
 use crate::light::{AreaLight, AreaShape};
-use crate::math::{Transform, Vec3};
+use crate::math::{PackedVec3, Transform};
 use crate::sampling::Distribution1D;
 use crate::scene::desc::Object;
-use crate::scene::load::obj::load_obj_within;
+use crate::scene::load::obj::load_obj_with;
+use crate::scene::load::ply::{load_ply, MeshOptions};
+use crate::scene::load::serialized::load_serialized;
 use std::path::PathBuf;
 
 /// What every shape takes besides the parameters of its kind.
@@ -66,7 +68,33 @@ pub const SHAPES: &[KindDef<Geometry, Geo>] = &[
         params: &[Param::new("center", Ty::Vec3, Num(0.0)), Param::new("radius", Ty::Float(POSITIVE), Num(1.0))],
         build: sphere,
     },
-    KindDef { name: "obj", params: &[Param::new("file", Ty::Str, Required)], build: obj },
+    KindDef {
+        name: "obj",
+        params: &[
+            Param::new("file", Ty::Str, Required),
+            Param::new("face_normals", Ty::Bool, Bool(false)),
+            Param::new("flip_tex_coords", Ty::Bool, Bool(true)),
+        ],
+        build: obj,
+    },
+    KindDef {
+        name: "ply",
+        params: &[
+            Param::new("file", Ty::Str, Required),
+            Param::new("face_normals", Ty::Bool, Bool(false)),
+            Param::new("flip_tex_coords", Ty::Bool, Bool(false)),
+        ],
+        build: ply,
+    },
+    KindDef {
+        name: "serialized",
+        params: &[
+            Param::new("file", Ty::Str, Required),
+            Param::new("shape_index", Ty::Int(0, u32::MAX as i64), Int(0)),
+            Param::new("face_normals", Ty::Bool, Bool(false)),
+        ],
+        build: serialized,
+    },
     KindDef {
         name: "mesh",
         params: &[
@@ -115,13 +143,25 @@ fn sphere(a: &Args, g: &mut Geo) -> Result<Geometry, Error> {
     Ok(Geometry { prims: vec![Prim::Sphere(s)], area: AreaShape::Sphere(s), mesh: None, flip_at_hit: g.flip })
 }
 
-fn obj(a: &Args, g: &mut Geo) -> Result<Geometry, Error> {
+/// The path of the shape's `file`, which must exist.
+fn mesh_file(a: &Args, g: &Geo) -> Result<(PathBuf, String), Error> {
     let path = g.dir.join(a.str("file").unwrap_or_default());
     let shown = path.display().to_string();
     if !path.is_file() {
         return a.err("file", format!("cannot read `{shown}`: no such file"));
     }
-    let mesh = load_obj_within(&path, &shown, g.max_memory)?;
+    Ok((path, shown))
+}
+
+/// The options of a mesh file's shape: `face_normals`, and `flip_tex_coords` where the kind
+/// has it.
+fn mesh_options(a: &Args) -> MeshOptions {
+    let flip = a.kind != "serialized" && a.flag("flip_tex_coords");
+    MeshOptions { face_normals: a.flag("face_normals"), flip_tex_coords: flip }
+}
+
+/// A mesh read from the shape's file, checked and placed.
+fn file_mesh(a: &Args, g: &mut Geo, path: PathBuf, mesh: Mesh) -> Result<Geometry, Error> {
     g.files.push(path);
     if mesh.indices.len() > MAX_TRIANGLES {
         return a.err("file", format!("{} triangles; the limit is {MAX_TRIANGLES}", mesh.indices.len()));
@@ -129,8 +169,28 @@ fn obj(a: &Args, g: &mut Geo) -> Result<Geometry, Error> {
     Ok(mesh_geometry(mesh.transformed(&g.to_world), g))
 }
 
+fn obj(a: &Args, g: &mut Geo) -> Result<Geometry, Error> {
+    let (path, shown) = mesh_file(a, g)?;
+    let mesh = load_obj_with(&path, &shown, mesh_options(a), g.max_memory)?;
+    file_mesh(a, g, path, mesh)
+}
+
+/// A PLY mesh; its named attributes are read and counted but not kept yet (no texture
+/// reads them).
+fn ply(a: &Args, g: &mut Geo) -> Result<Geometry, Error> {
+    let (path, shown) = mesh_file(a, g)?;
+    let loaded = load_ply(&path, &shown, mesh_options(a), g.max_memory)?;
+    file_mesh(a, g, path, loaded.mesh)
+}
+
+fn serialized(a: &Args, g: &mut Geo) -> Result<Geometry, Error> {
+    let (path, shown) = mesh_file(a, g)?;
+    let loaded = load_serialized(&path, &shown, a.int("shape_index") as u32, mesh_options(a), g.max_memory)?;
+    file_mesh(a, g, path, loaded.mesh)
+}
+
 fn inline_mesh(a: &Args, g: &mut Geo) -> Result<Geometry, Error> {
-    let positions = a.points("vertices").unwrap_or_default().to_vec();
+    let positions: Vec<PackedVec3> = a.points("vertices").unwrap_or_default().iter().map(|&p| p.into()).collect();
     let triples = a.triples("indices").unwrap_or_default();
     let mut indices = Vec::with_capacity(triples.len());
     for (at, t) in triples {
@@ -142,13 +202,13 @@ fn inline_mesh(a: &Args, g: &mut Geo) -> Result<Geometry, Error> {
     if indices.is_empty() {
         return a.err("indices", "a mesh needs at least one triangle");
     }
-    let normals = a.points("normals").map(<[Vec3]>::to_vec);
+    let normals: Option<Vec<PackedVec3>> = a.points("normals").map(|ns| ns.iter().map(|&n| n.into()).collect());
     if let Some(n) = &normals {
         if n.len() != positions.len() {
             return a.err("normals", format!("needs one normal per vertex ({}), got {}", positions.len(), n.len()));
         }
     }
-    Ok(mesh_geometry(Mesh { positions, indices, normals }.transformed(&g.to_world), g))
+    Ok(mesh_geometry(Mesh { positions, indices, normals, uvs: None }.transformed(&g.to_world), g))
 }
 
 /// A mesh's triangles, wound (and its shading normals turned) the way the shape faces.

@@ -1,6 +1,9 @@
 //! Wavefront OBJ meshes, read with `tobj` (polygons triangulated, one index per vertex).
-//! All objects and groups of a file become one mesh; per-vertex normals are kept when every
-//! vertex has one. On a malformed file the error names the first offending line.
+//! All objects and groups of a file become one mesh; per-vertex normals (`vn`) and texture
+//! coordinates (`vt`) are kept when every vertex has one. As Mitsuba's `obj` shape,
+//! `flip_tex_coords` (on by default, [`OBJ_DEFAULTS`]) turns `v` into `1 - v` and
+//! `face_normals` drops the normals; a gzip-compressed file (`.obj.gz`) is read as well. On a
+//! malformed file the error names the first offending line.
 //!
 //! Before `tobj` sees a file, one pass over its lines ([`count_obj_bytes`], streamed from
 //! the file by [`load_obj`]) checks every statement `tobj` interprets and counts what the
@@ -12,7 +15,9 @@
 
 use crate::error::Error;
 use crate::geometry::Mesh;
-use crate::math::Vec3;
+use crate::math::{PackedVec3, Vec2};
+use crate::scene::load::budget;
+pub use crate::scene::load::ply::MeshOptions;
 use std::io::{BufRead, Read, Seek, SeekFrom};
 use std::path::Path;
 
@@ -70,32 +75,58 @@ pub fn load_obj(path: &Path, shown: &str) -> Result<Mesh, Error> {
     load_obj_within(path, shown, None)
 }
 
+/// What Mitsuba's `obj` shape does by default: texture coordinates flipped (`v -> 1 - v`),
+/// the file's vertex normals kept.
+pub const OBJ_DEFAULTS: MeshOptions = MeshOptions { face_normals: false, flip_tex_coords: true };
+
 /// [`load_obj`], refusing a mesh whose memory ([`mesh_memory_bytes`]) exceeds `max_memory`
 /// bytes or, with `None`, the memory available ([`crate::memory::available_memory`]; no
 /// check where that is not known). The size of the file is checked before it is opened for
 /// reading, the counts and the memory before it is read into memory and parsed.
 pub fn load_obj_within(path: &Path, shown: &str, max_memory: Option<u64>) -> Result<Mesh, Error> {
+    load_obj_with(path, shown, OBJ_DEFAULTS, max_memory)
+}
+
+/// [`load_obj_within`] with the options of the shape (`face_normals`, `flip_tex_coords`). A
+/// gzip-compressed file (`.obj.gz`) is decompressed first, as far as [`MAX_OBJ_BYTES`] and
+/// the memory limit allow, and then scanned and parsed as a plain one.
+pub fn load_obj_with(path: &Path, shown: &str, opt: MeshOptions, max_memory: Option<u64>) -> Result<Mesh, Error> {
     let io = |e: std::io::Error| Error::Io { path: shown.to_string(), reason: e.to_string() };
     let len = std::fs::metadata(path).map_err(io)?.len();
     if len > MAX_OBJ_BYTES {
         return Err(Error::scene(shown, 1, "obj", format!("OBJ file of {len} bytes; the limit is {MAX_OBJ_BYTES}")));
     }
     let mut file = std::fs::File::open(path).map_err(io)?;
+    let mut magic = [0u8; 2];
+    let n = file.read(&mut magic).map_err(io)?;
+    if budget::is_gzip(&magic[..n]) {
+        let text = budget::gunzip(std::io::Cursor::new(magic).chain(file), MAX_OBJ_BYTES, max_memory)
+            .map_err(|r| Error::scene(shown, 1, "obj", r))?;
+        let counts = scan(&text[..], shown)?;
+        check_mesh_memory(&counts, text.len() as u64, max_memory, shown)?;
+        return parse(&text, &counts, shown, opt);
+    }
+    file.seek(SeekFrom::Start(0)).map_err(io)?;
     let counts = scan(std::io::BufReader::new(&mut file), shown)?;
     check_mesh_memory(&counts, len, max_memory, shown)?;
     // the same open file as the scan: a file renamed in between cannot slip past it
     file.seek(SeekFrom::Start(0)).map_err(io)?;
     let mut text = Vec::with_capacity(len as usize);
     file.read_to_end(&mut text).map_err(io)?;
-    parse(&text, &counts, shown)
+    parse(&text, &counts, shown, opt)
 }
 
 /// [`load_obj`] of the text of an OBJ file held in memory; `shown` names it in messages. The
 /// counts are checked against the limits; memory is not checked (the caller already holds the
 /// text, and [`check_mesh_memory`] takes the counts of [`count_obj_bytes`]).
 pub fn load_obj_bytes(text: &[u8], shown: &str) -> Result<Mesh, Error> {
+    load_obj_bytes_with(text, shown, OBJ_DEFAULTS)
+}
+
+/// [`load_obj_bytes`] with the options of the shape.
+pub fn load_obj_bytes_with(text: &[u8], shown: &str, opt: MeshOptions) -> Result<Mesh, Error> {
     let counts = scan(text, shown)?;
-    parse(text, &counts, shown)
+    parse(text, &counts, shown, opt)
 }
 
 /// The scan [`load_obj`] and [`load_obj_bytes`] make before parsing: every statement checked,
@@ -126,7 +157,7 @@ pub fn mesh_memory_bytes(c: &ObjCounts, file_len: u64) -> u64 {
     let tris = c.triangles;
     let if_any = |n: u64, bytes: u64| if n > 0 { bytes } else { 0 };
     let tobj_vertex = 12 + if_any(c.normals, 12) + if_any(c.tex_coords, 8) + if_any(c.colours, 12);
-    let our_vertex = 12 + if_any(c.normals, 12);
+    let our_vertex = 12 + if_any(c.normals, 12) + if_any(c.tex_coords, 8);
     let statements = 12 * c.positions + 12 * c.colours + 8 * c.tex_coords + 12 * c.normals + 104 * c.faces + 24 * c.polygon_corners;
     // hash table entries of 32 bytes and a control byte, at down to 7/16 load while it grows
     let corner_table = 80 * vertices;
@@ -189,22 +220,32 @@ fn without_comments(text: &[u8]) -> Vec<u8> {
 }
 
 /// The mesh of a file that passed the scan.
-fn parse(text: &[u8], counts: &ObjCounts, shown: &str) -> Result<Mesh, Error> {
+fn parse(text: &[u8], counts: &ObjCounts, shown: &str, opt: MeshOptions) -> Result<Mesh, Error> {
     let opts = tobj::LoadOptions { triangulate: true, single_index: true, ignore_points: true, ignore_lines: true };
     let stripped = (counts.trailing_comments > 0).then(|| without_comments(text));
     let mut reader = std::io::BufReader::new(stripped.as_deref().unwrap_or(text));
     let (models, _) = tobj::load_obj_buf(&mut reader, &opts, |_| Err(tobj::LoadError::OpenFileFailed))
         .map_err(|e| Error::scene(shown, 1, "obj", format!("cannot parse OBJ: {e}")))?;
     let mut mesh = Mesh::default();
-    let mut normals = Some(Vec::new());
+    let mut normals = (!opt.face_normals).then(Vec::new);
+    let mut uvs = Some(Vec::new());
     for m in &models {
         let m = &m.mesh;
         let base = mesh.positions.len() as u32;
-        mesh.positions.extend(m.positions.chunks_exact(3).map(|p| Vec3::new(p[0], p[1], p[2])));
+        mesh.positions.extend(m.positions.chunks_exact(3).map(|p| PackedVec3::new(p[0], p[1], p[2])));
         mesh.indices.extend(m.indices.chunks_exact(3).map(|t| [base + t[0], base + t[1], base + t[2]]));
         match &mut normals {
-            Some(ns) if m.normals.len() == m.positions.len() => ns.extend(m.normals.chunks_exact(3).map(|n| Vec3::new(n[0], n[1], n[2]))),
+            Some(ns) if m.normals.len() == m.positions.len() => {
+                ns.extend(m.normals.chunks_exact(3).map(|n| PackedVec3::new(n[0], n[1], n[2])))
+            }
             _ => normals = None,
+        }
+        match &mut uvs {
+            Some(t) if 3 * m.texcoords.len() == 2 * m.positions.len() => {
+                let flip = |v: f32| if opt.flip_tex_coords { 1.0 - v } else { v };
+                t.extend(m.texcoords.chunks_exact(2).map(|c| Vec2::new(c[0], flip(c[1]))))
+            }
+            _ => uvs = None,
         }
     }
     // the scan's limits, on what was parsed: the scan counts exactly these triangles, and
@@ -220,6 +261,7 @@ fn parse(text: &[u8], counts: &ObjCounts, shown: &str) -> Result<Mesh, Error> {
         return Err(Error::scene(shown, 1, "obj", "the file has no faces"));
     }
     mesh.normals = normals.filter(|n| !n.is_empty());
+    mesh.uvs = uvs.filter(|t| !t.is_empty());
     Ok(mesh)
 }
 
@@ -441,154 +483,5 @@ fn check_reference(a: &str, counts: [i64; 3]) -> Result<[Option<i64>; 3], String
 }
 
 #[cfg(test)]
-mod tests {
-    use super::*;
-
-    /// The line of the first error, if any.
-    fn bad_line(text: &str) -> Option<usize> {
-        match count_obj_bytes(text.as_bytes(), "t.obj") {
-            Ok(_) => None,
-            Err(Error::Scene { line, .. }) => Some(line),
-            Err(e) => panic!("{e}"),
-        }
-    }
-
-    #[test]
-    fn finds_bad_lines() {
-        assert_eq!(bad_line("v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n"), None);
-        assert_eq!(bad_line("v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 4\n"), Some(4));
-        assert_eq!(bad_line("v 0 0\n"), Some(1));
-        assert_eq!(bad_line("v 0 0 0\nv nan 0 0\n"), Some(2));
-        assert_eq!(bad_line("v 0 0 0\nv 1 0 0\nv 0 1 0\nf -1 -2 -3\n"), None);
-        assert_eq!(bad_line("v 0 0 0\nf 1 x 1\n"), Some(2));
-        assert_eq!(bad_line("v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1/1/1/1 2 3\n"), Some(4));
-        assert_eq!(bad_line("v 0 0 0\nvt 0.5\n"), Some(2));
-        assert_eq!(bad_line("v 0 0 0 1 1\n"), Some(1));
-        assert_eq!(bad_line("v 0 0 0 0\n"), Some(1));
-        assert_eq!(bad_line("v 1e30 0 0 1e-30\n"), Some(1));
-        assert_eq!(bad_line("v 0 0 0 2\nv 0 0 0 1 0.5 0\n"), None);
-        assert_eq!(bad_line("v 0 0 0\nl\n"), Some(2));
-        assert_eq!(bad_line("v 0 0 0\nl 1 2\n"), Some(2));
-        // line breaks as `tobj` sees them; invalid UTF-8 is found at its line
-        assert_eq!(bad_line("v 0 0 0\r\nv 1 0 0\r\nv 0 1 0\r\nf 1 2 4\r\n"), Some(4));
-        assert_eq!(count_obj_bytes(b"v 0 0 0\n\xff\n", "t.obj").unwrap_err().to_string(), "t.obj:2: obj: not valid UTF-8 text");
-    }
-
-    #[test]
-    fn trailing_comments_are_comments() {
-        // a trailing comment on a vertex, a face and the last line (no newline), and a
-        // whole-line one: the same mesh as without them
-        let with =
-            load_obj_bytes(b"# a triangle\nv 0 0 0 # origin\nv 1 0 0\r\nv 0 1 0\t# top\nf 1 2 3 # the face\n# end", "t.obj").unwrap();
-        let without = load_obj_bytes(b"v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n", "t.obj").unwrap();
-        assert_eq!(with.positions, without.positions);
-        assert_eq!(with.indices, without.indices);
-        assert_eq!(with.indices.len(), 1);
-        let text: &[u8] = b"# a triangle\nv 0 0 0 # origin\nv 1 0 0\r\nv 0 1 0\t# top\nf 1 2 3 # the face\n# end";
-        assert_eq!(count_obj_bytes(text, "t.obj").unwrap().trailing_comments, 3);
-    }
-
-    #[test]
-    fn counts_what_tobj_makes() {
-        let text = "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nv 0.5 2 0\nvn 0 0 1\nvt 0 0\n\
-                    f 1 2 3\nf 1 2 3 4\nf 1 2 3 4 5\nl 1 2\nl 1 2 3\nl 1\ng other\nf 1//1 2//1 3//1\n";
-        let c = count_obj_bytes(text.as_bytes(), "t.obj").unwrap();
-        // vertices: 5 positions in the first object, 3 corners in the second
-        let expect = ObjCounts {
-            lines: 15,
-            trailing_comments: 0,
-            positions: 5,
-            colours: 0,
-            tex_coords: 1,
-            normals: 1,
-            faces: 5,
-            corners: 18,
-            polygon_corners: 5,
-            vertices: 8,
-            triangles: 8,
-        };
-        assert_eq!(c, expect);
-        let mesh = load_obj_bytes(text.as_bytes(), "t.obj").unwrap();
-        assert_eq!(mesh.indices.len() as u64, c.triangles);
-        assert_eq!(mesh.positions.len(), 8);
-    }
-
-    #[test]
-    fn vertices_are_bounded_by_corners_and_positions() {
-        let vertices = |text: &str| {
-            let c = count_obj_bytes(text.as_bytes(), "t.obj").unwrap();
-            let mesh = load_obj_bytes(text.as_bytes(), "t.obj").unwrap();
-            assert!(mesh.positions.len() as u64 <= c.vertices, "{text}");
-            c.vertices
-        };
-        let quad = "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nvn 0 0 1\nvn 0 0 1\nvn 0 0 1\nvn 0 0 1\nvt 0 0\n";
-        // one index per reference: the positions, once per form used
-        assert_eq!(vertices(&format!("{quad}f 1 2 3\nf 1 3 4\n")), 4);
-        assert_eq!(vertices(&format!("{quad}f 1//1 2//2 3//3\nf 1//1 3//3 4//4\n")), 4);
-        assert_eq!(vertices(&format!("{quad}f 1//1 2//2 3//3\nf 1 3 4\n")), 6);
-        // references that name other indices: a vertex per corner
-        assert_eq!(vertices(&format!("{quad}f 1//4 2//4 3//4\nf 1//4 3//4 4//4\n")), 6);
-        assert_eq!(vertices(&format!("{quad}f 1/1 2/1 3/1 4/1\n")), 4);
-        // each object on its own: `tobj` gives each object its own vertices
-        assert_eq!(vertices(&format!("{quad}f 1 2 3\no b\nf 1 3 4\ng\ng c\nf 1 2 3 4\n")), 10);
-    }
-
-    #[test]
-    fn memory_is_checked_before_parsing() {
-        let dir = tempfile::tempdir().unwrap();
-        let p = dir.path().join("m.obj");
-        // a valid file but for its last line: a check after the parse would name that line
-        std::fs::write(&p, "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\nf 1 2 3 1 2 3\nv x\n").unwrap();
-        let e = load_obj_within(&p, "m.obj", Some(10)).unwrap_err().to_string();
-        assert_eq!(e, "m.obj:6: v: `x` is not a finite number", "the scan comes first");
-        std::fs::write(&p, "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\nf 1 2 3 1 2 3\n").unwrap();
-        let c = count_obj_bytes(&std::fs::read(&p).unwrap(), "m.obj").unwrap();
-        let need = mesh_memory_bytes(&c, std::fs::metadata(&p).unwrap().len());
-        let e = load_obj_within(&p, "m.obj", Some(need - 1)).unwrap_err().to_string();
-        assert!(e.starts_with("m.obj:1: obj: a mesh of 5 triangles (3 `v` lines, 2 faces with 9 corners"), "{e}");
-        assert!(e.ends_with("allowed (--max-memory)"), "{e}");
-        assert_eq!(load_obj_within(&p, "m.obj", Some(need)).unwrap().indices.len(), 5);
-        // a mesh of 64 Mi triangles that share their vertices needs more than 15 GB
-        let big = ObjCounts {
-            positions: 32 << 20,
-            faces: 64 << 20,
-            corners: 3 << 26,
-            vertices: 32 << 20,
-            triangles: 64 << 20,
-            ..Default::default()
-        };
-        assert!(mesh_memory_bytes(&big, 2 << 30) > 15_000_000_000);
-    }
-
-    #[test]
-    fn counts_are_limited_as_they_grow() {
-        let small = |t: u64, v: u64| Scan::new(t, v, 100);
-        // the limit is reached at a line, and what follows it is not looked at
-        let text: &[u8] = b"v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\nf 1 2 3 1\nf 1 2 3\nnot even OBJ: \xff\n";
-        assert_eq!(scan_within(text, "t.obj", small(4, 9)).unwrap_err().to_string(), "t.obj:7: obj: not valid UTF-8 text");
-        let e = scan_within(text, "t.obj", small(3, 9)).unwrap_err().to_string();
-        assert_eq!(
-            e,
-            "t.obj:6: f: 4 triangles in the 3 faces up to here (a face of n vertices makes n - 2; counted before the file is \
-             parsed); the limit is 3"
-        );
-        let e = scan_within(text, "t.obj", small(9, 2)).unwrap_err().to_string();
-        assert_eq!(
-            e,
-            "t.obj:3: v: 3 `v` lines up to here (counted before the file is parsed); the limit is 2 vertices, three per \
-             triangle of the largest mesh"
-        );
-        let e = scan_within("v 0 0 0\nl 1 1 1 1\n".as_bytes(), "t.obj", small(1, 9)).unwrap_err().to_string();
-        assert!(e.starts_with("t.obj:2: l: 2 triangles in the 1 faces"), "{e}");
-    }
-
-    #[test]
-    fn long_lines_are_refused() {
-        let scan = |text: &[u8]| scan_within(text, "t.obj", Scan::new(9, 9, 10)).map_err(|e| e.to_string());
-        assert_eq!(scan(b"v 0 0 0\n#23456789012"), Err("t.obj:2: obj: a line longer than 10 bytes".into()));
-        assert_eq!(scan(b"v 0 0 0\n#2345678901\n"), Err("t.obj:2: obj: a line longer than 10 bytes".into()));
-        assert_eq!(scan(b"v 0 0 0\n#2345678901\r\n"), Err("t.obj:2: obj: a line longer than 10 bytes".into()));
-        // ten bytes and the line break, or the end of the file
-        assert!(scan(b"v 0 0 0\n#234567890\r\n#234567890\n#234567890").is_ok());
-    }
-}
+#[path = "obj_tests.rs"]
+mod tests;
