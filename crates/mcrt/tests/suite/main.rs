@@ -12,6 +12,7 @@ mod furnace;
 mod fuzz_regressions;
 mod lights;
 mod mc_lab;
+mod mesh_ply;
 mod mis_one_vs_multi;
 mod mitsuba_reference;
 mod render_determinism;

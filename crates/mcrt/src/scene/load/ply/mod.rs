@@ -238,6 +238,8 @@ struct Body<'a> {
     format: Format,
     /// The line of `pos` (ASCII).
     line: usize,
+    /// Where the value read last starts.
+    last: usize,
 }
 
 impl Body<'_> {
@@ -247,6 +249,7 @@ impl Body<'_> {
             return self.token(t);
         }
         let n = t.size();
+        self.last = self.pos;
         let Some(b) = self.data.get(self.pos..self.pos + n) else { return Err("the file ends inside this element".into()) };
         self.pos += n;
         let mut w = [0u8; 8];
@@ -269,6 +272,7 @@ impl Body<'_> {
     }
 
     fn token(&mut self, t: Scalar) -> Result<Num, String> {
+        let line = self.line;
         while let Some(&c) = self.data.get(self.pos) {
             if !c.is_ascii_whitespace() {
                 break;
@@ -279,10 +283,13 @@ impl Body<'_> {
             self.pos += 1;
         }
         let start = self.pos;
+        self.last = start;
         while self.data.get(self.pos).is_some_and(|c| !c.is_ascii_whitespace()) {
             self.pos += 1;
         }
         if start == self.pos {
+            // at the line of the last value, not past the file's last line break
+            self.line = line;
             return Err("the file ends inside this element".into());
         }
         let word = String::from_utf8_lossy(&self.data[start..self.pos]);
@@ -302,6 +309,7 @@ impl Body<'_> {
         if self.format == Format::Ascii {
             return (0..n).try_for_each(|_| self.token(t).map(drop));
         }
+        self.last = self.pos;
         let bytes = n.checked_mul(t.size() as u64).filter(|&b| b <= (self.data.len() - self.pos) as u64);
         let Some(bytes) = bytes else { return Err("the file ends inside this element".into()) };
         self.pos += bytes as usize;
@@ -400,7 +408,7 @@ fn pass(
     shown: &str,
     mut out: Option<&mut Out>,
 ) -> Result<u64, Error> {
-    let mut b = Body { data, pos: h.len, format: h.format, line: h.lines + 1 };
+    let mut b = Body { data, pos: h.len, format: h.format, line: h.lines + 1, last: h.len };
     let vertices = h.elements.iter().find(|e| e.name == "vertex").map_or(0, |e| e.count);
     let nv = vplan.attrs.len();
     let mut triangles = 0u64;
@@ -459,7 +467,7 @@ fn pass(
                 }
                 let x = v.f64();
                 if !(x as f32).is_finite() {
-                    return Err(fail(&b, format!("{x} is not a finite number (as f32)")));
+                    return Err(fail(&b, format!("{x:e} is not a finite number (as f32)")));
                 }
                 match role {
                     Role::Fixed(s) => fixed[s] = x,
@@ -493,10 +501,9 @@ fn pass(
     let rest = &data[b.pos.min(data.len())..];
     if (h.format == Format::Ascii && rest.iter().any(|c| !c.is_ascii_whitespace())) || (h.format != Format::Ascii && !rest.is_empty()) {
         let line = b.line + rest.iter().take_while(|c| c.is_ascii_whitespace()).filter(|&&c| c == b'\n').count();
-        let reason = format!("{} bytes after the last element", rest.len());
         return Err(match h.format {
-            Format::Ascii => Error::scene(shown, line, "ply", reason),
-            _ => Error::Invalid(format!("{shown}: ply: at byte {}: {reason}", b.pos)),
+            Format::Ascii => Error::scene(shown, line, "ply", "more values after the last element"),
+            _ => Error::Invalid(format!("{shown}: ply: at byte {}: {} bytes after the last element", b.pos, rest.len())),
         });
     }
     Ok(triangles)
@@ -519,6 +526,6 @@ fn locate(b: &Body, shown: &str, el: &Element, i: u64, prop: &str, reason: Strin
     let field = if prop.is_empty() { el.name.clone() } else { format!("{}[{i}].{prop}", el.name) };
     match b.format {
         Format::Ascii => Error::scene(shown, b.line, field, reason),
-        _ => Error::Invalid(format!("{shown}: {field}: at byte {}: {reason}", b.pos)),
+        _ => Error::Invalid(format!("{shown}: {field}: at byte {}: {reason}", b.last)),
     }
 }
