@@ -13,6 +13,7 @@ mod fuzz_regressions;
 mod lights;
 mod mc_lab;
 mod mesh_ply;
+mod mesh_serialized;
 mod mis_one_vs_multi;
 mod mitsuba_reference;
 mod render_determinism;

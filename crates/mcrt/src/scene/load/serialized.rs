@@ -173,6 +173,12 @@ fn read(data: &[u8], shown: &str, shape_index: u32, opt: MeshOptions, max_memory
         }
         mesh.indices.push(tri);
     }
+    // the end of the stream, where its checksum is checked
+    match z.dec.read(&mut [0u8; 1]) {
+        Ok(0) => {}
+        Ok(_) => return Err(shape(format!("the compressed data holds more than its counts say (after {} bytes)", z.read))),
+        Err(e) => return Err(shape(z.ended("the end of the stream", e))),
+    }
     Ok(LoadedMesh { mesh, attributes })
 }
 
