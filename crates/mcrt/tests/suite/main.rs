@@ -14,6 +14,7 @@ mod lights;
 mod mc_lab;
 mod mesh_ply;
 mod mesh_serialized;
+mod mesh_shapes;
 mod mis_one_vs_multi;
 mod mitsuba_reference;
 mod render_determinism;
