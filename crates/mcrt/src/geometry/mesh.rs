@@ -12,8 +12,8 @@ use crate::math::{PackedVec3, Transform, Vec2, Vec3};
 /// Everything is stored as `f32` without padding: 12 bytes a position, 12 a normal, 8 a UV
 /// pair, 12 a triangle (`[u32; 3]`). A closed mesh has about half as many vertices as
 /// triangles, so with normals and UVs it takes about 12 + 32 / 2 = 28 bytes per triangle
-/// (22 with normals alone, 18 with positions alone); a UV sphere of 2 x 256 x 128 triangles,
-/// whose seam and poles repeat vertices, takes 28.3.
+/// (22 with normals alone, 18 with positions alone); a UV sphere of 65 024 triangles and
+/// 33 153 vertices, whose seam and poles repeat vertices, takes 28.3 (`benches/mesh_load.rs`).
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct Mesh {
     pub positions: Vec<PackedVec3>,

@@ -252,12 +252,27 @@ impl Body<'_> {
         self.last = self.pos;
         let Some(b) = self.data.get(self.pos..self.pos + n) else { return Err("the file ends inside this element".into()) };
         self.pos += n;
-        let mut w = [0u8; 8];
-        w[..n].copy_from_slice(b);
-        if self.format == Format::Big {
-            w[..n].reverse();
-        }
-        let u = u64::from_le_bytes(w);
+        // fixed-size reads, so that no value costs a call to memcpy
+        let big = self.format == Format::Big;
+        let u = match n {
+            1 => b[0] as u64,
+            2 => {
+                let a = [b[0], b[1]];
+                (if big { u16::from_be_bytes(a) } else { u16::from_le_bytes(a) }) as u64
+            }
+            4 => {
+                let a = [b[0], b[1], b[2], b[3]];
+                (if big { u32::from_be_bytes(a) } else { u32::from_le_bytes(a) }) as u64
+            }
+            _ => {
+                let a = [b[0], b[1], b[2], b[3], b[4], b[5], b[6], b[7]];
+                if big {
+                    u64::from_be_bytes(a)
+                } else {
+                    u64::from_le_bytes(a)
+                }
+            }
+        };
         use Scalar::*;
         Ok(match t {
             I8 => Num::Int(u as u8 as i8 as i128),
