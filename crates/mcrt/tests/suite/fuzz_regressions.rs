@@ -240,3 +240,35 @@ fn exr_offset_table_that_misplaces_chunks() {
     let msg = assert_one_line(&read_exr_channels_bytes(&outside, "t.exr").expect_err("refused"));
     assert!(msg.contains("EXR offset table: chunk 2 of part 0 at byte"), "{msg}");
 }
+
+/// A 137-byte serialized file (found by the `serialized` target) whose dictionary gives shape
+/// 1 the offset 2^64 - 1: adding the 4 bytes of a shape header to it overflowed
+/// (a panic with overflow checks on; built as shipped, a wrapped offset). The offset is now
+/// compared without wrapping and the file refused with one line.
+#[test]
+fn serialized_offset_near_2_64() {
+    use mcrt::scene::load::ply::MeshOptions;
+    use mcrt::scene::load::serialized::load_serialized_bytes;
+    let bytes = data("serialized-offset-near-2-64");
+    let msg = assert_one_line(&load_serialized_bytes(&bytes, "fuzz.serialized", 1, MeshOptions::default()).expect_err("refused"));
+    assert!(msg.starts_with("fuzz.serialized: serialized: shape 1 at byte 18446744073709551615, past the shapes' data"), "{msg}");
+    // shape 0 needs no dictionary: its own stream is read
+    if let Err(e) = load_serialized_bytes(&bytes, "fuzz.serialized", 0, MeshOptions::default()) {
+        assert_one_line(&e);
+    }
+}
+
+/// A PLY header (found by the `ply` target) with two `element vertex` lines of different
+/// properties: the vertex properties were planned from the first and the plan applied to
+/// both, an index out of bounds. A second `vertex` or `face` element is now refused at its line.
+#[test]
+fn ply_two_vertex_elements() {
+    use mcrt::scene::load::ply::{load_ply_bytes, MeshOptions};
+    let text = "ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\nproperty float y\nproperty float z\n\
+                element vertex 1\nproperty float x\nproperty float y\nproperty float z\nproperty float w\n\
+                element face 0\nproperty list uchar int vertex_indices\nend_header\n0 0 0\n0 0 0 0\n";
+    let msg = assert_one_line(&load_ply_bytes(text.as_bytes(), "fuzz.ply", MeshOptions::default()).expect_err("refused"));
+    assert_eq!(msg, "fuzz.ply:7: ply header: a second `element vertex`");
+    let bytes = data("ply-two-vertex-elements");
+    assert_one_line(&load_ply_bytes(&bytes, "fuzz.ply", MeshOptions::default()).expect_err("refused"));
+}

@@ -203,7 +203,8 @@ fn dictionary(data: &[u8], version: u16, index: u32) -> Result<usize, String> {
     } else {
         u32::from_le_bytes(raw.try_into().unwrap_or_default()) as u64
     };
-    if offset + 4 > (data.len() as u64) - table {
+    // (an offset near 2^64 must not wrap around)
+    if offset.saturating_add(4) > (data.len() as u64) - table {
         return Err(format!("shape {index} at byte {offset}, past the shapes' data ({} bytes)", data.len() as u64 - table));
     }
     Ok(offset as usize)

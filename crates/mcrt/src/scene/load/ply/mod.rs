@@ -354,6 +354,11 @@ fn read(data: &[u8], shown: &str, opt: MeshOptions, max_memory: Option<u64>) -> 
     let h = header(data, shown)?;
     let at = |el: &Element, reason: String| Error::scene(shown, el.line, format!("element {}", el.name), reason);
     let find = |n: &str| h.elements.iter().find(|e| e.name == n);
+    for n in ["vertex", "face"] {
+        if let Some(second) = h.elements.iter().filter(|e| e.name == n).nth(1) {
+            return Err(Error::scene(shown, second.line, "ply header", format!("a second `element {n}`")));
+        }
+    }
     let Some(vertex) = find("vertex") else { return Err(Error::scene(shown, h.lines, "ply header", "no `element vertex`")) };
     let Some(face) = find("face") else { return Err(Error::scene(shown, h.lines, "ply header", "no `element face`: not a mesh")) };
     if vertex.count > MAX_PLY_VERTICES {
