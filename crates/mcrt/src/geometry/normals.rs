@@ -5,13 +5,13 @@
 //! around a vertex. A vertex whose triangles are all degenerate gets a zero normal, which
 //! shading treats as absent (the geometric normal is used there).
 
-use crate::math::Vec3;
+use crate::math::{PackedVec3, Vec3};
 
 /// The angle-weighted vertex normals of the triangles `indices` over `positions`.
-pub fn angle_weighted(positions: &[Vec3], indices: &[[u32; 3]]) -> Vec<Vec3> {
+pub fn angle_weighted(positions: &[PackedVec3], indices: &[[u32; 3]]) -> Vec<PackedVec3> {
     let mut sums = vec![Vec3::ZERO; positions.len()];
     for ix in indices {
-        let p = ix.map(|i| positions[i as usize]);
+        let p = ix.map(|i| Vec3::from(positions[i as usize]));
         let Some(n) = (p[1] - p[0]).cross(p[2] - p[0]).try_normalize() else { continue };
         for k in 0..3 {
             let (a, b) = (p[(k + 1) % 3] - p[k], p[(k + 2) % 3] - p[k]);
@@ -20,12 +20,13 @@ pub fn angle_weighted(positions: &[Vec3], indices: &[[u32; 3]]) -> Vec<Vec3> {
             sums[ix[k] as usize] += n * angle;
         }
     }
-    sums.into_iter().map(|s| s.normalize_or_zero()).collect()
+    sums.into_iter().map(|s| s.normalize_or_zero().into()).collect()
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::math::PackedVec3 as Vec3;
 
     #[test]
     fn a_flat_fan_has_the_plane_normal_everywhere() {

@@ -96,3 +96,8 @@ fn an_envmap_turned_by_to_world_matches_mitsuba() {
 fn the_direct_integrator_on_a_ggx_conductor_matches_mitsuba() {
     check("direct");
 }
+
+#[test]
+fn named_iors_a_mirror_and_an_obj_mesh_match_mitsuba() {
+    check("glass");
+}

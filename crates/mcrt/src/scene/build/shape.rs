@@ -73,6 +73,7 @@ pub const SHAPES: &[KindDef<Geometry, Geo>] = &[
         params: &[
             Param::new("file", Ty::Str, Required),
             Param::new("face_normals", Ty::Bool, Bool(false)),
+            Param::new("compute_normals", Ty::Bool, Bool(false)),
             Param::new("flip_tex_coords", Ty::Bool, Bool(true)),
         ],
         build: obj,
@@ -82,6 +83,7 @@ pub const SHAPES: &[KindDef<Geometry, Geo>] = &[
         params: &[
             Param::new("file", Ty::Str, Required),
             Param::new("face_normals", Ty::Bool, Bool(false)),
+            Param::new("compute_normals", Ty::Bool, Bool(false)),
             Param::new("flip_tex_coords", Ty::Bool, Bool(false)),
         ],
         build: ply,
@@ -92,6 +94,7 @@ pub const SHAPES: &[KindDef<Geometry, Geo>] = &[
             Param::new("file", Ty::Str, Required),
             Param::new("shape_index", Ty::Int(0, u32::MAX as i64), Int(0)),
             Param::new("face_normals", Ty::Bool, Bool(false)),
+            Param::new("compute_normals", Ty::Bool, Bool(false)),
         ],
         build: serialized,
     },
@@ -166,7 +169,12 @@ fn file_mesh(a: &Args, g: &mut Geo, path: PathBuf, mesh: Mesh) -> Result<Geometr
     if mesh.indices.len() > MAX_TRIANGLES {
         return a.err("file", format!("{} triangles; the limit is {MAX_TRIANGLES}", mesh.indices.len()));
     }
-    Ok(mesh_geometry(mesh.transformed(&g.to_world), g))
+    let mut mesh = mesh.transformed(&g.to_world);
+    // Mitsuba's rule: a mesh file without normals is shaded smooth unless face_normals
+    if a.flag("compute_normals") && !a.flag("face_normals") && mesh.normals.is_none() {
+        mesh.normals = Some(crate::geometry::normals::angle_weighted(&mesh.positions, &mesh.indices));
+    }
+    Ok(mesh_geometry(mesh, g))
 }
 
 fn obj(a: &Args, g: &mut Geo) -> Result<Geometry, Error> {

@@ -8,7 +8,7 @@
     <default name="spp" value="64"/>
     <integrator type="$integrator">
         <integer name="max_depth" value="4"/>
-        <boolean name="hide_emitters" value="true"/>
+        <boolean name="hide_emitters" value="false"/>
     </integrator>
     <sensor type="perspective">
         <float name="fov" value="70"/>

@@ -683,6 +683,8 @@ impl<'r> Mapper<'r> {
                 for k in ["face_normals", "flip_tex_coords", "shape_index"] {
                     p.pass(k, k, &mut out)?;
                 }
+                // as Mitsuba: vertex normals are computed for a file that has none
+                param(&mut out, "compute_normals", Value::Bool(true));
             }
             "sphere" => {
                 p.pass("center", "center", &mut out)?;

@@ -4,9 +4,9 @@
 //! - `float`, `integer`, `boolean` (`true`/`false`, any case), `string`;
 //! - `rgb` (one number or three, separated by spaces or commas), `srgb` (a 0.x colour in
 //!   sRGB encoding, decoded to linear);
-//! - `spectrum`: one number (a constant), or `wavelength:value` pairs integrated against
-//!   the CIE 1931 curves into linear sRGB as Mitsuba's RGB variants do it
-//!   ([`super::spectrum`]);
+//! - `spectrum`: one number (a constant; in an emitter, an equal-energy spectrum of that
+//!   value), or `wavelength:value` pairs, integrated against the CIE 1931 curves into linear
+//!   sRGB as Mitsuba's RGB variants do it ([`super::spectrum`]);
 //! - `point`, `vector`: `value` (one number or three) or `x`, `y`, `z`;
 //! - `transform`: `translate`, `rotate` (`x y z` or `value` axis, `angle` in degrees),
 //!   `scale` (one number, three, or `x y z`), `matrix` (16 numbers, row by row, or 9) and
@@ -207,7 +207,13 @@ fn property(e: &Element, in_emitter: bool) -> Result<Prop, Error> {
             let tokens: Vec<&str> = v.split(|c: char| c == ',' || c.is_whitespace()).filter(|t| !t.is_empty()).collect();
             if let [one] = tokens.as_slice() {
                 if !one.contains(':') {
-                    return Ok(Prop::Constant(number(e, &field, one)?));
+                    let v = number(e, &field, one)?;
+                    // an emitter's constant spectrum is an equal-energy one (white is then
+                    // not (1, 1, 1) in sRGB), as Mitsuba's RGB variants take it
+                    if in_emitter {
+                        return Ok(Prop::Rgb(spectrum::pairs_to_rgb(&[(360.0, v), (830.0, v)], true, false)));
+                    }
+                    return Ok(Prop::Constant(v));
                 }
             }
             let mut pairs = Vec::with_capacity(tokens.len());
