@@ -278,6 +278,9 @@ struct Written {
     first_error: Option<Error>,
 }
 
+// what one image file needs is written out: the film, its alpha, the AOVs, exposure, spp
+// and the part it is
+#[allow(clippy::too_many_arguments)]
 fn write_images(
     outputs: &[PathBuf],
     film: &Film,
