@@ -405,7 +405,20 @@ pub fn run(a: RenderArgs) -> Result<()> {
     // a part renders samples range.start..range.end: a film holding `range.start` samples
     // (none, in fact) taken on to `range.end`
     let part_range = match a.part {
-        Some(p) => Some(part_plan(p, budget, sampler, &a, &outputs)?),
+        Some(p) => {
+            // a part file holds the film's plain sums; a wide filter's weights are not in it
+            if !scene.filter.is_box() {
+                return Err(Error::Invalid(format!(
+                    "--part: {}/{}: parts are merged from plain per-pixel sums, which a {} filter does not keep; \
+                     render parts with the box filter",
+                    p.0,
+                    p.1,
+                    if matches!(scene.filter, mcrt::film::Filter::Tent { .. }) { "tent" } else { "gaussian" }
+                ))
+                .into());
+            }
+            Some(part_plan(p, budget, sampler, &a, &outputs)?)
+        }
         None => None,
     };
     let budget = match &part_range {

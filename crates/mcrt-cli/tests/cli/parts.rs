@@ -203,3 +203,13 @@ fn slurm_status_reads_the_job_directory() {
     );
     dir.fails(&["slurm", "status", "nowhere"], &["nowhere/job.txt"]);
 }
+
+#[test]
+fn parts_of_a_wide_filter_render_are_refused() {
+    let dir = Dir::new();
+    let box_scene = dir.small_cornell("box.toml", 8);
+    let text = std::fs::read_to_string(&box_scene).unwrap();
+    assert!(text.contains("filter = \"box\""), "{text}");
+    dir.write("wide.toml", text.replace("filter = \"box\"", "filter = \"gaussian\""));
+    dir.fails(&["render", "wide.toml", "--spp", "4", "--part", "0/2", "-o", "p.exr"], &["--part: 0/2", "gaussian", "box filter"]);
+}

@@ -177,6 +177,11 @@ pub fn read_part(path: &Path) -> Result<Option<(PartInfo, Film)>, Error> {
             )));
         }
         px.count = info.samples.len() as u64;
+        // parts are rendered with the box filter (weight 1 per sample), whose weight sums
+        // follow from the count and the plain sums
+        px.weight = px.count as f64;
+        px.weight_sq = px.count as f64;
+        px.sum_w2 = px.sum;
     }
     Ok(Some((info, film)))
 }

@@ -202,7 +202,7 @@ fn shape_parameters_are_checked_by_the_table() {
     assert_eq!(
         err("type = \"serialized\"\nfile = \"o.serialized\"\nflip_tex_coords = true"),
         format!(
-            "t.toml:{}: shapes[1].flip_tex_coords: not a parameter of `serialized`; allowed: file, shape_index, face_normals",
+            "t.toml:{}: shapes[1].flip_tex_coords: not a parameter of `serialized`; allowed: file, shape_index, face_normals, compute_normals",
             line + 2
         )
     );
@@ -219,6 +219,9 @@ fn shape_parameters_are_checked_by_the_table() {
     );
     assert_eq!(
         err("type = \"ply\"\nfile = \"o.ply\"\nshape_index = 0"),
-        format!("t.toml:{}: shapes[1].shape_index: not a parameter of `ply`; allowed: file, face_normals, flip_tex_coords", line + 2)
+        format!(
+            "t.toml:{}: shapes[1].shape_index: not a parameter of `ply`; allowed: file, face_normals, compute_normals, flip_tex_coords",
+            line + 2
+        )
     );
 }

@@ -101,3 +101,18 @@ fn the_direct_integrator_on_a_ggx_conductor_matches_mitsuba() {
 fn named_iors_a_mirror_and_an_obj_mesh_match_mitsuba() {
     check("glass");
 }
+
+#[test]
+fn a_binary_ply_a_serialized_shape_and_the_default_gaussian_filter_match_mitsuba() {
+    check("meshes");
+}
+
+#[test]
+fn a_thin_lens_a_tent_filter_and_a_crop_window_match_mitsuba() {
+    check("thinlens");
+}
+
+#[test]
+fn an_orthographic_camera_a_gaussian_stddev_and_multijitter_match_mitsuba() {
+    check("ortho");
+}
