@@ -9,21 +9,5 @@ use mcrt::scene::load::Source;
 
 fuzz_target!(|data: &[u8]| {
     let src = Source { name: "fuzz.toml".into(), text: String::from_utf8_lossy(data).into_owned(), dir: mcrt_fuzz::assets().to_path_buf() };
-    match build_scene(&src) {
-        Ok(scene) => {
-            // what the builder promises of a scene it accepts
-            assert!((1..=16384).contains(&scene.width) && (1..=16384).contains(&scene.height));
-            assert!(scene.spp >= 1);
-            assert!(scene.shapes.iter().all(|s| (s.material as usize) < scene.materials.len()));
-            assert!(scene.shapes.iter().filter_map(|s| s.light).all(|l| (l as usize) < scene.lights.len()));
-            assert!(scene.background.is_none_or(|b| b < scene.lights.len()));
-            // the `[integrator]` table is checked when the integrator is built
-            if let Some(spec) = &scene.integrator {
-                if let Err(e) = mcrt::integrator::Integrator::from_spec(spec) {
-                    mcrt_fuzz::check_error(&e);
-                }
-            }
-        }
-        Err(e) => mcrt_fuzz::check_error(&e),
-    }
+    mcrt_fuzz::check_scene(build_scene(&src));
 });

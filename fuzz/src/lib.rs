@@ -32,3 +32,25 @@ pub fn check_error(e: &mcrt::Error) {
     assert!(!msg.is_empty(), "empty error message");
     assert!(!msg.contains('\n') && !msg.contains('\r'), "error message spans lines: {msg:?}");
 }
+
+/// What the builder promises of the result of `build_scene`, whatever the front end: an
+/// accepted scene has its sizes, material and light indices in range, and its integrator
+/// table builds or fails with a one-line error; a refused one fails with a one-line error.
+pub fn check_scene(result: Result<mcrt::Scene, mcrt::Error>) {
+    match result {
+        Ok(scene) => {
+            assert!((1..=16384).contains(&scene.width) && (1..=16384).contains(&scene.height));
+            assert!(scene.spp >= 1);
+            assert!(scene.shapes.iter().all(|s| (s.material as usize) < scene.materials.len()));
+            assert!(scene.shapes.iter().filter_map(|s| s.light).all(|l| (l as usize) < scene.lights.len()));
+            assert!(scene.background.is_none_or(|b| b < scene.lights.len()));
+            // the `[integrator]` table is checked when the integrator is built
+            if let Some(spec) = &scene.integrator {
+                if let Err(e) = mcrt::integrator::Integrator::from_spec(spec) {
+                    check_error(&e);
+                }
+            }
+        }
+        Err(e) => check_error(&e),
+    }
+}

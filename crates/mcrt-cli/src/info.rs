@@ -45,8 +45,7 @@ pub fn run(a: InfoArgs) -> Result<()> {
     }
     let prims: Vec<String> = kinds.iter().map(|(k, n)| format!("{n} {k}")).collect();
     println!("shapes      {} ({})", scene.shapes.len(), if prims.is_empty() { "empty".to_string() } else { prims.join(", ") });
-    let mesh_bytes: usize =
-        scene.meshes.iter().map(|m| m.positions.len() * 12 + m.indices.len() * 12 + m.normals.as_ref().map_or(0, |n| n.len() * 12)).sum();
+    let mesh_bytes: usize = scene.meshes.iter().map(|m| m.bytes()).sum();
     let tris: usize = scene.meshes.iter().map(|m| m.indices.len()).sum();
     println!("meshes      {} with {} triangles, {}", scene.meshes.len(), tris, human_bytes(mesh_bytes as u64));
     let st = scene.accel.stats();

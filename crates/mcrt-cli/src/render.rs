@@ -246,10 +246,19 @@ fn part_plan(
     part: (u32, u32),
     budget: Budget,
     sampler: SamplerKind,
+    filter: &mcrt::film::Filter,
     a: &RenderArgs,
     outputs: &[PathBuf],
 ) -> Result<std::ops::Range<u32>, Error> {
     let (k, p) = part;
+    // a part file holds the film's plain sums; a wide filter's weights are not in it
+    if !filter.is_box() {
+        let name = if matches!(filter, mcrt::film::Filter::Tent { .. }) { "tent" } else { "gaussian" };
+        return Err(Error::Invalid(format!(
+            "--part: {k}/{p}: parts are merged from plain per-pixel sums, which a {name} filter does not keep; \
+             render parts with the box filter"
+        )));
+    }
     let Budget::Spp(n) = budget else {
         return Err(Error::Invalid(format!(
             "--part: {k}/{p}: a part is a slice of a planned number of samples, and --time plans none; give --spp N \
@@ -405,20 +414,7 @@ pub fn run(a: RenderArgs) -> Result<()> {
     // a part renders samples range.start..range.end: a film holding `range.start` samples
     // (none, in fact) taken on to `range.end`
     let part_range = match a.part {
-        Some(p) => {
-            // a part file holds the film's plain sums; a wide filter's weights are not in it
-            if !scene.filter.is_box() {
-                return Err(Error::Invalid(format!(
-                    "--part: {}/{}: parts are merged from plain per-pixel sums, which a {} filter does not keep; \
-                     render parts with the box filter",
-                    p.0,
-                    p.1,
-                    if matches!(scene.filter, mcrt::film::Filter::Tent { .. }) { "tent" } else { "gaussian" }
-                ))
-                .into());
-            }
-            Some(part_plan(p, budget, sampler, &a, &outputs)?)
-        }
+        Some(p) => Some(part_plan(p, budget, sampler, &scene.filter, &a, &outputs)?),
         None => None,
     };
     let budget = match &part_range {

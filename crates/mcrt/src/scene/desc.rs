@@ -135,6 +135,26 @@ impl Value {
     }
 }
 
+impl SceneDesc {
+    /// A description with nothing in it yet; its camera, until one is read, is reported at
+    /// `camera` (where a front end says a missing camera is).
+    pub fn empty(camera: Origin) -> SceneDesc {
+        SceneDesc {
+            name: None,
+            camera: Object { id: None, kind: None, params: Vec::new(), origin: camera },
+            film: None,
+            sampler: None,
+            integrator: None,
+            materials: Vec::new(),
+            shapes: Vec::new(),
+            lights: Vec::new(),
+            background: None,
+            files: Vec::new(),
+            warnings: Vec::new(),
+        }
+    }
+}
+
 /// A whole scene, as any front end describes it.
 #[derive(Clone, Debug, PartialEq)]
 pub struct SceneDesc {

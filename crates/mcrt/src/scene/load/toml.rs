@@ -205,19 +205,7 @@ fn convert(root: Node, file: &str, text: &str) -> Result<SceneDesc, Error> {
     let at = |field: &str, line: u32| Origin { file: file.clone(), line, field: field.to_string() };
     let item = |n: Spanned<Node>| to_item(n, &lines);
     let Node::Table(top) = root else { return Err(at("toml", 1).error("expected a table")) };
-    let mut d = SceneDesc {
-        name: None,
-        camera: Object { id: None, kind: None, params: Vec::new(), origin: at("camera", 1) },
-        film: None,
-        sampler: None,
-        integrator: None,
-        materials: Vec::new(),
-        shapes: Vec::new(),
-        lights: Vec::new(),
-        background: None,
-        files: Vec::new(),
-        warnings: Vec::new(),
-    };
+    let mut d = SceneDesc::empty(at("camera", 1));
     let mut camera = false;
     for (key, node) in top {
         let it = item(node);

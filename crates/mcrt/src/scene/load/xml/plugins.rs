@@ -241,25 +241,7 @@ fn vec3(v: [f64; 3], line: u32) -> Value {
 impl<'r> Mapper<'r> {
     pub fn new(reader: &'r Reader, lenient: bool, file: &Arc<str>) -> Self {
         let origin = Origin { file: file.clone(), line: 1, field: "sensor".into() };
-        Mapper {
-            reader,
-            lenient,
-            warnings: BTreeSet::new(),
-            ids: Vec::new(),
-            desc: SceneDesc {
-                name: None,
-                camera: Object { id: None, kind: None, params: Vec::new(), origin },
-                film: None,
-                sampler: None,
-                integrator: None,
-                materials: Vec::new(),
-                shapes: Vec::new(),
-                lights: Vec::new(),
-                background: None,
-                files: Vec::new(),
-                warnings: Vec::new(),
-            },
-        }
+        Mapper { reader, lenient, warnings: BTreeSet::new(), ids: Vec::new(), desc: SceneDesc::empty(origin) }
     }
 
     /// The description of the scene whose root element is `root`.
