@@ -267,7 +267,7 @@ impl Progressive {
 
 /// Renders `steps` into one film, measuring it against `reference` after each; `report` is
 /// called with each step as it is measured. The film grows from step to step when it can
-/// (independent sampler, spp not below the film's); otherwise the step starts a new film.
+/// (a progressive sampler, spp not below the film's); otherwise the step starts a new film.
 /// Samples depend only on (seed, pixel, index), so either way the image of a step is the one
 /// a single render of that many spp gives.
 pub fn run_steps(
@@ -289,7 +289,7 @@ pub fn run_steps(
     };
     let mut spp = 0u32;
     let control = RenderControl::default();
-    let grows = base.sampler == SamplerKind::Independent;
+    let grows = base.sampler.is_progressive();
     let go = |run: &mut Progressive, spp: &mut u32, budget: Budget| -> Result<(), Error> {
         let from = Resume { spp: *spp, ..Resume::default() };
         let stats = render_with(workers, scene, integrator, &base.settings(budget), &mut run.film, &from, &control, &mut |_, _| {})?;

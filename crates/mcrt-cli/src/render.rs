@@ -241,7 +241,7 @@ fn check_memory(src: &SceneSource, width: u32, height: u32, aovs: AovSet, max_me
 }
 
 /// The samples of part `part` of the render `budget` asks for, after checking what a part
-/// needs: a sample count, the independent sampler, no AOVs, an EXR output.
+/// needs: a sample count, a progressive sampler (not stratified), no AOVs, an EXR output.
 fn part_plan(
     part: (u32, u32),
     budget: Budget,
@@ -267,7 +267,7 @@ fn part_plan(
     };
     if sampler == SamplerKind::Stratified {
         return Err(Error::Invalid(format!(
-            "--part: {k}/{p}: the stratified sampler's strata span all the samples of a pixel; use --sampler independent"
+            "--part: {k}/{p}: the stratified sampler's strata span all the samples of a pixel; use --sampler sobol, pmj or independent"
         )));
     }
     if !a.aov.is_empty() {

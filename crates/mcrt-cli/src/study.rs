@@ -18,7 +18,6 @@ use mcrt::image::metrics::{Crop, RELMSE_EPS};
 use mcrt::image::{write_image, write_png_rgb8, ImageLayers};
 use mcrt::integrator::Integrator;
 use mcrt::render::{render_with, validate, Budget, RenderControl, Resume, Workers};
-use mcrt::sampling::SamplerKind;
 use mcrt::sampling::MAX_SPP;
 use mcrt::Error;
 use std::fmt::Write as _;
@@ -147,7 +146,7 @@ pub fn run(a: StudyArgs) -> Result<()> {
     let base = Base { threads: a.threads, seed: a.seed, sampler };
     validate(&base.settings(budget))?;
     let steps = match budget {
-        Budget::Spp(n) if sampler == SamplerKind::Independent => {
+        Budget::Spp(n) if sampler.is_progressive() => {
             let mut v: Vec<u32> = (0..32).map(|k| 1u32 << k).take_while(|&s| s < n).collect();
             v.push(n);
             Steps::Spp(v)

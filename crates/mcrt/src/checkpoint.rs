@@ -98,7 +98,7 @@ impl RenderIdentity {
     ) -> Self {
         let sample_plan = match settings.sampler {
             SamplerKind::Stratified => crate::render::planned_spp(settings.budget),
-            SamplerKind::Independent => 0,
+            SamplerKind::Independent | SamplerKind::Sobol | SamplerKind::Pmj => 0,
         };
         RenderIdentity {
             mcrt_version: env!("CARGO_PKG_VERSION").to_string(),
@@ -237,13 +237,23 @@ fn put_str(w: &mut HashWriter, s: &str) -> std::io::Result<()> {
     w.put(s.as_bytes())
 }
 
+/// The sampler's code in a checkpoint.
+pub(crate) fn sampler_code(k: SamplerKind) -> u32 {
+    match k {
+        SamplerKind::Independent => 0,
+        SamplerKind::Stratified => 1,
+        SamplerKind::Sobol => 2,
+        SamplerKind::Pmj => 3,
+    }
+}
+
 /// The body's fields (everything before the pixels), encoded.
 fn encode_fields(id: &RenderIdentity, state: &Resume) -> Vec<u8> {
     let mut f = Vec::with_capacity(256);
     f.extend_from_slice(&id.width.to_le_bytes());
     f.extend_from_slice(&id.height.to_le_bytes());
     f.extend_from_slice(&id.seed.to_le_bytes());
-    f.extend_from_slice(&u32::from(id.sampler == SamplerKind::Stratified).to_le_bytes());
+    f.extend_from_slice(&sampler_code(id.sampler).to_le_bytes());
     f.extend_from_slice(&id.sample_plan.to_le_bytes());
     f.extend_from_slice(&state.spp.to_le_bytes());
     let listed = &state.first_bad[..state.first_bad.len().min(BAD_SAMPLES_KEPT)];

@@ -199,7 +199,7 @@ pub fn camera_sample(scene: &Scene, smp: &mut Sampler, x: u32, y: u32, s: u32) -
     smp.start_pixel_sample(x, y, s);
     let u = smp.pixel_2d();
     let film = Vec2::new(x as f32 + u.x, y as f32 + u.y);
-    let lens = if scene.camera.has_lens() { smp.next_2d() } else { Vec2::ZERO };
+    let lens = if scene.camera.has_lens() { smp.lens_2d() } else { Vec2::ZERO };
     (film, scene.camera.generate_ray(film, lens))
 }
 
@@ -546,7 +546,7 @@ mod tests {
             Vec::new()
         }
         fn sample(&self, _: &mut (), smp: &mut Sampler, px: &mut Vec<(u32, u32)>, at: SampleAt) {
-            px.push((at.index, smp.next_1d().to_bits()));
+            px.push((at.index, smp.get_1d(crate::sampling::sampler::Dim::Roulette).to_bits()));
         }
         fn end_band(&self, _: (), pixels: usize) {
             self.0.fetch_add(pixels as u64, Ordering::Relaxed);

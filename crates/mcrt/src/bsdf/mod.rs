@@ -124,6 +124,15 @@ impl Bsdf {
     }
 }
 
+impl Bsdf {
+    /// Whether `sample` reads its `u_lobe` (a model with several lobes to choose from); the
+    /// others ignore it, so the integrators need not draw it.
+    #[inline]
+    pub fn uses_lobe_number(&self) -> bool {
+        matches!(self, Bsdf::Phong(_) | Bsdf::Dielectric(_))
+    }
+}
+
 impl BsdfModel for Bsdf {
     #[inline(always)]
     fn eval(&self, wo: Vec3, wi: Vec3) -> Rgb {

@@ -127,10 +127,9 @@ fn verify_inner(path: &Path) -> Result<CheckpointInfo, String> {
     let width = f.u32()?;
     let height = f.u32()?;
     let seed = f.u64()?;
-    let sampler = match f.u32()? {
-        0 => SamplerKind::Independent,
-        1 => SamplerKind::Stratified,
-        k => return Err(format!("damaged: unknown sampler code {k}")),
+    let code = f.u32()?;
+    let Some(sampler) = <SamplerKind as crate::names::Named>::all().find(|&s| super::sampler_code(s) == code) else {
+        return Err(format!("damaged: unknown sampler code {code}"));
     };
     let sample_plan = f.u32()?;
     let spp = f.u32()?;

@@ -43,7 +43,7 @@ use crate::light::LightSelection;
 use crate::math::{Ray, Rgb, Vec3};
 use crate::names::{name_table, serde_by_name};
 use crate::sampling::mis::Heuristic;
-use crate::sampling::{warp, Sampler};
+use crate::sampling::{warp, Dim, Sampler};
 use crate::scene::Scene;
 use serde::Deserialize;
 
@@ -263,8 +263,7 @@ impl DirectIntegrator {
         sampler: &mut Sampler,
         stats: &mut TraceStats,
     ) -> Option<DirectionSample> {
-        let u_lobe = sampler.next_1d();
-        let u = sampler.next_2d();
+        let (u_lobe, u) = lighting::bsdf_numbers(bsdf, sampler);
         let (wi_local, weight, pdf, delta) = match self.opt.strategy {
             DirectStrategy::Uniform | DirectStrategy::Cosine => {
                 let (w, pdf) = if self.opt.strategy == DirectStrategy::Uniform {
@@ -381,7 +380,7 @@ impl DirectIntegrator {
                     let c_light = n as f32 / total as f32;
                     let mut acc = P::ZERO;
                     for _ in 0..total {
-                        let s = if sampler.next_1d() < c_light {
+                        let s = if sampler.get_1d(Dim::Strategy) < c_light {
                             self.light_sample(scene, &si, bsdf, wo, sampler, stats)
                                 .map(|e| P::light(e.contribution * (self.light_weight(&e) / c_light)))
                         } else {

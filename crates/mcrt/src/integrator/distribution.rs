@@ -115,7 +115,9 @@ impl DistributionIntegrator {
         let bsdf = scene.bsdf(si.shape);
         let wo = si.frame.to_local(-ray.d);
         let delta = bsdf.is_delta();
+        let vertex = depth as u32;
         if !delta {
+            sampler.start_vertex(vertex);
             let no_mis = |_, _| 1.0;
             if let Some((est, _)) = lighting::estimate_light(scene, &si, bsdf, wo, self.opt.light_selection, sampler, no_mis, Some(stats)) {
                 l += est.contribution;
@@ -131,8 +133,8 @@ impl DistributionIntegrator {
         let n = if delta { 1 } else { self.opt.branching };
         let mut acc = Rgb::BLACK;
         for _ in 0..n {
-            let u_lobe = sampler.next_1d();
-            let u = sampler.next_2d();
+            sampler.start_vertex(vertex);
+            let (u_lobe, u) = lighting::bsdf_numbers(bsdf, sampler);
             let Some(bs) = bsdf.sample(wo, u_lobe, u) else { continue };
             let b = beta * bs.weight * (1.0 / n as f32);
             if b.max_component() < self.opt.min_contribution || b.is_black() {

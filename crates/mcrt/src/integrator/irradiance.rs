@@ -26,7 +26,7 @@ use crate::error::Error;
 use crate::light::LightSelection;
 use crate::math::{Frame, Ray, Rgb};
 use crate::names::{name_table, serde_by_name};
-use crate::sampling::{warp, Sampler};
+use crate::sampling::{warp, Dim, Sampler};
 use crate::scene::Scene;
 use serde::Deserialize;
 use std::f32::consts::PI;
@@ -80,7 +80,7 @@ impl IrradianceIntegrator {
         for _ in 0..self.opt.samples {
             e += match self.opt.strategy {
                 IrradianceStrategy::Uniform | IrradianceStrategy::Cosine => {
-                    let u = sampler.next_2d();
+                    let u = sampler.get_2d(Dim::BsdfDir);
                     // the sample's weight cos θ / p(ω)
                     let (local, weight) = if self.opt.strategy == IrradianceStrategy::Uniform {
                         let w = warp::square_to_uniform_hemisphere(u);
@@ -100,8 +100,7 @@ impl IrradianceIntegrator {
                     }
                 }
                 IrradianceStrategy::Light => {
-                    let u_sel = sampler.next_1d();
-                    let u = sampler.next_2d();
+                    let (u_sel, u) = lighting::light_numbers(scene, self.opt.light_selection, sampler);
                     match lighting::sample_direct(scene, &si, self.opt.light_selection, u_sel, u, stats) {
                         Some(ds) => {
                             let cos = ds.wi.dot(n);

@@ -8,7 +8,7 @@ use crate::bsdf::{Bsdf, BsdfModel};
 use crate::geometry::SurfaceInteraction;
 use crate::light::LightSelection;
 use crate::math::{Ray, Rgb, Vec2, Vec3};
-use crate::sampling::Sampler;
+use crate::sampling::{Dim, Sampler};
 use crate::scene::Scene;
 
 /// A light sample seen from a surface point, before its visibility is tested.
@@ -39,6 +39,22 @@ pub fn sample_light(scene: &Scene, si: &SurfaceInteraction, how: LightSelection,
         return None;
     }
     Some(DirectSample { wi: ls.wi, li: ls.li, pdf: ls.pdf * pmf, is_delta: ls.is_delta, p: ls.p, n: ls.n, dist: ls.dist })
+}
+
+/// The numbers of a light sample: the light choice (drawn only when there is a choice) and
+/// the point on the light.
+#[inline(always)]
+pub fn light_numbers(scene: &Scene, how: LightSelection, sampler: &mut Sampler) -> (f32, Vec2) {
+    let u_sel = if scene.selector(how).uses_number() { sampler.get_1d(Dim::LightChoice) } else { 0.5 };
+    (u_sel, sampler.get_2d(Dim::LightPoint))
+}
+
+/// The numbers of a BSDF sample: the lobe (drawn only for a model with several) and the
+/// direction.
+#[inline(always)]
+pub fn bsdf_numbers(bsdf: &Bsdf, sampler: &mut Sampler) -> (f32, Vec2) {
+    let u_lobe = if bsdf.uses_lobe_number() { sampler.get_1d(Dim::BsdfLobe) } else { 0.5 };
+    (u_lobe, sampler.get_2d(Dim::BsdfDir))
 }
 
 /// Traces the shadow ray from `si` to the light sample `ds`: whether it is visible. (The ray
@@ -110,8 +126,7 @@ pub fn estimate_light(
     mis_weight: impl FnOnce(f32, f32) -> f32,
     shadow_ray: Option<&mut TraceStats>,
 ) -> Option<(LightEstimate, DirectSample)> {
-    let u_sel = sampler.next_1d();
-    let u = sampler.next_2d();
+    let (u_sel, u) = light_numbers(scene, how, sampler);
     let ds = sample_light(scene, si, how, u_sel, u)?;
     let wi = si.frame.to_local(ds.wi);
     let f = bsdf.eval(wo, wi);

@@ -43,7 +43,7 @@ use crate::light::LightSelection;
 use crate::math::{Ray, Rgb, Vec3};
 use crate::names::{name_table, serde_by_name};
 use crate::sampling::mis::Heuristic;
-use crate::sampling::Sampler;
+use crate::sampling::{Dim, Sampler};
 use crate::scene::Scene;
 use serde::Deserialize;
 
@@ -223,6 +223,7 @@ impl PathIntegrator {
                 break;
             };
             vertex += 1;
+            sampler.start_vertex(vertex as u32);
             obs.vertex(vertex, &si);
             let wo_world = -ray.d;
             if o.max_depth >= 0 && vertex >= o.max_depth {
@@ -233,8 +234,8 @@ impl PathIntegrator {
             let wo = si.frame.to_local(wo_world);
             // The continuation is sampled before the light: the two are independent, and the
             // sampling arithmetic then overlaps with the shadow ray's traversal.
-            let u_lobe = sampler.next_1d();
-            let bs = bsdf.sample(wo, u_lobe, sampler.next_2d());
+            let (u_lobe, u) = lighting::bsdf_numbers(bsdf, sampler);
+            let bs = bsdf.sample(wo, u_lobe, u);
             if o.lighting != Lighting::Implicit && !bsdf.is_delta() {
                 l += beta * self.sample_light(scene, &si, bsdf, wo, sampler, stats, obs);
             }
@@ -242,7 +243,7 @@ impl PathIntegrator {
             let mut q = 1.0f32;
             if roulette && o.rr == RrMode::Reflectance {
                 q = bsdf.albedo(wo).max_component().min(1.0);
-                if sampler.next_1d() >= q {
+                if sampler.get_1d(Dim::Roulette) >= q {
                     obs.end("Russian roulette");
                     break;
                 }
@@ -258,7 +259,7 @@ impl PathIntegrator {
                     RrMode::Throughput => q = ((beta * bs.weight).max_component() * eta_scale * eta_scale).min(0.95),
                     _ => {}
                 }
-                if o.rr != RrMode::Reflectance && sampler.next_1d() >= q {
+                if o.rr != RrMode::Reflectance && sampler.get_1d(Dim::Roulette) >= q {
                     obs.end("Russian roulette");
                     break;
                 }

@@ -14,7 +14,7 @@ pub mod warp;
 
 pub use distrib::Distribution1D;
 pub use rng::Pcg32;
-pub use sampler::{Sampler, SamplerKind};
+pub use sampler::{Dim, Sampler, SamplerKind};
 
 /// Most samples per pixel one render may take (a scene's `spp`, `--spp`).
 pub const MAX_SPP: u32 = 1 << 24;

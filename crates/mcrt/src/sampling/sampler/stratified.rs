@@ -6,71 +6,33 @@
 //! on its own, and the pairing between dimensions is random (as in pbrt's stratified sampler).
 //! The soft-shadow series of the lecture (1, 9, 36 spp on an area light) comes from this.
 
-use crate::sampling::rng::{hash_words, mix64, Pcg32};
-use glam::Vec2;
+use crate::sampling::rng::Pcg32;
 
-#[derive(Clone, Debug)]
-pub struct StratifiedSampler {
-    seed: u64,
-    spp: u32,
-    side: u32,
-    pixel_key: u64,
-    index: u32,
-    dim: u32,
-    rng: Pcg32,
+/// Sample `index` of the 1D pattern keyed by `key`: jittered in stratum `π(index)` of `spp`,
+/// or independent once the index runs past `spp` (samples beyond the planned count).
+#[inline]
+pub fn sample_1d(rng: &mut Pcg32, index: u32, spp: u32, key: u64) -> f32 {
+    let j = rng.next_f32();
+    if index >= spp {
+        return j;
+    }
+    let s = permute(index, spp, key);
+    ((s as f32 + j) / spp as f32).min(1.0 - f32::EPSILON / 2.0)
 }
 
-impl StratifiedSampler {
-    /// `spp` should be a perfect square; the scene layer checks that and reports it.
-    pub fn new(seed: u64, spp: u32) -> Self {
-        let spp = spp.max(1);
-        let side = (spp as f64).sqrt().round().max(1.0) as u32;
-        StratifiedSampler { seed, spp, side, pixel_key: 0, index: 0, dim: 0, rng: Pcg32::new(seed, 0) }
+/// Sample `index` of the 2D pattern keyed by `key`: jittered in cell `π(index)` of the
+/// `side × side` grid (`side² = spp`), or independent past the planned count.
+#[inline]
+pub fn sample_2d(rng: &mut Pcg32, index: u32, spp: u32, side: u32, key: u64) -> (f32, f32) {
+    let jx = rng.next_f32();
+    let jy = rng.next_f32();
+    if index >= spp || side * side != spp {
+        return (jx, jy);
     }
-
-    #[inline]
-    pub fn start_pixel_sample(&mut self, x: u32, y: u32, index: u32) {
-        self.pixel_key = hash_words(&[self.seed, ((y as u64) << 32) | x as u64]);
-        self.index = index;
-        self.dim = 0;
-        let h = hash_words(&[self.pixel_key, index as u64]);
-        self.rng = Pcg32::new(h, mix64(h ^ 0xda942042e4dd58b5));
-    }
-
-    /// The stratum of this sample in the next dimension, or `None` once the index runs past
-    /// `spp` (extra samples beyond the planned count are independent).
-    #[inline]
-    fn stratum(&mut self, n: u32) -> Option<u32> {
-        self.dim += 1;
-        if self.index >= self.spp || n != self.spp {
-            return None;
-        }
-        Some(permute(self.index, n, hash_words(&[self.pixel_key, self.dim as u64])))
-    }
-
-    #[inline]
-    pub fn next_1d(&mut self) -> f32 {
-        let j = self.rng.next_f32();
-        match self.stratum(self.spp) {
-            Some(s) => ((s as f32 + j) / self.spp as f32).min(1.0 - f32::EPSILON / 2.0),
-            None => j,
-        }
-    }
-
-    #[inline]
-    pub fn next_2d(&mut self) -> Vec2 {
-        let jx = self.rng.next_f32();
-        let jy = self.rng.next_f32();
-        let side = self.side;
-        match self.stratum(side * side) {
-            Some(s) => {
-                let (sx, sy) = (s % side, s / side);
-                let inv = 1.0 / side as f32;
-                Vec2::new(((sx as f32 + jx) * inv).min(1.0 - f32::EPSILON / 2.0), ((sy as f32 + jy) * inv).min(1.0 - f32::EPSILON / 2.0))
-            }
-            None => Vec2::new(jx, jy),
-        }
-    }
+    let s = permute(index, spp, key);
+    let (sx, sy) = (s % side, s / side);
+    let inv = 1.0 / side as f32;
+    (((sx as f32 + jx) * inv).min(1.0 - f32::EPSILON / 2.0), ((sy as f32 + jy) * inv).min(1.0 - f32::EPSILON / 2.0))
 }
 
 /// A pseudo-random permutation of `0..n` evaluated at `i`: a keyed bijection on the smallest
@@ -84,7 +46,7 @@ pub fn permute(i: u32, n: u32, key: u64) -> u32 {
     let mask = if bits == 32 { u32::MAX } else { (1u32 << bits) - 1 };
     let k0 = key as u32;
     let k1 = (key >> 32) as u32 | 1;
-    let k2 = mix64(key) as u32;
+    let k2 = crate::sampling::rng::mix64(key) as u32;
     let half = bits.div_ceil(2).max(1);
     let mut x = i;
     loop {
@@ -120,15 +82,16 @@ mod tests {
 
     #[test]
     fn each_stratum_gets_one_sample() {
+        use crate::sampling::sampler::{Dim, Sampler, SamplerKind};
         let spp = 36;
-        let mut s = StratifiedSampler::new(7, spp);
+        let mut s = Sampler::new(SamplerKind::Stratified, 7, spp);
         let mut hit2 = vec![0; spp as usize];
         let mut hit1 = vec![0; spp as usize];
         for i in 0..spp {
             s.start_pixel_sample(3, 4, i);
-            let u = s.next_2d();
+            let u = s.get_2d(Dim::BsdfDir);
             hit2[(u.x * 6.0) as usize + 6 * (u.y * 6.0) as usize] += 1;
-            let v = s.next_1d();
+            let v = s.get_1d(Dim::Roulette);
             hit1[(v * spp as f32) as usize] += 1;
         }
         assert!(hit2.iter().all(|&c| c == 1), "{hit2:?}");

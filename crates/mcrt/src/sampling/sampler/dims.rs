@@ -1,0 +1,75 @@
+//! The fixed allocation of a sample's dimensions to the decisions of a path.
+//!
+//! Every number a pixel sample draws is asked for by what it decides: the film position, the
+//! lens point, and at each vertex of the path the light choice, the light point, the BSDF
+//! lobe, the BSDF direction, the Russian roulette and the one-sample MIS strategy. Each
+//! decision at each vertex has its own slot, whatever else was drawn before it:
+//!
+//! | slot | decision | numbers |
+//! |---|---|---|
+//! | 0 | film position inside the pixel | 2 |
+//! | 1 | lens point (cameras with an aperture) | 2 |
+//! | 2 + 6 (v − 1) + 0 | light choice at vertex v | 1 |
+//! | 2 + 6 (v − 1) + 1 | point on the light | 2 |
+//! | 2 + 6 (v − 1) + 2 | BSDF lobe | 1 |
+//! | 2 + 6 (v − 1) + 3 | BSDF direction (also uniform and cosine directions) | 2 |
+//! | 2 + 6 (v − 1) + 4 | Russian roulette | 1 |
+//! | 2 + 6 (v − 1) + 5 | strategy of one-sample MIS | 1 |
+//!
+//! Vertex v = 1 is where the camera ray ends. So a light sample of `direct` and of `path` at
+//! the first vertex read the same slots, a path that skips its roulette at a vertex does not
+//! shift the numbers of the next one, and a camera without a lens leaves slot 1 unused.
+//!
+//! A decision taken several times at one vertex of one sample (several light samples per
+//! pixel sample, the branches of distribution ray tracing) gets the slot's draw `r = 0, 1,
+//! …`; each draw is a pattern of its own over the pixel's samples (keyed by slot and `r`).
+//! The low-discrepancy samplers key every pattern by `(pixel, slot, r)`: within one pattern
+//! the samples of a pixel are well spread, and different patterns are paired at random
+//! (padding, as in pbrt-v4's padded Sobol sampler).
+
+/// What a number decides at a vertex of a path.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Dim {
+    LightChoice = 0,
+    LightPoint = 1,
+    BsdfLobe = 2,
+    BsdfDir = 3,
+    Roulette = 4,
+    Strategy = 5,
+}
+
+/// Decisions per vertex.
+pub const PER_VERTEX: u32 = 6;
+/// The slot of the film position.
+pub const PIXEL: u32 = 0;
+/// The slot of the lens point.
+pub const LENS: u32 = 1;
+/// Slots whose draws are counted one by one (vertices 1 to 10); deeper vertices give each
+/// draw a key of its own.
+pub const COUNTED: usize = 2 + 10 * PER_VERTEX as usize;
+
+/// The slot of decision `d` at vertex `v` (v ≥ 1; 0 is read as 1).
+#[inline(always)]
+pub fn slot(v: u32, d: Dim) -> u32 {
+    2 + v.saturating_sub(1) * PER_VERTEX + d as u32
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn slots_are_distinct_and_follow_the_table() {
+        let mut seen = std::collections::HashSet::new();
+        assert!(seen.insert(PIXEL) && seen.insert(LENS));
+        let dims = [Dim::LightChoice, Dim::LightPoint, Dim::BsdfLobe, Dim::BsdfDir, Dim::Roulette, Dim::Strategy];
+        for v in 1..=12 {
+            for d in dims {
+                assert!(seen.insert(slot(v, d)), "slot of {d:?} at {v} repeats");
+            }
+        }
+        assert_eq!(slot(1, Dim::LightChoice), 2);
+        assert_eq!(slot(2, Dim::LightChoice), 8);
+        assert_eq!(slot(10, Dim::Strategy) as usize, COUNTED - 1);
+    }
+}
