@@ -21,5 +21,6 @@ mod mis_one_vs_multi;
 mod mitsuba_reference;
 mod mitsuba_scenes;
 mod render_determinism;
+mod samplers;
 mod scene_proptest;
 mod warps;

@@ -87,38 +87,38 @@ fn assert_nontrivial(f: &Film) {
 #[test]
 fn thread_count_does_not_change_the_image() {
     let (scene, integrator) = load(&SceneSource::Builtin("cornell"));
-    let one = render_new(&scene, &integrator, job(1, 3, SamplerKind::Independent));
-    assert_nontrivial(&one);
-    let two = render_new(&scene, &integrator, job(2, 3, SamplerKind::Independent));
-    assert_identical(&one, &two, "1 thread vs 2 threads");
-    let three = render_new(&scene, &integrator, job(3, 3, SamplerKind::Independent));
-    assert_identical(&one, &three, "1 thread vs 3 threads");
-    let other_seed = render_new(&scene, &integrator, job(2, 4, SamplerKind::Independent));
-    assert_ne!(bits(&one), bits(&other_seed), "the seed does not change the image");
-}
-
-#[test]
-fn thread_count_does_not_change_the_stratified_image() {
-    let (scene, integrator) = load(&SceneSource::Builtin("cornell"));
-    let one = render_new(&scene, &integrator, job(1, 5, SamplerKind::Stratified));
-    assert_nontrivial(&one);
-    let two = render_new(&scene, &integrator, job(2, 5, SamplerKind::Stratified));
-    assert_identical(&one, &two, "stratified, 1 thread vs 2 threads");
-    let independent = render_new(&scene, &integrator, job(2, 5, SamplerKind::Independent));
-    assert_ne!(bits(&one), bits(&independent), "the sampler does not change the image");
+    let mut images = Vec::new();
+    for sampler in [SamplerKind::Independent, SamplerKind::Stratified, SamplerKind::Sobol, SamplerKind::Pmj] {
+        let one = render_new(&scene, &integrator, job(1, 3, sampler));
+        assert_nontrivial(&one);
+        let two = render_new(&scene, &integrator, job(2, 3, sampler));
+        assert_identical(&one, &two, &format!("{}: 1 thread vs 2 threads", sampler.name()));
+        let three = render_new(&scene, &integrator, job(3, 3, sampler));
+        assert_identical(&one, &three, &format!("{}: 1 thread vs 3 threads", sampler.name()));
+        let other_seed = render_new(&scene, &integrator, job(2, 4, sampler));
+        assert_ne!(bits(&one), bits(&other_seed), "{}: the seed does not change the image", sampler.name());
+        images.push(bits(&one));
+    }
+    for i in 0..images.len() {
+        for j in 0..i {
+            assert_ne!(images[i], images[j], "two samplers give the same image");
+        }
+    }
 }
 
 #[test]
 fn resumed_render_equals_one_render() {
     let (scene, integrator) = load(&SceneSource::Builtin("cornell"));
-    let whole = render_new(&scene, &integrator, job(2, 6, SamplerKind::Independent));
-    assert_nontrivial(&whole);
-    let mut film = Film::new(scene.width, scene.height);
-    render_into(&scene, &integrator, &mut film, 0, SPP / 2, job(2, 6, SamplerKind::Independent));
-    assert!(film.pixels.iter().all(|p| p.count == (SPP / 2) as u64));
-    assert_ne!(bits(&film), bits(&whole), "half the samples already give the whole image");
-    render_into(&scene, &integrator, &mut film, SPP / 2, SPP, job(1, 6, SamplerKind::Independent));
-    assert_identical(&whole, &film, "4 spp at once vs 2 + 2 spp");
+    for sampler in [SamplerKind::Independent, SamplerKind::Sobol, SamplerKind::Pmj] {
+        let whole = render_new(&scene, &integrator, job(2, 6, sampler));
+        assert_nontrivial(&whole);
+        let mut film = Film::new(scene.width, scene.height);
+        render_into(&scene, &integrator, &mut film, 0, SPP / 2, job(2, 6, sampler));
+        assert!(film.pixels.iter().all(|p| p.count == (SPP / 2) as u64));
+        assert_ne!(bits(&film), bits(&whole), "half the samples already give the whole image");
+        render_into(&scene, &integrator, &mut film, SPP / 2, SPP, job(1, 6, sampler));
+        assert_identical(&whole, &film, &format!("{}: 4 spp at once vs 2 + 2 spp", sampler.name()));
+    }
 }
 
 #[test]
