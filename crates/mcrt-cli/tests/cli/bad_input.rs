@@ -443,10 +443,11 @@ fn stratified_needs_square_spp() {
 fn unknown_sampler() {
     let d = Dir::new();
     d.write("s.toml", BASE);
-    let msg = d.fails(&["render", "s.toml", "-o", "out.exr", "--sampler", "sobol"], &["`sobol`", "independent", "stratified"]);
+    let msg =
+        d.fails(&["render", "s.toml", "-o", "out.exr", "--sampler", "halton"], &["`halton`", "independent", "stratified", "sobol", "pmj"]);
     assert!(msg.starts_with("--sampler: "), "{msg}");
-    let text = base_with("spp = 1", "type = \"sobol\"\nspp = 1");
-    d.scene_fails(&text, line_of(&text, "sobol"), "sampler.type", &["independent", "stratified"]);
+    let text = base_with("spp = 1", "type = \"halton\"\nspp = 1");
+    d.scene_fails(&text, line_of(&text, "halton"), "sampler.type", &["independent", "stratified", "sobol", "pmj"]);
 }
 
 #[test]

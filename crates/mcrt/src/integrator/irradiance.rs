@@ -100,8 +100,8 @@ impl IrradianceIntegrator {
                     }
                 }
                 IrradianceStrategy::Light => {
-                    let (u_sel, u) = lighting::light_numbers(scene, self.opt.light_selection, sampler);
-                    match lighting::sample_direct(scene, &si, self.opt.light_selection, u_sel, u, stats) {
+                    let u = sampler.get_2d(Dim::Light);
+                    match lighting::sample_direct(scene, &si, self.opt.light_selection, u, stats) {
                         Some(ds) => {
                             let cos = ds.wi.dot(n);
                             if cos > 0.0 {

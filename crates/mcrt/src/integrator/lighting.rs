@@ -28,25 +28,21 @@ pub struct DirectSample {
     pub dist: f32,
 }
 
-/// Picks a light with `u_sel` and samples it with `u`, without tracing the shadow ray (see
-/// [`unoccluded`]): an integrator that finds the BSDF zero for `wi` need not trace it.
-/// `None` when the light cannot contribute.
+/// Picks a light with `u.x` and samples it with `u.x` rescaled to the chosen light's interval
+/// and `u.y`, without tracing the shadow ray (see [`unoccluded`]): an integrator that finds the
+/// BSDF zero for `wi` need not trace it. `None` when the light cannot contribute.
+///
+/// One 2D pattern serves the choice and the point (as in Mitsuba 3): with a low-discrepancy
+/// sampler, the samples that choose one light are then still well spread over it, where a
+/// choice of its own would hand each light a random subset of the pattern.
 #[inline(always)]
-pub fn sample_light(scene: &Scene, si: &SurfaceInteraction, how: LightSelection, u_sel: f32, u: Vec2) -> Option<DirectSample> {
-    let (k, pmf, _) = scene.selector(how).sample(u_sel)?;
-    let ls = scene.lights[k].sample_li(si.p, u)?;
+pub fn sample_light(scene: &Scene, si: &SurfaceInteraction, how: LightSelection, u: Vec2) -> Option<DirectSample> {
+    let (k, pmf, ux) = scene.selector(how).sample(u.x)?;
+    let ls = scene.lights[k].sample_li(si.p, Vec2::new(ux, u.y))?;
     if ls.li.is_black() || ls.pdf <= 0.0 {
         return None;
     }
     Some(DirectSample { wi: ls.wi, li: ls.li, pdf: ls.pdf * pmf, is_delta: ls.is_delta, p: ls.p, n: ls.n, dist: ls.dist })
-}
-
-/// The numbers of a light sample: the light choice (drawn only when there is a choice) and
-/// the point on the light.
-#[inline(always)]
-pub fn light_numbers(scene: &Scene, how: LightSelection, sampler: &mut Sampler) -> (f32, Vec2) {
-    let u_sel = if scene.selector(how).uses_number() { sampler.get_1d(Dim::LightChoice) } else { 0.5 };
-    (u_sel, sampler.get_2d(Dim::LightPoint))
 }
 
 /// The numbers of a BSDF sample: the lobe (drawn only for a model with several) and the
@@ -67,15 +63,8 @@ pub fn unoccluded(scene: &Scene, si: &SurfaceInteraction, ds: &DirectSample, sta
 
 /// [`sample_light`] and [`unoccluded`]: `None` when the light cannot contribute or is occluded.
 #[inline(always)]
-pub fn sample_direct(
-    scene: &Scene,
-    si: &SurfaceInteraction,
-    how: LightSelection,
-    u_sel: f32,
-    u: Vec2,
-    stats: &mut TraceStats,
-) -> Option<DirectSample> {
-    let ds = sample_light(scene, si, how, u_sel, u)?;
+pub fn sample_direct(scene: &Scene, si: &SurfaceInteraction, how: LightSelection, u: Vec2, stats: &mut TraceStats) -> Option<DirectSample> {
+    let ds = sample_light(scene, si, how, u)?;
     unoccluded(scene, si, &ds, stats).then_some(ds)
 }
 
@@ -126,8 +115,7 @@ pub fn estimate_light(
     mis_weight: impl FnOnce(f32, f32) -> f32,
     shadow_ray: Option<&mut TraceStats>,
 ) -> Option<(LightEstimate, DirectSample)> {
-    let (u_sel, u) = light_numbers(scene, how, sampler);
-    let ds = sample_light(scene, si, how, u_sel, u)?;
+    let ds = sample_light(scene, si, how, sampler.get_2d(Dim::Light))?;
     let wi = si.frame.to_local(ds.wi);
     let f = bsdf.eval(wo, wi);
     let mut est = LightEstimate { contribution: Rgb::BLACK, mis_weight: 0.0, light_pdf: ds.pdf, bsdf_pdf: 0.0, is_delta: ds.is_delta };

@@ -47,12 +47,6 @@ impl LightSelector {
         }
     }
 
-    /// Whether [`Self::sample`] reads its number (more than one light to choose from).
-    #[inline(always)]
-    pub fn uses_number(&self) -> bool {
-        self.dist.as_ref().is_some_and(|d| d.len() > 1)
-    }
-
     #[inline]
     pub fn pmf(&self, light: usize) -> f32 {
         self.dist.as_ref().map_or(0.0, |d| d.pmf(light))

@@ -1,20 +1,19 @@
 //! The fixed allocation of a sample's dimensions to the decisions of a path.
 //!
 //! Every number a pixel sample draws is asked for by what it decides: the film position, the
-//! lens point, and at each vertex of the path the light choice, the light point, the BSDF
-//! lobe, the BSDF direction, the Russian roulette and the one-sample MIS strategy. Each
-//! decision at each vertex has its own slot, whatever else was drawn before it:
+//! lens point, and at each vertex of the path the light (choice and point), the BSDF lobe, the
+//! BSDF direction, the Russian roulette and the one-sample MIS strategy. Each decision at each
+//! vertex has its own slot, whatever else was drawn before it:
 //!
 //! | slot | decision | numbers |
 //! |---|---|---|
 //! | 0 | film position inside the pixel | 2 |
 //! | 1 | lens point (cameras with an aperture) | 2 |
-//! | 2 + 6 (v − 1) + 0 | light choice at vertex v | 1 |
-//! | 2 + 6 (v − 1) + 1 | point on the light | 2 |
-//! | 2 + 6 (v − 1) + 2 | BSDF lobe | 1 |
-//! | 2 + 6 (v − 1) + 3 | BSDF direction (also uniform and cosine directions) | 2 |
-//! | 2 + 6 (v − 1) + 4 | Russian roulette | 1 |
-//! | 2 + 6 (v − 1) + 5 | strategy of one-sample MIS | 1 |
+//! | 2 + 5 (v − 1) + 0 | light at vertex v: the choice by the first number (rescaled to the chosen light's interval, which then with the second places the point on it) | 2 |
+//! | 2 + 5 (v − 1) + 1 | BSDF lobe (drawn only for a BSDF with several) | 1 |
+//! | 2 + 5 (v − 1) + 2 | BSDF direction (also uniform and cosine directions) | 2 |
+//! | 2 + 5 (v − 1) + 3 | Russian roulette | 1 |
+//! | 2 + 5 (v − 1) + 4 | strategy of one-sample MIS | 1 |
 //!
 //! Vertex v = 1 is where the camera ray ends. So a light sample of `direct` and of `path` at
 //! the first vertex read the same slots, a path that skips its roulette at a vertex does not
@@ -30,16 +29,15 @@
 /// What a number decides at a vertex of a path.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Dim {
-    LightChoice = 0,
-    LightPoint = 1,
-    BsdfLobe = 2,
-    BsdfDir = 3,
-    Roulette = 4,
-    Strategy = 5,
+    Light = 0,
+    BsdfLobe = 1,
+    BsdfDir = 2,
+    Roulette = 3,
+    Strategy = 4,
 }
 
 /// Decisions per vertex.
-pub const PER_VERTEX: u32 = 6;
+pub const PER_VERTEX: u32 = 5;
 /// The slot of the film position.
 pub const PIXEL: u32 = 0;
 /// The slot of the lens point.
@@ -62,14 +60,14 @@ mod tests {
     fn slots_are_distinct_and_follow_the_table() {
         let mut seen = std::collections::HashSet::new();
         assert!(seen.insert(PIXEL) && seen.insert(LENS));
-        let dims = [Dim::LightChoice, Dim::LightPoint, Dim::BsdfLobe, Dim::BsdfDir, Dim::Roulette, Dim::Strategy];
+        let dims = [Dim::Light, Dim::BsdfLobe, Dim::BsdfDir, Dim::Roulette, Dim::Strategy];
         for v in 1..=12 {
             for d in dims {
                 assert!(seen.insert(slot(v, d)), "slot of {d:?} at {v} repeats");
             }
         }
-        assert_eq!(slot(1, Dim::LightChoice), 2);
-        assert_eq!(slot(2, Dim::LightChoice), 8);
+        assert_eq!(slot(1, Dim::Light), 2);
+        assert_eq!(slot(2, Dim::Light), 7);
         assert_eq!(slot(10, Dim::Strategy) as usize, COUNTED - 1);
     }
 }

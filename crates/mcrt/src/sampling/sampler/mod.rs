@@ -45,6 +45,10 @@ name_table!(SamplerKind { Independent => "independent", Stratified => "stratifie
 serde_by_name!(SamplerKind);
 
 impl SamplerKind {
+    /// The sampler of a scene that names none: at equal time its error is the lowest of the
+    /// four on the scenes measured (docs/benchmarks.md, "Samplers at equal time").
+    pub const DEFAULT: SamplerKind = SamplerKind::Sobol;
+
     /// The sampler named `s` (`independent`, `stratified`, `sobol`, `pmj`).
     pub fn from_name(s: &str) -> Option<SamplerKind> {
         <Self as Named>::from_name(s)

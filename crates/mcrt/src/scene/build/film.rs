@@ -110,15 +110,15 @@ pub fn film(obj: Option<&Object>) -> Result<FilmSpec, Error> {
 /// `[sampler]`: the kind is one of [`SamplerKind::NAMES`].
 pub const SAMPLER: &[Param] = &[Param::new("spp", Ty::Int(1, MAX_SPP as i64), Int(64))];
 
-/// The sampler and its samples per pixel (independent, 64 without `[sampler]`).
+/// The sampler and its samples per pixel ([`SamplerKind::DEFAULT`], 64 without `[sampler]`).
 pub fn sampler(obj: Option<&Object>) -> Result<(SamplerKind, u32), Error> {
-    let Some(obj) = obj else { return Ok((SamplerKind::Independent, 64)) };
+    let Some(obj) = obj else { return Ok((SamplerKind::DEFAULT, 64)) };
     let kind = match &obj.kind {
-        None => SamplerKind::Independent,
+        None => SamplerKind::DEFAULT,
         Some(k) => SamplerKind::from_name(&k.name)
             .ok_or_else(|| k.origin.error(format!("unknown sampler `{}`; allowed: {}", k.name, SamplerKind::NAMES.join(", "))))?,
     };
-    let name = obj.kind.as_ref().map_or("independent", |k| k.name.as_str());
+    let name = obj.kind.as_ref().map_or(SamplerKind::DEFAULT.name(), |k| k.name.as_str());
     let a = Args::read(obj, name, (&[], SAMPLER), std::iter::empty(), true)?;
     let spp = a.int("spp");
     let root = (spp as f64).sqrt().round() as i64;

@@ -11,7 +11,7 @@
 //! | `integrator` `moment` | its nested integrator |
 //! | `sensor` `perspective`, its `film` `hdrfilm` and `sampler` | `[camera]`, `[film]`, `[sampler]` |
 //! | `sampler` `independent` / `stratified` | the same |
-//! | `sampler` `multijitter`, `ldsampler`, `orthogonal` | `stratified` at a square count, else `independent` |
+//! | `sampler` `ldsampler` / `multijitter`, `orthogonal` | `sobol` / `pmj`, at the count Mitsuba rounds to |
 //! | `bsdf` `diffuse` | `diffuse` |
 //! | `bsdf` `conductor` (`material` `none`) | `mirror` |
 //! | `bsdf` `roughconductor` (`material` `none`, `distribution` `ggx`) | `roughconductor` |
@@ -527,13 +527,13 @@ impl<'r> Mapper<'r> {
         // the seed shifts the noise only; mcrt's comes from the command line
         p.ignore("seed");
         p.ignore("jitter");
-        let square = (n as f64).sqrt().round() as i64;
+        // each kind renders the count Mitsuba 3 rounds it to
         let kind = match o.kind.as_str() {
             "independent" => "independent",
             "stratified" => "stratified",
-            // low-discrepancy and jittered patterns: the closest mcrt has
-            "multijitter" | "ldsampler" | "orthogonal" if square * square == n => "stratified",
-            "multijitter" | "ldsampler" | "orthogonal" => "independent",
+            // Mitsuba's low-discrepancy samplers: mcrt's own of the same family
+            "ldsampler" => "sobol",
+            "multijitter" | "orthogonal" => "pmj",
             k => {
                 return Err(self.unsupported(
                     o,
@@ -542,6 +542,7 @@ impl<'r> Mapper<'r> {
                 ));
             }
         };
+        let n = mitsuba_sample_count(&o.kind, n.max(1));
         p.ignore("scramble_seed");
         p.ignore("strength");
         let mut s = object(kind, p.here());
@@ -717,7 +718,11 @@ impl<'r> Mapper<'r> {
         if let Some((id, line)) = material {
             out.params.push(Param { name: "material".into(), value: Value::Ref(id), origin: p.origin("bsdf", line) });
         }
-        if let Some(e) = emitter {
+        if let Some(mut e) = emitter {
+            // Mitsuba samples an emitting sphere by the cone it subtends
+            if let (true, Value::Table(entries)) = (o.kind == "sphere", &mut e) {
+                entries.push(("sampling".into(), Item { value: Value::Str("solid_angle".into()), line: o.line }));
+            }
             out.params.push(Param { name: "emitter".into(), value: e, origin: p.origin("emitter", o.line) });
         }
         p.finish(self)?;
@@ -818,4 +823,73 @@ impl<'r> Mapper<'r> {
 
 fn ior(name: &str) -> Option<f64> {
     IORS.iter().find(|(n, _)| *n == name).map(|(_, v)| *v)
+}
+
+/// The sample count Mitsuba 3's sampler `kind` renders when asked for `n`: `stratified` the
+/// next square, `multijitter` `r·⌈n/r⌉` with `r = ⌊√n⌋`, `ldsampler` the next power of 4 (at
+/// least 4), `orthogonal` the next square of a prime (at least 4), `independent` `n`.
+pub fn mitsuba_sample_count(kind: &str, n: i64) -> i64 {
+    let root_up = |n: i64| {
+        let mut r = (n as f64).sqrt() as i64;
+        while r * r < n {
+            r += 1;
+        }
+        r
+    };
+    match kind {
+        "stratified" => root_up(n).pow(2),
+        "multijitter" => {
+            let mut r = (n as f64).sqrt() as i64;
+            while (r + 1) * (r + 1) <= n {
+                r += 1;
+            }
+            let r = r.max(1);
+            r * ((n + r - 1) / r)
+        }
+        "ldsampler" => {
+            let mut c = 4;
+            while c < n {
+                c *= 4;
+            }
+            c
+        }
+        "orthogonal" => {
+            let is_prime = |p: i64| p >= 2 && (2..).take_while(|d| d * d <= p).all(|d| p % d != 0);
+            let mut p = root_up(n).max(2);
+            while !is_prime(p) {
+                p += 1;
+            }
+            p * p
+        }
+        _ => n,
+    }
+}
+
+#[cfg(test)]
+mod sample_count_tests {
+    use super::mitsuba_sample_count as count;
+
+    #[test]
+    fn counts_round_as_mitsuba_3_rounds_them() {
+        // read back from Mitsuba 3.9.1's samplers (Sampler.sample_count())
+        for (kind, n, want) in [
+            ("independent", 7, 7),
+            ("stratified", 10, 16),
+            ("stratified", 64, 64),
+            ("multijitter", 5, 6),
+            ("multijitter", 10, 12),
+            ("multijitter", 50, 56),
+            ("multijitter", 1000, 1023),
+            ("ldsampler", 5, 16),
+            ("ldsampler", 17, 64),
+            ("ldsampler", 100, 256),
+            ("ldsampler", 1, 4),
+            ("orthogonal", 10, 25),
+            ("orthogonal", 26, 49),
+            ("orthogonal", 50, 121),
+            ("orthogonal", 256, 289),
+        ] {
+            assert_eq!(count(kind, n), want, "{kind} {n}");
+        }
+    }
 }

@@ -1,0 +1,52 @@
+#!/usr/bin/env bash
+# Equal-time error of mcrt's samplers against Mitsuba 3's, in one run on one machine.
+#
+#   scripts/equal_time_vs_mitsuba.sh [SECONDS] [OUT_DIR]
+#
+# Needs python3 with mitsuba==3.9.1 and numpy (llvm_ad_rgb needs libllvm19), see
+# docs/benchmarks.md. For each scene it renders a converged reference with mcrt (pmj sampler,
+# a seed no timed render uses; kept in OUT_DIR and reused), then SECONDS of rendering (default
+# 10) on 2 threads with each of mcrt's progressive samplers (`mcrt render --time`) and with
+# each of Mitsuba's samplers at its warm speed (scripts/mitsuba/equal_time.py), and prints one
+# line per render: scene, renderer, sampler, spp, seconds, relMSE against the reference.
+#   cornell    mcrt's built-in against Mitsuba on crates/mcrt/tests/data/mitsuba/cbox.xml
+#              at 256x256 (the same box)
+#   veach-mis  mcrt's built-in against Mitsuba on scenes/veach-mis.xml
+#   veach-xml  scenes/veach-mis.xml rendered by both (mcrt reads it through its XML front end:
+#              power heuristic, spheres sampled by area)
+set -euo pipefail
+secs=${1:-10}
+out=${2:-equal-time}
+root=$(cd "$(dirname "$0")/.." && pwd)
+cargo build --release --manifest-path "$root/Cargo.toml" -q
+mcrt="$root/target/release/mcrt"
+mkdir -p "$out"
+echo "# $(date -u +%FT%TZ) loadavg $(cut -d' ' -f1-3 /proc/loadavg) seconds $secs"
+relmse() { "$mcrt" compare "$1" "$2" --json | python3 -c 'import json,sys; print("%.4e" % json.load(sys.stdin)["relmse"])'; }
+ref() { # name, scene, spp
+  [ -f "$out/$1.ref.exr" ] || "$mcrt" render "$2" --spp "$3" --sampler pmj --seed 987654 --threads 2 -q -o "$out/$1.ref.exr"
+}
+ref cornell cornell 4096
+ref veach veach-mis 4096
+run_mcrt() { # name, scene, ref
+  for s in independent sobol pmj; do
+    line=$("$mcrt" render "$2" --time "$secs" --threads 2 --sampler "$s" --seed 1 -o "$out/$1.mcrt.$s.exr" 2>&1 | tail -1)
+    spp=$(echo "$line" | grep -o '[0-9]* spp' | head -1 | cut -d' ' -f1)
+    t=$(echo "$line" | grep -o '[0-9.]* s,' | head -1 | cut -d' ' -f1)
+    echo "$1 mcrt $s spp $spp seconds $t relmse $(relmse "$out/$1.mcrt.$s.exr" "$out/$3.ref.exr")"
+  done
+}
+run_mitsuba() { # name, xml, ref, -D args...
+  local name=$1 xml=$2 r=$3; shift 3
+  for s in independent stratified multijitter ldsampler orthogonal; do
+    j=$(python3 "$root/scripts/mitsuba/equal_time.py" "$xml" --seconds "$secs" --sampler "$s" --threads 2 --seed 1 "$@" -o "$out/$name.mitsuba.$s.exr" 2>/dev/null | tail -1)
+    spp=$(echo "$j" | python3 -c 'import json,sys; print(json.load(sys.stdin)["spp"])')
+    t=$(echo "$j" | python3 -c 'import json,sys; print("%.2f" % json.load(sys.stdin)["seconds"])')
+    echo "$name mitsuba $s spp $spp seconds $t relmse $(relmse "$out/$name.mitsuba.$s.exr" "$out/$r.ref.exr")"
+  done
+}
+run_mcrt cornell cornell cornell
+run_mitsuba cornell "$root/crates/mcrt/tests/data/mitsuba/cbox.xml" cornell -D res=256
+run_mcrt veach-mis veach-mis veach
+run_mitsuba veach-mis "$root/scenes/veach-mis.xml" veach
+run_mcrt veach-xml "$root/scenes/veach-mis.xml" veach
