@@ -9,8 +9,8 @@
 # 10) on 2 threads with each of mcrt's progressive samplers (`mcrt render --time`) and with
 # each of Mitsuba's samplers at its warm speed (scripts/mitsuba/equal_time.py), and prints one
 # line per render: scene, renderer, sampler, spp, seconds, relMSE against the reference.
-#   cornell    mcrt's built-in against Mitsuba on crates/mcrt/tests/data/mitsuba/cbox.xml
-#              at 256x256 (the same box)
+#   cornell    crates/mcrt/tests/data/mitsuba/cbox.xml (Mitsuba's cornell_box()) at 256x256,
+#              rendered by both
 #   veach-mis  mcrt's built-in against Mitsuba on scenes/veach-mis.xml
 #   veach-xml  scenes/veach-mis.xml rendered by both (mcrt reads it through its XML front end:
 #              power heuristic, spheres sampled by area)
@@ -23,17 +23,20 @@ mcrt="$root/target/release/mcrt"
 mkdir -p "$out"
 echo "# $(date -u +%FT%TZ) loadavg $(cut -d' ' -f1-3 /proc/loadavg) seconds $secs"
 relmse() { "$mcrt" compare "$1" "$2" --json | python3 -c 'import json,sys; print("%.4e" % json.load(sys.stdin)["relmse"])'; }
-ref() { # name, scene, spp
-  [ -f "$out/$1.ref.exr" ] || "$mcrt" render "$2" --spp "$3" --sampler pmj --seed 987654 --threads 2 -q -o "$out/$1.ref.exr"
+ref() { # name, spp, scene, mcrt args...
+  local name=$1 spp=$2; shift 2
+  [ -f "$out/$name.ref.exr" ] || "$mcrt" render "$@" --spp "$spp" --sampler pmj --seed 987654 --threads 2 -q -o "$out/$name.ref.exr"
 }
-ref cornell cornell 4096
-ref veach veach-mis 4096
-run_mcrt() { # name, scene, ref
+cbox="$root/crates/mcrt/tests/data/mitsuba/cbox.xml"
+ref cbox 4096 "$cbox" -D res=256
+ref veach 4096 veach-mis
+run_mcrt() { # name, scene, ref, mcrt args...
+  local name=$1 scene=$2 r=$3; shift 3
   for s in independent sobol pmj; do
-    line=$("$mcrt" render "$2" --time "$secs" --threads 2 --sampler "$s" --seed 1 -o "$out/$1.mcrt.$s.exr" 2>&1 | tail -1)
+    line=$("$mcrt" render "$scene" "$@" --time "$secs" --threads 2 --sampler "$s" --seed 1 -o "$out/$name.mcrt.$s.exr" 2>&1 | tail -1)
     spp=$(echo "$line" | grep -o '[0-9]* spp' | head -1 | cut -d' ' -f1)
     t=$(echo "$line" | grep -o '[0-9.]* s,' | head -1 | cut -d' ' -f1)
-    echo "$1 mcrt $s spp $spp seconds $t relmse $(relmse "$out/$1.mcrt.$s.exr" "$out/$3.ref.exr")"
+    echo "$name mcrt $s spp $spp seconds $t relmse $(relmse "$out/$name.mcrt.$s.exr" "$out/$r.ref.exr")"
   done
 }
 run_mitsuba() { # name, xml, ref, -D args...
@@ -45,8 +48,8 @@ run_mitsuba() { # name, xml, ref, -D args...
     echo "$name mitsuba $s spp $spp seconds $t relmse $(relmse "$out/$name.mitsuba.$s.exr" "$out/$r.ref.exr")"
   done
 }
-run_mcrt cornell cornell cornell
-run_mitsuba cornell "$root/crates/mcrt/tests/data/mitsuba/cbox.xml" cornell -D res=256
+run_mcrt cornell "$cbox" cbox -D res=256
+run_mitsuba cornell "$cbox" cbox -D res=256
 run_mcrt veach-mis veach-mis veach
 run_mitsuba veach-mis "$root/scenes/veach-mis.xml" veach
 run_mcrt veach-xml "$root/scenes/veach-mis.xml" veach

@@ -22,7 +22,7 @@
 //! Owen-scrambles the coordinates. Past [`LEN`] samples, each further block of `LEN` comes from
 //! another sequence of the table.
 
-use super::sobol::{keys, lower_bits_hash, to_unit};
+use super::sobol::{keys, lower_bits_hash, to_unit, unreverse_pair};
 use crate::sampling::rng::{mix64, Pcg32};
 use std::sync::OnceLock;
 
@@ -247,7 +247,7 @@ pub fn sample_1d(index: u32, rindex: u32, key: u64) -> f32 {
 #[inline(always)]
 pub fn sample_2d(index: u32, rindex: u32, key: u64) -> (f32, f32) {
     let ((x, y), (kx, ky)) = lookup(index, rindex, key);
-    (to_unit(lower_bits_hash(x, kx).reverse_bits()), to_unit(lower_bits_hash(y, ky).reverse_bits()))
+    unreverse_pair(lower_bits_hash(x, kx), lower_bits_hash(y, ky))
 }
 
 #[cfg(test)]

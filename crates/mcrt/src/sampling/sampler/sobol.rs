@@ -106,6 +106,14 @@ pub fn to_unit(x: u32) -> f32 {
     (x >> 8) as f32 * (1.0 / 16_777_216.0)
 }
 
+/// Two reversed words `(x, y)` reversed back, as fractions in `[0, 1)`: one 64-bit reversal
+/// does both (the halves trade places).
+#[inline(always)]
+pub fn unreverse_pair(x: u32, y: u32) -> (f32, f32) {
+    let r = (((x as u64) << 32) | y as u64).reverse_bits();
+    (to_unit(r as u32), to_unit((r >> 32) as u32))
+}
+
 /// The three keys of a pattern (index shuffle, first and second coordinate) from its 64-bit
 /// key.
 #[inline(always)]
@@ -135,7 +143,7 @@ pub fn sample_1d(rindex: u32, key: u64) -> f32 {
 pub fn sample_2d(rindex: u32, key: u64) -> (f32, f32) {
     let (ks, kx, ky) = keys(key);
     let i = shuffled_reversed(rindex, ks).reverse_bits();
-    (to_unit(lower_bits_hash(i, kx).reverse_bits()), to_unit(lower_bits_hash(sobol_1_reversed(i), ky).reverse_bits()))
+    unreverse_pair(lower_bits_hash(i, kx), lower_bits_hash(sobol_1_reversed(i), ky))
 }
 
 #[cfg(test)]
