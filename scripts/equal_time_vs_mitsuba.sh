@@ -14,7 +14,10 @@
 #   veach-mis  mcrt's built-in against Mitsuba on scenes/veach-mis.xml
 #   veach-xml  scenes/veach-mis.xml rendered by both (mcrt reads it through its XML front end:
 #              power heuristic, spheres sampled by area)
+# SCENES="cornell veach-mis veach-xml" (the default) picks the scenes to run.
 set -euo pipefail
+scenes=" ${SCENES:-cornell veach-mis veach-xml} "
+want() { [[ $scenes == *" $1 "* ]]; }
 secs=${1:-10}
 out=${2:-equal-time}
 root=$(cd "$(dirname "$0")/.." && pwd)
@@ -28,8 +31,8 @@ ref() { # name, spp, scene, mcrt args...
   [ -f "$out/$name.ref.exr" ] || "$mcrt" render "$@" --spp "$spp" --sampler pmj --seed 987654 --threads 2 -q -o "$out/$name.ref.exr"
 }
 cbox="$root/crates/mcrt/tests/data/mitsuba/cbox.xml"
-ref cbox 4096 "$cbox" -D res=256
-ref veach 4096 veach-mis
+if want cornell; then ref cbox 4096 "$cbox" -D res=256; fi
+if want veach-mis || want veach-xml; then ref veach 4096 veach-mis; fi
 run_mcrt() { # name, scene, ref, mcrt args...
   local name=$1 scene=$2 r=$3; shift 3
   for s in independent sobol pmj; do
@@ -48,8 +51,12 @@ run_mitsuba() { # name, xml, ref, -D args...
     echo "$name mitsuba $s spp $spp seconds $t relmse $(relmse "$out/$name.mitsuba.$s.exr" "$out/$r.ref.exr")"
   done
 }
-run_mcrt cornell "$cbox" cbox -D res=256
-run_mitsuba cornell "$cbox" cbox -D res=256
-run_mcrt veach-mis veach-mis veach
-run_mitsuba veach-mis "$root/scenes/veach-mis.xml" veach
-run_mcrt veach-xml "$root/scenes/veach-mis.xml" veach
+if want cornell; then
+  run_mcrt cornell "$cbox" cbox -D res=256
+  run_mitsuba cornell "$cbox" cbox -D res=256
+fi
+if want veach-mis; then
+  run_mcrt veach-mis veach-mis veach
+  run_mitsuba veach-mis "$root/scenes/veach-mis.xml" veach
+fi
+if want veach-xml; then run_mcrt veach-xml "$root/scenes/veach-mis.xml" veach; fi

@@ -42,11 +42,11 @@
     <shape type="rectangle"><transform name="to_world"><rotate y="1" angle="-90"/><translate x="1"/></transform><ref id="green"/></shape>
     <shape type="rectangle"><transform name="to_world"><rotate y="1" angle="90"/><translate x="-1"/></transform><ref name="bsdf" id="red"/></shape>
     <shape type="cube">
-        <transform name="to_world"><scale value="0.3"/><rotate y="1" angle="17"/><translate x="0.335" y="-0.7" z="0.38"/></transform>
+        <transform name="to_world"><scale value="0.3"/><rotate y="1" angle="-17"/><translate x="0.335" y="-0.7" z="0.38"/></transform>
         <ref id="white"/>
     </shape>
     <shape type="cube">
-        <transform name="to_world"><scale x="0.3" y="0.61" z="0.3"/><rotate y="1" angle="-18.25"/><translate x="-0.33" y="-0.4" z="-0.28"/></transform>
+        <transform name="to_world"><scale x="0.3" y="0.61" z="0.3"/><rotate y="1" angle="18.25"/><translate x="-0.33" y="-0.4" z="-0.28"/></transform>
         <ref id="white"/>
     </shape>
 </scene>
