@@ -126,7 +126,7 @@ impl Sampler {
         self.pixel_key = hash_words(&[self.seed, pixel]);
         self.draws = [0; dims::COUNTED];
         self.deep = 0;
-        if self.kind == SamplerKind::Stratified {
+        if self.kind != SamplerKind::Independent {
             let h = hash_words(&[self.pixel_key, index as u64]);
             self.rng = Pcg32::new(h, mix64(h ^ 0xda942042e4dd58b5));
         }
@@ -163,6 +163,7 @@ impl Sampler {
                 let key = self.key(slot);
                 stratified::sample_1d(&mut self.rng, self.index, self.spp, key)
             }
+            _ if slot >= dims::LOW_DISCREPANCY => self.rng.next_f32(),
             SamplerKind::Sobol => sobol::sample_1d(self.rindex, self.key(slot)),
             SamplerKind::Pmj => pmj::sample_1d(self.index, self.rindex, self.key(slot)),
         }
@@ -178,6 +179,10 @@ impl Sampler {
             SamplerKind::Stratified => {
                 let key = self.key(slot);
                 stratified::sample_2d(&mut self.rng, self.index, self.spp, self.side, key)
+            }
+            _ if slot >= dims::LOW_DISCREPANCY => {
+                let a = self.rng.next_f32();
+                (a, self.rng.next_f32())
             }
             SamplerKind::Sobol => sobol::sample_2d(self.rindex, self.key(slot)),
             SamplerKind::Pmj => pmj::sample_2d(self.index, self.rindex, self.key(slot)),
