@@ -15,8 +15,13 @@ use common::*;
 use std::f64::consts::PI;
 
 /// A plane through the origin facing +y, seen from above, plus `extra` TOML (tables; a
-/// top-level key such as `background` goes first).
+/// top-level key such as `background` goes first), on an 8 × 8 film.
 fn plane_scene(extra: &str, albedo: f64) -> mcrt::Scene {
+    plane_scene_sized(extra, albedo, 8)
+}
+
+/// [`plane_scene`] on a `size` × `size` film.
+pub fn plane_scene_sized(extra: &str, albedo: f64, size: u32) -> mcrt::Scene {
     let (top, tables) = if extra.starts_with('[') { ("", extra) } else { (extra, "") };
     scene(&format!(
         r#"
@@ -27,8 +32,8 @@ target = [0, 0, 0]
 up = [0, 0, -1]
 fov = 0.01
 [film]
-width = 8
-height = 8
+width = {size}
+height = {size}
 [materials.m]
 type = "diffuse"
 reflectance = {albedo}
@@ -68,13 +73,17 @@ fn constant_sky_irradiance_is_pi_l() {
     }
 }
 
+/// A disk light of radiance `l` and radius `r` at height `h`, facing down.
+pub fn disk_light(l: f64, r: f64, h: f64) -> String {
+    format!(
+        "[[shapes]]\ntype = \"disk\"\nto_world = [{{ translate = [0, {h}, 0] }}, {{ rotate = {{ axis = [1, 0, 0], angle = 90 }} }}, {{ scale = {r} }}]\nemitter = {{ radiance = {l} }}"
+    )
+}
+
 #[test]
 fn disk_light_irradiance() {
     let (l, r, h): (f64, f64, f64) = (2.0, 0.5, 1.0);
-    let disk = format!(
-        "[[shapes]]\ntype = \"disk\"\nto_world = [{{ translate = [0, {h}, 0] }}, {{ rotate = {{ axis = [1, 0, 0], angle = 90 }} }}, {{ scale = {r} }}]\nemitter = {{ radiance = {l} }}"
-    );
-    let s = plane_scene(&disk, 0.5);
+    let s = plane_scene(&disk_light(l, r, h), 0.5);
     let e = PI * l * r * r / (h * h + r * r);
     check(&[(&s, "irradiance:strategy=uniform", e), (&s, "irradiance:strategy=cosine", e), (&s, "irradiance:strategy=light", e)], 256);
 }

@@ -24,29 +24,7 @@ const H: f64 = 1.0;
 const ALBEDO: f64 = 0.5;
 
 fn disk_scene() -> mcrt::Scene {
-    scene(&format!(
-        r#"
-[camera]
-origin = [0, 0.2, 0]
-target = [0, 0, 0]
-up = [0, 0, -1]
-fov = 0.01
-[film]
-width = 16
-height = 16
-[materials.m]
-type = "diffuse"
-reflectance = {ALBEDO}
-[[shapes]]
-type = "rectangle"
-material = "m"
-to_world = [{{ rotate = {{ axis = [1, 0, 0], angle = -90 }} }}, {{ scale = 100 }}]
-[[shapes]]
-type = "disk"
-to_world = [{{ translate = [0, {H}, 0] }}, {{ rotate = {{ axis = [1, 0, 0], angle = 90 }} }}, {{ scale = {R} }}]
-emitter = {{ radiance = {L} }}
-"#
-    ))
+    crate::analytic_lights::plane_scene_sized(&crate::analytic_lights::disk_light(L, R, H), ALBEDO, 16)
 }
 
 /// The mean of the pixel means of channel 0, and their sample standard deviation.

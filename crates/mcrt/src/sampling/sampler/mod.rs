@@ -107,10 +107,6 @@ impl Sampler {
         }
     }
 
-    pub fn kind(&self) -> SamplerKind {
-        self.kind
-    }
-
     /// Starts sample `index` of pixel `(x, y)`, at the camera.
     #[inline]
     pub fn start_pixel_sample(&mut self, x: u32, y: u32, index: u32) {
@@ -124,7 +120,9 @@ impl Sampler {
         }
         self.rindex = index.reverse_bits();
         self.pixel_key = hash_words(&[self.seed, pixel]);
-        self.draws = [0; dims::COUNTED];
+        // sobol and pmj count only the slots they stratify; past those they draw from `rng`
+        let counted = if self.kind == SamplerKind::Stratified { dims::COUNTED } else { dims::LOW_DISCREPANCY as usize };
+        self.draws[..counted].fill(0);
         self.deep = 0;
         if self.kind != SamplerKind::Independent {
             let h = hash_words(&[self.pixel_key, index as u64]);

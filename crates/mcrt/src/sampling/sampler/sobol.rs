@@ -59,8 +59,8 @@ const REVERSED: [[u32; 256]; 4] = {
 };
 
 /// Sobol's first dimension at index `i` as a 32-bit fraction (the van der Corput sequence).
-#[inline(always)]
-pub fn sobol_0(i: u32) -> u32 {
+#[cfg(test)]
+fn sobol_0(i: u32) -> u32 {
     i.reverse_bits()
 }
 
@@ -74,7 +74,8 @@ fn sobol_1_reversed(i: u32) -> u32 {
 }
 
 /// Sobol's second dimension at index `i` as a 32-bit fraction.
-pub fn sobol_1(i: u32) -> u32 {
+#[cfg(test)]
+fn sobol_1(i: u32) -> u32 {
     sobol_1_reversed(i).reverse_bits()
 }
 
@@ -94,9 +95,10 @@ pub fn lower_bits_hash(mut v: u32, key: u32) -> u32 {
 }
 
 /// The nested uniform (Owen) scramble of `x`'s bits keyed by `key`: bit j, counted from the
-/// most significant, is flipped by a hash of the key and of the bits above it.
-#[inline(always)]
-pub fn owen_scramble(x: u32, key: u32) -> u32 {
+/// most significant, is flipped by a hash of the key and of the bits above it. (The samplers
+/// fuse the reversals into their reversed-domain arithmetic; this is the plain form.)
+#[cfg(test)]
+fn owen_scramble(x: u32, key: u32) -> u32 {
     lower_bits_hash(x.reverse_bits(), key).reverse_bits()
 }
 
