@@ -52,6 +52,7 @@ wait_for() {
     squeue >&2 || true
     "$MCRT" slurm status "$(dirname "$file")" >&2 || true
     cat "$(dirname "$file")"/logs/* >&2 || true
+    grep -v 'debug' "$MCRT_SLURM_ROOT/log/slurmctld.log" | tail -n 40 >&2 || true
     fail "$what: $file did not appear within $seconds s (or a part failed)"
 }
 
@@ -80,15 +81,41 @@ wait_for "$J2/part-1.ckpt" 120 "part 1's first checkpoint"
 scontrol requeue "${JOB2}_1"
 log "requeued task ${JOB2}_1 while it ran"
 # Slurm holds a requeued job back for a while before it may start again (a real cluster's
-# node gets time to clean up); here it may start at once
-for _ in $(seq 600); do
+# node gets time to clean up); here it may start at once. Under heavy load Slurm 22.05 has
+# been seen to end the requeued task instead of queueing it again, and to mark the merge's
+# afterok dependency as never satisfied; then the test does what `mcrt slurm status` tells a
+# user to do (submit the task again, merge by hand). Either way part 1 must resume from the
+# checkpoint its SIGTERM left, and the merge must equal the local render.
+JOB2M=$(sed -n 's/^merge_job=//p' "$J2/job.txt")
+in_queue() { squeue -h -r -j "$JOB2" -o '%i' | grep -qx "${JOB2}_1"; }
+gone=0 resubmitted=0
+for _ in $(seq 1200); do
+    grep -qs '^done' "$J2/part-1.state" && break
     if squeue -h -r -j "$JOB2" -o '%i %T %r' | grep -qx "${JOB2}_1 PENDING BeginTime"; then
         scontrol update JobId="${JOB2}_1" StartTime=now || true
-    elif ! squeue -h -r -j "$JOB2" -o '%i %T' | grep -q "^${JOB2}_1 \(PENDING\|COMPLETING\|REQUEUED\)"; then
-        break
+    fi
+    if [ $resubmitted -eq 0 ] && grep -qs '^stopped' "$J2/part-1.state" && ! in_queue; then
+        gone=$((gone + 1))
+        if [ $gone -ge 25 ]; then
+            log "Slurm ended the requeued task ${JOB2}_1; submitting it again"
+            "$MCRT" slurm status "$J2" >&2 || true
+            sbatch --array=1 "$J2/render.sbatch" >&2
+            resubmitted=1
+        fi
+    else
+        gone=0
     fi
     sleep 0.2
 done
+grep -qs '^done' "$J2/part-1.state" || {
+    "$MCRT" slurm status "$J2" >&2 || true
+    fail "part 1 did not finish after the requeue: $(cat "$J2/part-1.state")"
+}
+if [ $resubmitted -eq 1 ] && squeue -h -j "$JOB2M" -o %r | grep -q DependencyNeverSatisfied; then
+    log "the merge job waits for a dependency that cannot be met; merging by hand"
+    scancel "$JOB2M"
+    bash "$J2/merge.sbatch" >&2 || true
+fi
 wait_for "$J2/merge.state" 600 "the merge after the requeue"
 grep -q '^done' "$J2/merge.state" || fail "merge after requeue: $(cat "$J2/merge.state")"
 grep -q 'SIGTERM' "$J2/logs/part-1.log" || fail "part 1 was not stopped by SIGTERM: $(cat "$J2/logs/part-1.log")"
