@@ -7,8 +7,8 @@
 
 use anyhow::Result;
 use clap::Args;
-use mcrt::accel::{Accel, Bvh};
-use mcrt::geometry::{Prim, Triangle};
+use mcrt::accel::{Accel, Bvh, TraversalCounts};
+use mcrt::geometry::{Prim, Primitive, Triangle};
 use mcrt::math::{Ray, Vec3};
 use mcrt::Error;
 use rayon::prelude::*;
@@ -102,21 +102,18 @@ enum Hits {
     Occluded(Vec<u8>),
 }
 
-fn trace(bvh: &Bvh<Prim>, rays: &[Ray], occlusion: bool) -> Hits {
+/// `index[i]` is the mesh triangle of the BVH's primitive `i`.
+fn trace(bvh: &Bvh<Prim>, index: &[u32], rays: &[Ray], occlusion: bool) -> Hits {
     const CHUNK: usize = 4096;
     if occlusion {
         Hits::Occluded(rays.par_chunks(CHUNK).flat_map_iter(|c| c.iter().map(|r| bvh.occluded(r) as u8).collect::<Vec<_>>()).collect())
     } else {
-        let prims = bvh.prims();
         Hits::Closest(
             rays.par_chunks(CHUNK)
                 .flat_map_iter(|c| {
                     c.iter()
                         .map(|r| match bvh.intersect(r) {
-                            Some(h) => match &prims[h.prim as usize] {
-                                Prim::Triangle(t) => (h.hit.t, t.index),
-                                _ => (h.hit.t, h.prim),
-                            },
+                            Some(h) => (h.hit.t, index[h.prim as usize]),
                             None => (f32::INFINITY, u32::MAX),
                         })
                         .collect::<Vec<_>>()
@@ -145,17 +142,28 @@ pub fn run(a: RaybenchArgs) -> Result<()> {
     });
     // read after the build, so the build's peak memory does not include the rays
     let rays = read_rays(&a.rays)?;
+    // the triangle index of each primitive in the BVH's order, kept beside the geometry as a
+    // renderer keeps it (4 bytes a triangle, not the 48 of a primitive)
+    let index: Vec<u32> = bvh.prims().iter().map(|p| p.triangle().map_or(u32::MAX, |t| t.index)).collect();
     let mut times = Vec::new();
     let mut hits = None;
     for rep in 0..=a.reps.max(1) {
         let t0 = Instant::now();
-        let h = pool.install(|| trace(&bvh, &rays, a.occlusion));
+        let h = pool.install(|| trace(&bvh, &index, &rays, a.occlusion));
         if rep > 0 {
             times.push(t0.elapsed().as_secs_f64());
         }
         hits = Some(h);
     }
     times.sort_by(f64::total_cmp);
+    // what the traversal visits, counted in a pass of its own (not timed)
+    let counts = pool.install(|| {
+        rays.par_iter().map(|r| bvh.trace_counted(r, a.occlusion).1).reduce(TraversalCounts::default, |mut x, y| {
+            x += y;
+            x
+        })
+    });
+    let per_ray = |v: u64| v as f64 / rays.len().max(1) as f64;
     let secs = times[times.len() / 2];
     let hits = hits.expect("at least one trace");
     let nhit = match &hits {
@@ -178,7 +186,12 @@ pub fn run(a: RaybenchArgs) -> Result<()> {
         "bvh_nodes": st.nodes,
         "bvh_max_depth": st.max_depth,
         "bvh_leaves": st.leaves,
-        "bvh_bytes_per_triangle": (st.node_bytes + st.prim_bytes) as f64 / ntris.max(1) as f64,
+        "bvh_bytes_per_triangle": (st.node_bytes + st.prim_bytes + st.packet_bytes) as f64 / ntris.max(1) as f64,
+        "bvh_packets": st.packets,
+        "nodes_per_ray": per_ray(counts.nodes),
+        "leaves_per_ray": per_ray(counts.leaves),
+        "packets_per_ray": per_ray(counts.packets),
+        "prims_per_ray": per_ray(counts.prims),
         "bvh_node_bytes_per_triangle": st.node_bytes as f64 / ntris.max(1) as f64,
     });
     println!("{line}");

@@ -92,6 +92,11 @@ pub trait Primitive: Send + Sync {
     fn bounds(&self) -> Aabb;
     /// Closest hit with `t` in `[t_min, t_max]`.
     fn intersect(&self, r: &RayPre, t_min: f32, t_max: f32) -> Option<PrimHit>;
+    /// The primitive as a triangle, if it is one: the BVH then tests it in a packet of four
+    /// (with the same result as [`Primitive::intersect`], bit for bit).
+    fn triangle(&self) -> Option<&Triangle> {
+        None
+    }
 }
 
 /// Any primitive of a scene. Triangles are stored inline (they are the bulk); the rarer
@@ -131,6 +136,14 @@ impl Primitive for Prim {
             Prim::Triangle(t) => t.intersect(r, t_min, t_max),
             Prim::Sphere(s) => s.intersect(r, t_min, t_max),
             Prim::Planar(p) => p.intersect(r, t_min, t_max),
+        }
+    }
+
+    #[inline]
+    fn triangle(&self) -> Option<&Triangle> {
+        match self {
+            Prim::Triangle(t) => Some(t),
+            _ => None,
         }
     }
 }

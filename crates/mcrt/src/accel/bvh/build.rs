@@ -17,6 +17,8 @@ use glam::Vec4;
 pub const BINS: usize = 16;
 /// Largest number of primitives in a leaf.
 pub const MAX_LEAF: usize = 8;
+/// Cost of testing a packet of four triangles at once, relative to one primitive test.
+const PACKET_COST: f32 = 0.5;
 /// Cost of visiting a node relative to one primitive test. Low, because a child of a wide
 /// node costs a quarter of a 4-lane SIMD box test: it is cheaper to give a primitive its own
 /// lane than to test it in a shared leaf (measured on `cornell` and `sphere-1m`).
@@ -69,7 +71,8 @@ impl Node {
 }
 
 /// A primitive as the build sees it: its box as two SIMD rows, the primitive's index in the
-/// `w` lanes (32 bytes). The index is stored as the bits of a normal float (bit 30 set, so
+/// `w` lanes (32 bytes), with [`PACKABLE`] set for a triangle (which leaves hold in packets of
+/// four). The index is stored as the bits of a normal float (bit 30 set, so
 /// the exponent is not 0, and the index below `MAX_INDEX`, so it is not all ones), `+` in
 /// `lo` and `-` in `hi`: the centroid's `w` is then an exact 0, and no lane ever holds a
 /// denormal, which would slow the arithmetic down (the index's bits read as a float would be
@@ -83,19 +86,26 @@ pub struct BuildRef {
 
 /// The bit that makes an index's bits a normal float.
 const INDEX_TAG: u32 = 1 << 30;
-/// Indices from here on would set all the exponent bits (with the tag: infinity or NaN).
-const MAX_INDEX: u32 = 0x3f80_0000;
+/// The bit of a primitive that leaves hold in packets of four (a triangle).
+const PACKABLE: u32 = 1 << 29;
+/// Indices from here on would reach the packable bit.
+const MAX_INDEX: u32 = PACKABLE;
 
 impl BuildRef {
-    pub fn new(b: &Aabb, index: u32) -> Self {
+    pub fn new(b: &Aabb, index: u32, packable: bool) -> Self {
         assert!(index < MAX_INDEX, "more primitives than a BVH holds");
-        let w = f32::from_bits(index | INDEX_TAG);
+        let w = f32::from_bits(index | INDEX_TAG | if packable { PACKABLE } else { 0 });
         BuildRef { lo: b.min.extend(w), hi: b.max.extend(-w) }
     }
 
     #[inline(always)]
     pub fn index(&self) -> u32 {
-        self.lo.w.to_bits() & !INDEX_TAG
+        self.lo.w.to_bits() & !(INDEX_TAG | PACKABLE)
+    }
+
+    #[inline(always)]
+    fn packable(&self) -> bool {
+        self.lo.w.to_bits() & PACKABLE != 0
     }
 
     /// The box's centre (`w` is 0).
@@ -112,10 +122,12 @@ struct Bounds {
     hi: Vec4,
     c_lo: Vec4,
     c_hi: Vec4,
+    /// References that are not packable.
+    others: u32,
 }
 
 impl Bounds {
-    const EMPTY: Bounds = Bounds { lo: Vec4::INFINITY, hi: Vec4::NEG_INFINITY, c_lo: Vec4::INFINITY, c_hi: Vec4::NEG_INFINITY };
+    const EMPTY: Bounds = Bounds { lo: Vec4::INFINITY, hi: Vec4::NEG_INFINITY, c_lo: Vec4::INFINITY, c_hi: Vec4::NEG_INFINITY, others: 0 };
 
     #[inline(always)]
     fn add(&mut self, r: &BuildRef) {
@@ -124,6 +136,7 @@ impl Bounds {
         self.hi = self.hi.max(r.hi);
         self.c_lo = self.c_lo.min(c);
         self.c_hi = self.c_hi.max(c);
+        self.others += !r.packable() as u32;
     }
 
     fn of(refs: &[BuildRef]) -> Bounds {
@@ -237,6 +250,9 @@ fn split(refs: &mut [BuildRef], b: &Bounds, depth: usize) -> Split {
         return Split::Leaf;
     }
     let (bounds, cbounds) = (b.boxes(), b.centroids());
+    // the cost of testing `k` primitives: packets of four when they are all triangles
+    let packed = b.others == 0;
+    let cost = |k: u32| if packed { k.div_ceil(4) as f32 * PACKET_COST } else { k as f32 };
     let ext = cbounds.extent();
     let median = |refs: &mut [BuildRef]| {
         let axis = cbounds.max_axis();
@@ -274,7 +290,7 @@ fn split(refs: &mut [BuildRef], b: &Bounds, depth: usize) -> Split {
             }
             acc = acc.union(&bins.bin_box(axis, i));
             cnt += counts[i];
-            right_cost[i] = cnt as f32 * acc.surface_area();
+            right_cost[i] = cost(cnt) * acc.surface_area();
         }
         let mut acc = Aabb::EMPTY;
         let mut cnt = 0u32;
@@ -289,7 +305,7 @@ fn split(refs: &mut [BuildRef], b: &Bounds, depth: usize) -> Split {
             if cnt as usize == n {
                 continue;
             }
-            let c = cnt as f32 * acc.surface_area() + right_cost[i];
+            let c = cost(cnt) * acc.surface_area() + right_cost[i];
             if c < best.0 {
                 best = (c, axis, i);
             }
@@ -300,7 +316,7 @@ fn split(refs: &mut [BuildRef], b: &Bounds, depth: usize) -> Split {
     if !best.0.is_finite() {
         return if n <= MAX_LEAF { Split::Leaf } else { median(refs) };
     }
-    if n <= MAX_LEAF && n as f32 <= split_cost {
+    if n <= MAX_LEAF && cost(n as u32) <= split_cost {
         return Split::Leaf;
     }
     let (_, axis, bin) = best;
@@ -437,8 +453,9 @@ mod tests {
     fn references_keep_their_index_and_centre() {
         let b = Aabb { min: Vec3::new(-1.0, 2.0, 0.5), max: Vec3::new(3.0, 2.0, 4.5) };
         for i in [0, 1, 7, 1 << 23, (1 << 23) + 5, 64 << 20, MAX_INDEX - 1] {
-            let r = BuildRef::new(&b, i);
+            let r = BuildRef::new(&b, i, i % 2 == 0);
             assert_eq!(r.index(), i);
+            assert_eq!(r.packable(), i % 2 == 0);
             let c = r.centroid();
             assert_eq!(Vec3::from_vec4(c), b.center());
             // the index lanes cancel: no denormal or NaN reaches the box arithmetic

@@ -10,14 +10,20 @@
 //! A wide node is 256 bytes; `mcrt raybench` reports bytes per triangle and node counts.
 
 pub mod build;
+pub mod tri4;
 pub mod wide;
 
 use super::{Accel, Hit};
-use crate::geometry::{Primitive, RayPre};
+use crate::geometry::{Primitive, RayPre, Triangle};
 use crate::math::{Aabb, Ray};
 use build::{build_tree, BuildRef};
 use glam::Vec4;
+use tri4::Tri4;
 use wide::{WideNode, WIDTH};
+
+/// The bit of a leaf's count that says it holds triangle packets: the child field is then
+/// the first packet in [`Bvh::packets`] and the rest of the count the number of packets.
+const PACKETS: u32 = 1 << 31;
 
 /// `1 + 2 γ(3)`: the far slab distance is scaled up by this so rounding cannot make a ray
 /// miss a box it touches (Ize 2013).
@@ -37,12 +43,39 @@ pub struct BvhStats {
     pub node_bytes: usize,
     /// Bytes of the (reordered) primitive array.
     pub prim_bytes: usize,
+    /// Packets of four triangles in the leaves, and their bytes.
+    pub packets: usize,
+    pub packet_bytes: usize,
+}
+
+/// What one traversal visited ([`Bvh::trace_counted`]).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct TraversalCounts {
+    /// Wide nodes whose boxes were tested.
+    pub nodes: u64,
+    /// Leaves entered.
+    pub leaves: u64,
+    /// Packets of four triangles tested.
+    pub packets: u64,
+    /// Primitives tested one at a time.
+    pub prims: u64,
+}
+
+impl std::ops::AddAssign for TraversalCounts {
+    fn add_assign(&mut self, o: Self) {
+        self.nodes += o.nodes;
+        self.leaves += o.leaves;
+        self.packets += o.packets;
+        self.prims += o.prims;
+    }
 }
 
 /// A BVH over primitives of type `P`, which it owns in traversal order.
 pub struct Bvh<P> {
     nodes: Vec<WideNode>,
     prims: Vec<P>,
+    /// The triangles of the leaves that hold only triangles, four to a packet.
+    packets: Vec<Tri4>,
     bounds: Aabb,
 }
 
@@ -51,19 +84,21 @@ impl<P: Primitive> Bvh<P> {
     pub fn build(prims: Vec<P>) -> Self {
         use rayon::prelude::*;
         if prims.is_empty() {
-            return Bvh { nodes: Vec::new(), prims, bounds: Aabb::EMPTY };
+            return Bvh { nodes: Vec::new(), prims, packets: Vec::new(), bounds: Aabb::EMPTY };
         }
-        let mut refs: Vec<BuildRef> = prims.par_iter().enumerate().map(|(i, p)| BuildRef::new(&p.bounds(), i as u32)).collect();
+        let mut refs: Vec<BuildRef> =
+            prims.par_iter().enumerate().map(|(i, p)| BuildRef::new(&p.bounds(), i as u32, p.triangle().is_some())).collect();
         let binary = build_tree(&mut refs);
         // position i of the final order holds primitive order[i]
         let order: Vec<u32> = refs.iter().map(|r| r.index()).collect();
         drop(refs);
         let bounds = binary[0].aabb();
-        let nodes = wide::collapse(&binary);
+        let mut nodes = wide::collapse(&binary);
         drop(binary);
         // (with the build's arrays gone, the two copies take less than the build did)
         let prims = permute(prims, &order);
-        let bvh = Bvh { nodes, prims, bounds };
+        let packets = pack_leaves(&mut nodes, &prims);
+        let bvh = Bvh { nodes, prims, packets, bounds };
         // the traversal stack holds at most WIDTH - 1 pending entries per level, plus one
         assert!(bvh.stats().max_depth * (WIDTH - 1) < STACK, "BVH deeper than the traversal stack allows");
         bvh
@@ -82,6 +117,8 @@ impl<P: Primitive> Bvh<P> {
         let mut s = BvhStats { nodes: self.nodes.len(), primitives: self.prims.len(), ..Default::default() };
         s.node_bytes = self.nodes.len() * std::mem::size_of::<WideNode>();
         s.prim_bytes = self.prims.len() * std::mem::size_of::<P>();
+        s.packets = self.packets.len();
+        s.packet_bytes = self.packets.len() * std::mem::size_of::<Tri4>();
         if self.nodes.is_empty() {
             return s;
         }
@@ -103,8 +140,18 @@ impl<P: Primitive> Bvh<P> {
         s
     }
 
+    /// The closest hit (or with `any`, the first hit found), and what the traversal did to
+    /// find it: for measuring a tree, not for rendering.
+    pub fn trace_counted(&self, ray: &Ray, any: bool) -> (Option<Hit>, TraversalCounts) {
+        let mut c = TraversalCounts::default();
+        let h = if any { self.traverse::<true, true>(ray, &mut c) } else { self.traverse::<false, true>(ray, &mut c) };
+        (h, c)
+    }
+
+    /// The traversal; with `COUNT`, it counts what it visits into `counts` (without, the
+    /// counting compiles away).
     #[inline(always)]
-    fn traverse<const ANY: bool>(&self, ray: &Ray) -> Option<Hit> {
+    fn traverse<const ANY: bool, const COUNT: bool>(&self, ray: &Ray, counts: &mut TraversalCounts) -> Option<Hit> {
         if self.nodes.is_empty() {
             return None;
         }
@@ -139,8 +186,33 @@ impl<P: Primitive> Bvh<P> {
             if t_enter > t_max {
                 continue;
             }
+            if count & PACKETS != 0 {
+                let first = child as usize;
+                let n = (count & !PACKETS) as usize;
+                if COUNT {
+                    counts.leaves += 1;
+                    counts.packets += n as u64;
+                }
+                debug_assert!(first + n <= self.packets.len());
+                // SAFETY: packet ranges are made by `pack_leaves` from the packet array
+                let leaf = unsafe { self.packets.get_unchecked(first..first + n) };
+                for p in leaf {
+                    if let Some((lane, h)) = p.intersect(&r, t_min, t_max) {
+                        t_max = h.t;
+                        best = Some(Hit { prim: p.id[lane], hit: h });
+                        if ANY {
+                            return best;
+                        }
+                    }
+                }
+                continue;
+            }
             if count > 0 {
                 let first = child as usize;
+                if COUNT {
+                    counts.leaves += 1;
+                    counts.prims += count as u64;
+                }
                 debug_assert!(first + count as usize <= self.prims.len());
                 // SAFETY: leaf ranges are built from the primitive array and always lie in it
                 let leaf = unsafe { self.prims.get_unchecked(first..first + count as usize) };
@@ -158,6 +230,9 @@ impl<P: Primitive> Bvh<P> {
             debug_assert!((child as usize) < self.nodes.len());
             // SAFETY: child indices are written by the collapse and always name a node
             let n = unsafe { self.nodes.get_unchecked(child as usize) };
+            if COUNT {
+                counts.nodes += 1;
+            }
             // SAFETY (all `row` reads): `near` and `far` hold row indices below 6
             let row = |i: usize, h: usize| unsafe { *n.bounds.get_unchecked(i).get_unchecked(h) };
             let mut mask = 0u32;
@@ -195,7 +270,15 @@ impl<P: Primitive> Bvh<P> {
                 // a branch, picks the array: nodes and leaves come in no predictable order
                 let node = self.nodes.as_ptr().wrapping_add(e.0 as usize) as *const u8;
                 let leaf = self.prims.as_ptr().wrapping_add(e.0 as usize) as *const u8;
-                prefetch(if e.1 == 0 { node } else { leaf } as *const WideNode);
+                let packet = self.packets.as_ptr().wrapping_add(e.0 as usize) as *const u8;
+                let at = if e.1 == 0 {
+                    node
+                } else if e.1 & PACKETS != 0 {
+                    packet
+                } else {
+                    leaf
+                };
+                prefetch(at as *const WideNode);
                 let mut j = sp;
                 // any-hit queries need no order
                 while !ANY && j > base && stack.get(j - 1).2 < e.2 {
@@ -208,6 +291,28 @@ impl<P: Primitive> Bvh<P> {
         }
         best
     }
+}
+
+/// Moves the triangles of every leaf that holds only triangles into packets of four (in the
+/// leaves' order), and points those leaves at their packets.
+fn pack_leaves<P: Primitive>(nodes: &mut [WideNode], prims: &[P]) -> Vec<Tri4> {
+    let mut packets = Vec::new();
+    for n in nodes.iter_mut() {
+        for k in 0..WIDTH {
+            let (first, count) = (n.child[k] as usize, n.count[k] as usize);
+            if !n.used(k) || count == 0 {
+                continue;
+            }
+            let leaf = &prims[first..first + count];
+            let tris: Option<Vec<(&Triangle, u32)>> =
+                leaf.iter().enumerate().map(|(i, p)| p.triangle().map(|t| (t, (first + i) as u32))).collect();
+            let Some(tris) = tris else { continue };
+            n.child[k] = packets.len() as u32;
+            n.count[k] = PACKETS | count.div_ceil(4) as u32;
+            packets.extend(tris.chunks(4).map(Tri4::new));
+        }
+    }
+    packets
 }
 
 /// Reorders `v` so that `v_new[i] = v_old[order[i]]`: a gather into a new array, in
@@ -320,12 +425,12 @@ impl Stack {
 impl<P: Primitive> Accel for Bvh<P> {
     #[inline(always)]
     fn intersect(&self, ray: &Ray) -> Option<Hit> {
-        self.traverse::<false>(ray)
+        self.traverse::<false, false>(ray, &mut TraversalCounts::default())
     }
 
     #[inline(always)]
     fn occluded(&self, ray: &Ray) -> bool {
-        self.traverse::<true>(ray).is_some()
+        self.traverse::<true, false>(ray, &mut TraversalCounts::default()).is_some()
     }
 }
 
