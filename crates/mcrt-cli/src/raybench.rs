@@ -7,7 +7,7 @@
 
 use anyhow::Result;
 use clap::Args;
-use mcrt::accel::{Accel, Bvh, Isa, TraversalCounts};
+use mcrt::accel::{Accel, Bvh, TraversalCounts};
 use mcrt::geometry::{Prim, Primitive, Triangle};
 use mcrt::math::{Ray, Vec3};
 use mcrt::Error;
@@ -176,7 +176,6 @@ pub fn run(a: RaybenchArgs) -> Result<()> {
         "rays_file": a.rays.display().to_string(),
         "query": if a.occlusion { "occluded" } else { "closest" },
         "threads": threads,
-        "isa": Isa::best().name(),
         "triangles": ntris,
         "build_ms": (build_ms * 100.0).round() / 100.0,
         "rays": rays.len(),

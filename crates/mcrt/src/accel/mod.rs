@@ -7,7 +7,7 @@ mod brute;
 pub mod bvh;
 
 pub use brute::BruteForce;
-pub use bvh::{Bvh, BvhStats, Isa, TraversalCounts};
+pub use bvh::{Bvh, BvhStats, TraversalCounts};
 
 use crate::geometry::PrimHit;
 use crate::math::Ray;

@@ -16,7 +16,7 @@
 //! from inside, aimed at vertices and shared edges, with finite `t_max`, with `t_min > 0`,
 //! with unnormalised directions, and along the axes (zero and negative-zero components).
 
-use mcrt::accel::{Accel, BruteForce, Bvh, Isa};
+use mcrt::accel::{Accel, BruteForce, Bvh};
 use mcrt::geometry::{Planar, PlanarKind, Prim, Primitive, RayPre, Sphere, Triangle};
 use mcrt::math::{Aabb, Ray, Transform, Vec3};
 use testkit::SplitMix64;
@@ -304,15 +304,6 @@ fn box_hit(p: &Prim, ray: &Ray) -> bool {
     lo <= hi + 1e-12 * hi.abs()
 }
 
-/// The traversal kernels this processor runs.
-fn kernels() -> Vec<Isa> {
-    let mut k = vec![Isa::Sse];
-    if Isa::best() == Isa::Avx2 {
-        k.push(Isa::Avx2);
-    }
-    k
-}
-
 /// Compares the BVH with brute force on every ray; panics with the first disagreement.
 ///
 /// At the very edge of a primitive (a ray aimed exactly at a vertex, or starting on a rim),
@@ -336,18 +327,6 @@ fn compare(name: &str, prims: Vec<Prim>, rays: &[Ray]) -> Tally {
         let r = RayPre::new(ray);
         let b = brute.intersect(ray).map(|h| (id(&prims[h.prim as usize]), h.hit.t));
         let v = bvh.intersect(ray).map(|h| (id(&bvh.prims()[h.prim as usize]), h.hit.t));
-        // every kernel of the traversal finds the same hit, bit for bit (the AVX2 one where
-        // the processor has it)
-        for isa in kernels() {
-            assert_eq!(bvh.trace_with(ray, false, isa), bvh.intersect(ray), "{}: the {} kernel differs", ctx(), isa.name());
-            assert_eq!(
-                bvh.trace_with(ray, true, isa).is_some(),
-                bvh.occluded(ray),
-                "{}: the {} kernel's any-hit differs",
-                ctx(),
-                isa.name()
-            );
-        }
         if let Some((vid, vt)) = v {
             assert!(vt >= ray.t_min && vt <= ray.t_max, "{}: BVH hit at t = {vt} outside the interval", ctx());
             // whatever the BVH reports must really be hit there

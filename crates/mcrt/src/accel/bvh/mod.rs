@@ -17,6 +17,7 @@ use super::{Accel, Hit};
 use crate::geometry::{Primitive, RayPre, Triangle};
 use crate::math::{Aabb, Ray};
 use build::{build_tree, BuildRef};
+use glam::Vec4;
 use tri4::Tri4;
 use wide::{WideNode, WIDTH};
 
@@ -45,54 +46,6 @@ pub struct BvhStats {
     /// Packets of four triangles in the leaves, and their bytes.
     pub packets: usize,
     pub packet_bytes: usize,
-}
-
-/// The instruction sets the traversal has a kernel for.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum Isa {
-    /// SSE2, part of every x86-64 processor (and the portable code elsewhere): a node's
-    /// boxes in two 4-lane halves.
-    Sse,
-    /// AVX2 with FMA: the eight boxes in one 8-lane operation per step.
-    Avx2,
-}
-
-impl Isa {
-    /// The best this processor has (detected once; `MCRT_ISA=sse` in the environment keeps
-    /// the SSE kernel, to compare the two).
-    #[inline(always)]
-    pub fn best() -> Isa {
-        use std::sync::atomic::{AtomicU8, Ordering};
-        static BEST: AtomicU8 = AtomicU8::new(0);
-        match BEST.load(Ordering::Relaxed) {
-            1 => Isa::Sse,
-            2 => Isa::Avx2,
-            _ => {
-                let isa = Self::detect();
-                BEST.store(if isa == Isa::Sse { 1 } else { 2 }, Ordering::Relaxed);
-                isa
-            }
-        }
-    }
-
-    #[cold]
-    fn detect() -> Isa {
-        if std::env::var("MCRT_ISA").is_ok_and(|v| v.eq_ignore_ascii_case("sse")) {
-            return Isa::Sse;
-        }
-        #[cfg(target_arch = "x86_64")]
-        if std::arch::is_x86_feature_detected!("avx2") && std::arch::is_x86_feature_detected!("fma") {
-            return Isa::Avx2;
-        }
-        Isa::Sse
-    }
-
-    pub fn name(self) -> &'static str {
-        match self {
-            Isa::Sse => "sse2",
-            Isa::Avx2 => "avx2",
-        }
-    }
 }
 
 /// What one traversal visited ([`Bvh::trace_counted`]).
@@ -191,67 +144,29 @@ impl<P: Primitive> Bvh<P> {
     /// find it: for measuring a tree, not for rendering.
     pub fn trace_counted(&self, ray: &Ray, any: bool) -> (Option<Hit>, TraversalCounts) {
         let mut c = TraversalCounts::default();
-        let h = if any { self.query::<true, true>(ray, &mut c) } else { self.query::<false, true>(ray, &mut c) };
+        let h = if any { self.traverse::<true, true>(ray, &mut c) } else { self.traverse::<false, true>(ray, &mut c) };
         (h, c)
     }
 
-    /// The closest hit (or with `any`, the first found) by the traversal for `isa`, whatever
-    /// the processor: for tests that compare the kernels. Panics when the processor lacks it.
-    pub fn trace_with(&self, ray: &Ray, any: bool, isa: Isa) -> Option<Hit> {
-        let mut c = TraversalCounts::default();
-        match (isa, any) {
-            (Isa::Sse, false) => self.traverse::<node_test::Sse, false, false>(ray, &mut c),
-            (Isa::Sse, true) => self.traverse::<node_test::Sse, true, false>(ray, &mut c),
-            (Isa::Avx2, any) => {
-                assert!(Isa::best() == Isa::Avx2, "this processor has no AVX2");
-                // SAFETY: the processor has AVX2 and FMA (checked above)
-                #[cfg(target_arch = "x86_64")]
-                unsafe {
-                    if any {
-                        self.traverse_avx2::<true, false>(ray, &mut c)
-                    } else {
-                        self.traverse_avx2::<false, false>(ray, &mut c)
-                    }
-                }
-                #[cfg(not(target_arch = "x86_64"))]
-                unreachable!("{any}")
-            }
-        }
-    }
-
-    /// The traversal compiled for AVX2: the same steps as [`Self::traverse`] with the
-    /// eight boxes of a node tested in one 8-lane operation per step.
-    ///
-    /// # Safety
-    /// The processor must have AVX2 and FMA.
-    #[cfg(target_arch = "x86_64")]
-    #[target_feature(enable = "avx2,fma")]
-    unsafe fn traverse_avx2<const ANY: bool, const COUNT: bool>(&self, ray: &Ray, counts: &mut TraversalCounts) -> Option<Hit> {
-        self.traverse::<node_test::Avx, ANY, COUNT>(ray, counts)
-    }
-
-    /// The query by the best kernel the processor has.
+    /// The traversal; with `COUNT`, it counts what it visits into `counts` (without, the
+    /// counting compiles away).
     #[inline(always)]
-    fn query<const ANY: bool, const COUNT: bool>(&self, ray: &Ray, counts: &mut TraversalCounts) -> Option<Hit> {
-        #[cfg(target_arch = "x86_64")]
-        if Isa::best() == Isa::Avx2 {
-            // SAFETY: the processor has AVX2 and FMA
-            return unsafe { self.traverse_avx2::<ANY, COUNT>(ray, counts) };
-        }
-        self.traverse::<node_test::Sse, ANY, COUNT>(ray, counts)
-    }
-
-    /// The traversal, with the node test `T`; with `COUNT`, it counts what it visits into
-    /// `counts` (without, the counting compiles away).
-    #[inline(always)]
-    fn traverse<T: NodeTest, const ANY: bool, const COUNT: bool>(&self, ray: &Ray, counts: &mut TraversalCounts) -> Option<Hit> {
+    fn traverse<const ANY: bool, const COUNT: bool>(&self, ray: &Ray, counts: &mut TraversalCounts) -> Option<Hit> {
         if self.nodes.is_empty() {
             return None;
         }
         let r = RayPre::new(ray);
         let t_min = ray.t_min;
         let mut t_max = ray.t_max;
-        let rt = T::ray(&r, t_min);
+        let (ox, oy, oz) = (Vec4::splat(r.o.x), Vec4::splat(r.o.y), Vec4::splat(r.o.z));
+        let (ix, iy, iz) = (Vec4::splat(r.inv_d.x), Vec4::splat(r.inv_d.y), Vec4::splat(r.inv_d.z));
+        let vt_min = Vec4::splat(t_min);
+        // rows of the slab the ray enters first on each axis, chosen by the sign of its
+        // direction, and of the slab it leaves by. (The sign bit of d is that of 1/d, -0
+        // included, and is known without waiting for the division.)
+        let neg = |x: f32| x.is_sign_negative() as usize * 3;
+        let near = [neg(r.d.x), 1 + neg(r.d.y), 2 + neg(r.d.z)];
+        let far = [3 - near[0], 5 - near[1], 7 - near[2]];
         let mut best: Option<Hit> = None;
         // entries: (child or first primitive, primitive count (0 = node), entry distance)
         let mut stack = Stack::new();
@@ -318,8 +233,22 @@ impl<P: Primitive> Bvh<P> {
             if COUNT {
                 counts.nodes += 1;
             }
+            // SAFETY (all `row` reads): `near` and `far` hold row indices below 6
+            let row = |i: usize, h: usize| unsafe { *n.bounds.get_unchecked(i).get_unchecked(h) };
+            let mut mask = 0u32;
             let mut t_near = [0f32; WIDTH];
-            let mut mask = T::test(n, &rt, t_max, &mut t_near);
+            let vt_max = Vec4::splat(t_max);
+            for h in 0..WIDTH / 4 {
+                // lanes fill from the front: an empty first lane means this half is unused
+                if h > 0 && !n.used(4 * h) {
+                    break;
+                }
+                // (paired, so that each is two operations deep rather than three)
+                let tn = ((row(near[0], h) - ox) * ix).max((row(near[1], h) - oy) * iy).max(((row(near[2], h) - oz) * iz).max(vt_min));
+                let tf = ((row(far[0], h) - ox) * ix).min((row(far[1], h) - oy) * iy).min(((row(far[2], h) - oz) * iz).min(vt_max));
+                mask |= tn.cmple(tf * ROBUST_SCALE).bitmask() << (4 * h);
+                t_near[4 * h..4 * h + 4].copy_from_slice(&tn.to_array());
+            }
             if mask == 0 {
                 continue;
             }
@@ -361,136 +290,6 @@ impl<P: Primitive> Bvh<P> {
             }
         }
         best
-    }
-}
-
-/// The test of a ray against the boxes of a wide node, in the lanes of an instruction set.
-trait NodeTest {
-    /// The ray as the test needs it, prepared once per traversal.
-    type Ray;
-    fn ray(r: &RayPre, t_min: f32) -> Self::Ray;
-    /// The children whose boxes the ray enters within `[t_min, t_max]` (bit `k` for child
-    /// `k`), with the distances at which it enters them in `t_near`.
-    fn test(n: &WideNode, r: &Self::Ray, t_max: f32, t_near: &mut [f32; WIDTH]) -> u32;
-}
-
-mod node_test {
-    use super::{NodeTest, WideNode, ROBUST_SCALE, WIDTH};
-    use crate::geometry::RayPre;
-    use glam::Vec4;
-
-    /// Rows of the slab the ray enters first on each axis, chosen by the sign of its
-    /// direction, and of the slab it leaves by. (The sign bit of d is that of 1/d, -0
-    /// included, and is known without waiting for the division.)
-    #[inline(always)]
-    fn slab_rows(r: &RayPre) -> ([usize; 3], [usize; 3]) {
-        let neg = |x: f32| x.is_sign_negative() as usize * 3;
-        let near = [neg(r.d.x), 1 + neg(r.d.y), 2 + neg(r.d.z)];
-        (near, [3 - near[0], 5 - near[1], 7 - near[2]])
-    }
-
-    /// Two 4-lane halves (SSE on x86-64).
-    pub struct Sse;
-
-    pub struct SseRay {
-        o: [Vec4; 3],
-        inv: [Vec4; 3],
-        t_min: Vec4,
-        near: [usize; 3],
-        far: [usize; 3],
-    }
-
-    impl NodeTest for Sse {
-        type Ray = SseRay;
-
-        #[inline(always)]
-        fn ray(r: &RayPre, t_min: f32) -> SseRay {
-            let (near, far) = slab_rows(r);
-            SseRay {
-                o: [Vec4::splat(r.o.x), Vec4::splat(r.o.y), Vec4::splat(r.o.z)],
-                inv: [Vec4::splat(r.inv_d.x), Vec4::splat(r.inv_d.y), Vec4::splat(r.inv_d.z)],
-                t_min: Vec4::splat(t_min),
-                near,
-                far,
-            }
-        }
-
-        #[inline(always)]
-        fn test(n: &WideNode, r: &SseRay, t_max: f32, t_near: &mut [f32; WIDTH]) -> u32 {
-            // SAFETY (all `row` reads): `near` and `far` hold row indices below 6
-            let row = |i: usize, h: usize| unsafe { *n.bounds.get_unchecked(i).get_unchecked(h) };
-            let ([ox, oy, oz], [ix, iy, iz]) = (r.o, r.inv);
-            let (near, far) = (&r.near, &r.far);
-            let mut mask = 0u32;
-            let vt_max = Vec4::splat(t_max);
-            for h in 0..WIDTH / 4 {
-                // lanes fill from the front: an empty first lane means this half is unused
-                if h > 0 && !n.used(4 * h) {
-                    break;
-                }
-                // (paired, so that each is two operations deep rather than three)
-                let tn = ((row(near[0], h) - ox) * ix).max((row(near[1], h) - oy) * iy).max(((row(near[2], h) - oz) * iz).max(r.t_min));
-                let tf = ((row(far[0], h) - ox) * ix).min((row(far[1], h) - oy) * iy).min(((row(far[2], h) - oz) * iz).min(vt_max));
-                mask |= tn.cmple(tf * ROBUST_SCALE).bitmask() << (4 * h);
-                t_near[4 * h..4 * h + 4].copy_from_slice(&tn.to_array());
-            }
-            mask
-        }
-    }
-
-    /// One 8-lane operation per step (AVX). Only ever inlined into a function compiled
-    /// with AVX2 enabled, after the processor was found to have it.
-    #[cfg(target_arch = "x86_64")]
-    pub struct Avx;
-
-    #[cfg(target_arch = "x86_64")]
-    pub struct AvxRay {
-        o: [std::arch::x86_64::__m256; 3],
-        inv: [std::arch::x86_64::__m256; 3],
-        t_min: std::arch::x86_64::__m256,
-        near: [usize; 3],
-        far: [usize; 3],
-    }
-
-    #[cfg(target_arch = "x86_64")]
-    impl NodeTest for Avx {
-        type Ray = AvxRay;
-
-        #[inline(always)]
-        fn ray(r: &RayPre, t_min: f32) -> AvxRay {
-            use std::arch::x86_64::_mm256_set1_ps;
-            let (near, far) = slab_rows(r);
-            // SAFETY: only reached from `traverse_avx2`, on a processor with AVX
-            unsafe {
-                AvxRay {
-                    o: [_mm256_set1_ps(r.o.x), _mm256_set1_ps(r.o.y), _mm256_set1_ps(r.o.z)],
-                    inv: [_mm256_set1_ps(r.inv_d.x), _mm256_set1_ps(r.inv_d.y), _mm256_set1_ps(r.inv_d.z)],
-                    t_min: _mm256_set1_ps(t_min),
-                    near,
-                    far,
-                }
-            }
-        }
-
-        #[inline(always)]
-        fn test(n: &WideNode, r: &AvxRay, t_max: f32, t_near: &mut [f32; WIDTH]) -> u32 {
-            use std::arch::x86_64::*;
-            // SAFETY: only reached from `traverse_avx2`, on a processor with AVX. A row of
-            // the 64-byte aligned node is 8 floats at a multiple of 32 bytes, and `near` and
-            // `far` hold row indices below 6. The operations are those of `Sse::test`, lane
-            // for lane, so both find the same children and distances, bit for bit.
-            unsafe {
-                let row = |i: usize| _mm256_load_ps(n.bounds.get_unchecked(i).as_ptr() as *const f32);
-                let slab = |i: usize, a: usize| _mm256_mul_ps(_mm256_sub_ps(row(i), r.o[a]), r.inv[a]);
-                let (near, far) = (&r.near, &r.far);
-                let tn = _mm256_max_ps(_mm256_max_ps(slab(near[0], 0), slab(near[1], 1)), _mm256_max_ps(slab(near[2], 2), r.t_min));
-                let tf =
-                    _mm256_min_ps(_mm256_min_ps(slab(far[0], 0), slab(far[1], 1)), _mm256_min_ps(slab(far[2], 2), _mm256_set1_ps(t_max)));
-                let enter = _mm256_cmp_ps::<_CMP_LE_OQ>(tn, _mm256_mul_ps(tf, _mm256_set1_ps(ROBUST_SCALE)));
-                _mm256_storeu_ps(t_near.as_mut_ptr(), tn);
-                _mm256_movemask_ps(enter) as u32
-            }
-        }
     }
 }
 
@@ -626,12 +425,12 @@ impl Stack {
 impl<P: Primitive> Accel for Bvh<P> {
     #[inline(always)]
     fn intersect(&self, ray: &Ray) -> Option<Hit> {
-        self.query::<false, false>(ray, &mut TraversalCounts::default())
+        self.traverse::<false, false>(ray, &mut TraversalCounts::default())
     }
 
     #[inline(always)]
     fn occluded(&self, ray: &Ray) -> bool {
-        self.query::<true, false>(ray, &mut TraversalCounts::default()).is_some()
+        self.traverse::<true, false>(ray, &mut TraversalCounts::default()).is_some()
     }
 }
 
