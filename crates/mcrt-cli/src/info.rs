@@ -5,6 +5,7 @@
 use crate::args::{self, XmlArgs};
 use anyhow::Result;
 use clap::Args;
+use mcrt::accel::PrimRef;
 use mcrt::camera::Camera;
 use mcrt::geometry::Prim;
 use mcrt::light::Light;
@@ -35,11 +36,11 @@ pub fn run(a: InfoArgs) -> Result<()> {
     println!("camera      {kind} looking along [{:.4}, {:.4}, {:.4}]", f.x, f.y, f.z);
     println!("integrator  {}", integrator.canonical());
     let mut kinds: BTreeMap<&str, usize> = BTreeMap::new();
-    for p in scene.accel.prims() {
+    for p in scene.accel.primitives() {
         let k = match p {
-            Prim::Triangle(_) => "triangles",
-            Prim::Sphere(_) => "spheres",
-            Prim::Planar(_) => "planar",
+            PrimRef::Triangle(_) | PrimRef::Other(Prim::Triangle(_)) => "triangles",
+            PrimRef::Other(Prim::Sphere(_)) => "spheres",
+            PrimRef::Other(Prim::Planar(_)) => "planar",
         };
         *kinds.entry(k).or_default() += 1;
     }
@@ -50,12 +51,13 @@ pub fn run(a: InfoArgs) -> Result<()> {
     println!("meshes      {} with {} triangles, {}", scene.meshes.len(), tris, human_bytes(mesh_bytes as u64));
     let st = scene.accel.stats();
     println!(
-        "bvh         {} nodes, {} leaves, depth {}, {} ({} nodes + {} primitives)",
+        "bvh         {} nodes, {} leaves, depth {}, {} ({} nodes + {} triangle packets + {} other primitives)",
         st.nodes,
         st.leaves,
         st.max_depth,
-        human_bytes((st.node_bytes + st.prim_bytes) as u64),
+        human_bytes((st.node_bytes + st.packet_bytes + st.prim_bytes) as u64),
         human_bytes(st.node_bytes as u64),
+        human_bytes(st.packet_bytes as u64),
         human_bytes(st.prim_bytes as u64)
     );
     println!("instances   0");

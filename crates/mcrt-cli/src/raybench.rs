@@ -7,8 +7,8 @@
 
 use anyhow::Result;
 use clap::Args;
-use mcrt::accel::{Accel, Bvh, TraversalCounts};
-use mcrt::geometry::{Prim, Primitive, Triangle};
+use mcrt::accel::{Accel, Bvh, PrimRef, TraversalCounts};
+use mcrt::geometry::{Prim, Triangle};
 use mcrt::math::{Ray, Vec3};
 use mcrt::Error;
 use rayon::prelude::*;
@@ -102,8 +102,7 @@ enum Hits {
     Occluded(Vec<u8>),
 }
 
-/// `index[i]` is the mesh triangle of the BVH's primitive `i`.
-fn trace(bvh: &Bvh<Prim>, index: &[u32], rays: &[Ray], occlusion: bool) -> Hits {
+fn trace(bvh: &Bvh<Prim>, rays: &[Ray], occlusion: bool) -> Hits {
     const CHUNK: usize = 4096;
     if occlusion {
         Hits::Occluded(rays.par_chunks(CHUNK).flat_map_iter(|c| c.iter().map(|r| bvh.occluded(r) as u8).collect::<Vec<_>>()).collect())
@@ -113,7 +112,12 @@ fn trace(bvh: &Bvh<Prim>, index: &[u32], rays: &[Ray], occlusion: bool) -> Hits 
                 .flat_map_iter(|c| {
                     c.iter()
                         .map(|r| match bvh.intersect(r) {
-                            Some(h) => (h.hit.t, index[h.prim as usize]),
+                            // the triangle's index, from the packet just tested
+                            Some(h) => match bvh.primitive(h.prim) {
+                                PrimRef::Triangle(t) => (h.hit.t, t.index),
+                                PrimRef::Other(Prim::Triangle(t)) => (h.hit.t, t.index),
+                                PrimRef::Other(_) => (h.hit.t, u32::MAX),
+                            },
                             None => (f32::INFINITY, u32::MAX),
                         })
                         .collect::<Vec<_>>()
@@ -142,14 +146,11 @@ pub fn run(a: RaybenchArgs) -> Result<()> {
     });
     // read after the build, so the build's peak memory does not include the rays
     let rays = read_rays(&a.rays)?;
-    // the triangle index of each primitive in the BVH's order, kept beside the geometry as a
-    // renderer keeps it (4 bytes a triangle, not the 48 of a primitive)
-    let index: Vec<u32> = bvh.prims().iter().map(|p| p.triangle().map_or(u32::MAX, |t| t.index)).collect();
     let mut times = Vec::new();
     let mut hits = None;
     for rep in 0..=a.reps.max(1) {
         let t0 = Instant::now();
-        let h = pool.install(|| trace(&bvh, &index, &rays, a.occlusion));
+        let h = pool.install(|| trace(&bvh, &rays, a.occlusion));
         if rep > 0 {
             times.push(t0.elapsed().as_secs_f64());
         }

@@ -7,12 +7,13 @@ mod brute;
 pub mod bvh;
 
 pub use brute::BruteForce;
-pub use bvh::{Bvh, BvhStats, TraversalCounts};
+pub use bvh::{Bvh, BvhStats, PrimRef, TraversalCounts};
 
 use crate::geometry::PrimHit;
 use crate::math::Ray;
 
-/// A closest hit: the primitive (index into the structure's primitive array) and where.
+/// A closest hit: which primitive (for a [`Bvh`], a name that [`Bvh::primitive`] turns back
+/// into the primitive; for [`BruteForce`], the index into its slice) and where.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Hit {
     pub prim: u32,

@@ -17,11 +17,11 @@ pub mod load;
 
 pub use build::{load_scene, load_scene_with, load_scene_within, LoadOptions, SceneSource};
 
-use crate::accel::{Accel, Bvh};
+use crate::accel::{Accel, Bvh, PrimRef};
 use crate::bsdf::Bsdf;
 use crate::camera::Camera;
 use crate::film::Filter;
-use crate::geometry::{Mesh, Prim, SurfaceInteraction};
+use crate::geometry::{Mesh, Prim, SurfaceInteraction, Triangle};
 use crate::light::{Light, LightSelection, LightSelector};
 use crate::math::{offset_origin, Aabb, Frame, Ray, Rgb, Vec3};
 use crate::sampling::SamplerKind;
@@ -133,28 +133,29 @@ impl Scene {
     #[inline(always)]
     pub fn intersect(&self, ray: &Ray) -> Option<SurfaceInteraction> {
         let h = self.accel.intersect(ray)?;
-        let prim = &self.accel.prims()[h.prim as usize];
-        let (p, ng, frame) = match prim {
-            Prim::Triangle(t) => {
-                let (b1, b2) = (h.hit.u, h.hit.v);
-                let p = t.point(b1, b2);
-                let ng = t.normal_unnormalized().normalize();
-                let ns = self.shapes[t.shape as usize].mesh.and_then(|m| self.meshes[m as usize].shading_normal(t.index as usize, b1, b2));
-                match ns {
-                    // keep the geometric normal on the shading normal's side
-                    Some(ns) => (p, if ng.dot(ns) < 0.0 { -ng } else { ng }, Frame::from_normal(ns)),
-                    None => (p, ng, Frame::from_normal(ng)),
-                }
+        let triangle = |t: &Triangle| {
+            let (b1, b2) = (h.hit.u, h.hit.v);
+            let p = t.point(b1, b2);
+            let ng = t.normal_unnormalized().normalize();
+            let ns = self.shapes[t.shape as usize].mesh.and_then(|m| self.meshes[m as usize].shading_normal(t.index as usize, b1, b2));
+            match ns {
+                // keep the geometric normal on the shading normal's side
+                Some(ns) => (p, if ng.dot(ns) < 0.0 { -ng } else { ng }, Frame::from_normal(ns), t.shape),
+                None => (p, ng, Frame::from_normal(ng), t.shape),
             }
-            Prim::Sphere(s) => {
+        };
+        let (p, ng, frame, shape) = match self.accel.primitive(h.prim) {
+            PrimRef::Triangle(t) => triangle(&t),
+            PrimRef::Other(Prim::Triangle(t)) => triangle(t),
+            PrimRef::Other(Prim::Sphere(s)) => {
                 let d = (ray.at(h.hit.t) - s.center).normalize();
                 let n = if self.shapes[s.shape as usize].flip { -d } else { d };
-                (s.center + d * s.radius, n, Frame::from_normal(n))
+                (s.center + d * s.radius, n, Frame::from_normal(n), s.shape)
             }
             // a planar shape's frame is the same everywhere: built with the shape
-            Prim::Planar(q) => (q.point(crate::math::Vec2::new(h.hit.u, h.hit.v)), q.n, q.frame),
+            PrimRef::Other(Prim::Planar(q)) => (q.point(crate::math::Vec2::new(h.hit.u, h.hit.v)), q.n, q.frame, q.shape),
         };
-        Some(SurfaceInteraction { p, ng, frame, t: h.hit.t, shape: prim.shape(), prim: h.prim })
+        Some(SurfaceInteraction { p, ng, frame, t: h.hit.t, shape, prim: h.prim })
     }
 
     /// Radius of the bounding sphere of the scene's geometry.

@@ -16,7 +16,7 @@
 //! from inside, aimed at vertices and shared edges, with finite `t_max`, with `t_min > 0`,
 //! with unnormalised directions, and along the axes (zero and negative-zero components).
 
-use mcrt::accel::{Accel, BruteForce, Bvh};
+use mcrt::accel::{Accel, BruteForce, Bvh, PrimRef};
 use mcrt::geometry::{Planar, PlanarKind, Prim, Primitive, RayPre, Sphere, Triangle};
 use mcrt::math::{Aabb, Ray, Transform, Vec3};
 use testkit::SplitMix64;
@@ -179,6 +179,14 @@ impl Gen {
     }
 }
 
+/// A primitive of the BVH as an owned [`Prim`] (a triangle of a packet rebuilt).
+fn owned(p: PrimRef<'_, Prim>) -> Prim {
+    match p {
+        PrimRef::Triangle(t) => Prim::Triangle(t),
+        PrimRef::Other(p) => p.clone(),
+    }
+}
+
 fn id(p: &Prim) -> u32 {
     if let Prim::Triangle(t) = p {
         assert_eq!(t.index, t.shape, "a triangle's two ids differ");
@@ -315,7 +323,7 @@ fn compare(name: &str, prims: Vec<Prim>, rays: &[Ray]) -> Tally {
     let bvh = Bvh::build(prims.clone());
     let brute = BruteForce { prims: &prims };
     // the BVH holds each primitive exactly once
-    let mut ids: Vec<u32> = bvh.prims().iter().map(id).collect();
+    let mut ids: Vec<u32> = bvh.primitives().map(|p| id(&owned(p))).collect();
     ids.sort_unstable();
     let mut want: Vec<u32> = prims.iter().map(id).collect();
     want.sort_unstable();
@@ -326,11 +334,11 @@ fn compare(name: &str, prims: Vec<Prim>, rays: &[Ray]) -> Tally {
         let ctx = || format!("{name}, ray #{k}: {ray:?}");
         let r = RayPre::new(ray);
         let b = brute.intersect(ray).map(|h| (id(&prims[h.prim as usize]), h.hit.t));
-        let v = bvh.intersect(ray).map(|h| (id(&bvh.prims()[h.prim as usize]), h.hit.t));
+        let v = bvh.intersect(ray).map(|h| (id(&owned(bvh.primitive(h.prim))), h.hit.t));
         if let Some((vid, vt)) = v {
             assert!(vt >= ray.t_min && vt <= ray.t_max, "{}: BVH hit at t = {vt} outside the interval", ctx());
             // whatever the BVH reports must really be hit there
-            let vp = bvh.prims().iter().find(|p| id(p) == vid).unwrap();
+            let vp = prims.iter().find(|p| id(p) == vid).unwrap();
             let direct = vp.intersect(&r, ray.t_min, ray.t_max);
             assert!(
                 direct.is_some_and(|h| (h.t - vt).abs() <= T_REL * vt.abs()),

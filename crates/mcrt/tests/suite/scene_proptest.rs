@@ -387,7 +387,7 @@ fn check_scene(p: &Plan, s: &Scene, text: &str) -> Result<(), TestCaseError> {
     prop_assert_eq!(s.spp, spp);
     prop_assert_eq!(s.shapes.len(), p.shapes.len());
     let prims: usize = p.shapes.iter().map(|sh| SHAPE_PRIMS[sh.kind]).sum();
-    prop_assert_eq!(s.accel.prims().len(), prims);
+    prop_assert_eq!(s.accel.stats().primitives, prims);
     // the named materials and the default grey one
     prop_assert_eq!(s.materials.len(), p.materials.len() + 1);
     let emitters = p.shapes.iter().filter(|sh| sh.emitter.is_some()).count();

@@ -24,6 +24,17 @@ use wide::{WideNode, WIDTH};
 /// The bit of a leaf's count that says it holds triangle packets: the child field is then
 /// the first packet in [`Bvh::packets`] and the rest of the count the number of packets.
 const PACKETS: u32 = 1 << 31;
+/// The bit of [`Hit::prim`] that says the hit is on a triangle of a packet: the rest is
+/// `4 × packet + lane`. Without it, `prim` indexes the primitives kept whole.
+const PACKED_HIT: u32 = 1 << 31;
+
+/// A primitive of a BVH, as [`Bvh::primitive`] gives it back: a triangle rebuilt from its
+/// packet, or a reference to a primitive kept whole.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum PrimRef<'a, P> {
+    Triangle(Triangle),
+    Other(&'a P),
+}
 
 /// `1 + 2 γ(3)`: the far slab distance is scaled up by this so rounding cannot make a ray
 /// miss a box it touches (Ize 2013).
@@ -73,14 +84,17 @@ impl std::ops::AddAssign for TraversalCounts {
 /// A BVH over primitives of type `P`, which it owns in traversal order.
 pub struct Bvh<P> {
     nodes: Vec<WideNode>,
+    /// The primitives of the leaves that are not all triangles, in traversal order.
     prims: Vec<P>,
-    /// The triangles of the leaves that hold only triangles, four to a packet.
+    /// The triangles of the leaves that hold only triangles, four to a packet: the BVH keeps
+    /// nothing else of them.
     packets: Vec<Tri4>,
     bounds: Aabb,
 }
 
 impl<P: Primitive> Bvh<P> {
-    /// Builds the hierarchy; the primitives are reordered (see [`Bvh::prims`]).
+    /// Builds the hierarchy over `prims`: triangles go into packets (see [`PrimRef`]), the
+    /// others are kept whole, in a new order.
     pub fn build(prims: Vec<P>) -> Self {
         use rayon::prelude::*;
         if prims.is_empty() {
@@ -97,16 +111,28 @@ impl<P: Primitive> Bvh<P> {
         drop(binary);
         // (with the build's arrays gone, the two copies take less than the build did)
         let prims = permute(prims, &order);
-        let packets = pack_leaves(&mut nodes, &prims);
+        let (prims, packets) = pack_leaves(&mut nodes, prims);
         let bvh = Bvh { nodes, prims, packets, bounds };
         // the traversal stack holds at most WIDTH - 1 pending entries per level, plus one
         assert!(bvh.stats().max_depth * (WIDTH - 1) < STACK, "BVH deeper than the traversal stack allows");
         bvh
     }
 
-    /// The primitives in traversal order; [`Hit::prim`] indexes this slice.
-    pub fn prims(&self) -> &[P] {
-        &self.prims
+    /// The primitive [`Hit::prim`] names.
+    #[inline(always)]
+    pub fn primitive(&self, prim: u32) -> PrimRef<'_, P> {
+        if prim & PACKED_HIT != 0 {
+            let i = prim & !PACKED_HIT;
+            PrimRef::Triangle(self.packets[(i / 4) as usize].triangle((i % 4) as usize))
+        } else {
+            PrimRef::Other(&self.prims[prim as usize])
+        }
+    }
+
+    /// Every primitive, each once: the triangles of the packets, then the others.
+    pub fn primitives(&self) -> impl Iterator<Item = PrimRef<'_, P>> + '_ {
+        let tris = self.packets.iter().flat_map(|p| (0..p.len()).map(|lane| PrimRef::Triangle(p.triangle(lane))));
+        tris.chain(self.prims.iter().map(PrimRef::Other))
     }
 
     pub fn bounds(&self) -> Aabb {
@@ -114,7 +140,8 @@ impl<P: Primitive> Bvh<P> {
     }
 
     pub fn stats(&self) -> BvhStats {
-        let mut s = BvhStats { nodes: self.nodes.len(), primitives: self.prims.len(), ..Default::default() };
+        let packed: usize = self.packets.iter().map(Tri4::len).sum();
+        let mut s = BvhStats { nodes: self.nodes.len(), primitives: self.prims.len() + packed, ..Default::default() };
         s.node_bytes = self.nodes.len() * std::mem::size_of::<WideNode>();
         s.prim_bytes = self.prims.len() * std::mem::size_of::<P>();
         s.packets = self.packets.len();
@@ -196,10 +223,10 @@ impl<P: Primitive> Bvh<P> {
                 debug_assert!(first + n <= self.packets.len());
                 // SAFETY: packet ranges are made by `pack_leaves` from the packet array
                 let leaf = unsafe { self.packets.get_unchecked(first..first + n) };
-                for p in leaf {
+                for (i, p) in leaf.iter().enumerate() {
                     if let Some((lane, h)) = p.intersect(&r, t_min, t_max) {
                         t_max = h.t;
-                        best = Some(Hit { prim: p.id[lane], hit: h });
+                        best = Some(Hit { prim: PACKED_HIT | (4 * (first + i) + lane) as u32, hit: h });
                         if ANY {
                             return best;
                         }
@@ -293,26 +320,44 @@ impl<P: Primitive> Bvh<P> {
     }
 }
 
-/// Moves the triangles of every leaf that holds only triangles into packets of four (in the
-/// leaves' order), and points those leaves at their packets.
-fn pack_leaves<P: Primitive>(nodes: &mut [WideNode], prims: &[P]) -> Vec<Tri4> {
+/// Moves the triangles of every leaf that holds only triangles into packets of four, and
+/// keeps the primitives of the other leaves whole in a new array, and points the leaves at
+/// them.
+fn pack_leaves<P: Primitive>(nodes: &mut [WideNode], prims: Vec<P>) -> (Vec<P>, Vec<Tri4>) {
     let mut packets = Vec::new();
-    for n in nodes.iter_mut() {
+    let mut keep = vec![false; prims.len()];
+    // the leaves kept whole: (first primitive, node, lane)
+    let mut kept = Vec::new();
+    for (i, n) in nodes.iter_mut().enumerate() {
         for k in 0..WIDTH {
             let (first, count) = (n.child[k] as usize, n.count[k] as usize);
             if !n.used(k) || count == 0 {
                 continue;
             }
-            let leaf = &prims[first..first + count];
-            let tris: Option<Vec<(&Triangle, u32)>> =
-                leaf.iter().enumerate().map(|(i, p)| p.triangle().map(|t| (t, (first + i) as u32))).collect();
-            let Some(tris) = tris else { continue };
-            n.child[k] = packets.len() as u32;
-            n.count[k] = PACKETS | count.div_ceil(4) as u32;
-            packets.extend(tris.chunks(4).map(Tri4::new));
+            let tris: Option<Vec<&Triangle>> = prims[first..first + count].iter().map(|p| p.triangle()).collect();
+            match tris {
+                Some(tris) => {
+                    n.child[k] = packets.len() as u32;
+                    n.count[k] = PACKETS | count.div_ceil(4) as u32;
+                    packets.extend(tris.chunks(4).map(Tri4::new));
+                }
+                None => {
+                    keep[first..first + count].fill(true);
+                    kept.push((first, i, k));
+                }
+            }
         }
     }
-    packets
+    // the kept primitives stay in their order, so a kept leaf starts at the number of kept
+    // primitives before it
+    kept.sort_unstable();
+    let mut before = 0u32;
+    for &(_, i, k) in &kept {
+        nodes[i].child[k] = before;
+        before += nodes[i].count[k];
+    }
+    let prims = prims.into_iter().zip(keep).filter_map(|(p, keep)| keep.then_some(p)).collect();
+    (prims, packets)
 }
 
 /// Reorders `v` so that `v_new[i] = v_old[order[i]]`: a gather into a new array, in

@@ -6,37 +6,48 @@
 //! hit, without a mask.
 
 use crate::geometry::{PrimHit, RayPre, Triangle};
+use crate::math::Vec3;
 use glam::Vec4;
 
-/// Four triangles by vertex and axis (`p[vertex][axis]`, one triangle per lane) and the index
-/// of each in the BVH's primitive array (`u32::MAX` in an unused lane). 160 bytes.
+/// Four triangles by vertex and axis (`p[vertex][axis]`, one triangle per lane), with the
+/// shape and the index within it of each (`u32::MAX` as the shape of an unused lane): all
+/// the BVH keeps of a triangle. 176 bytes.
 #[derive(Clone, Copy, Debug)]
 #[repr(C, align(16))]
 pub struct Tri4 {
     p: [[Vec4; 3]; 3],
-    pub id: [u32; 4],
+    shape: [u32; 4],
+    index: [u32; 4],
 }
 
 impl Tri4 {
-    /// Up to four triangles and their primitive indices.
-    pub fn new(tris: &[(&Triangle, u32)]) -> Self {
+    /// One to four triangles.
+    pub fn new(tris: &[&Triangle]) -> Self {
         assert!(!tris.is_empty() && tris.len() <= 4, "a packet holds one to four triangles");
         let mut p = [[Vec4::NAN; 3]; 3];
-        let mut id = [u32::MAX; 4];
-        for (lane, (t, i)) in tris.iter().enumerate() {
+        let (mut shape, mut index) = ([u32::MAX; 4], [0; 4]);
+        for (lane, t) in tris.iter().enumerate() {
             for (v, q) in [t.p0(), t.p1(), t.p2()].into_iter().enumerate() {
                 for axis in 0..3 {
                     p[v][axis][lane] = q[axis];
                 }
             }
-            id[lane] = *i;
+            shape[lane] = t.shape;
+            index[lane] = t.index;
         }
-        Tri4 { p, id }
+        Tri4 { p, shape, index }
     }
 
     /// The lanes that hold a triangle.
     pub fn len(&self) -> usize {
-        self.id.iter().filter(|&&i| i != u32::MAX).count()
+        self.shape.iter().filter(|&&s| s != u32::MAX).count()
+    }
+
+    /// The triangle of `lane`, as it was given.
+    #[inline]
+    pub fn triangle(&self, lane: usize) -> Triangle {
+        let v = |i: usize| Vec3::new(self.p[i][0][lane], self.p[i][1][lane], self.p[i][2][lane]);
+        Triangle::new(v(0), v(1), v(2), self.shape[lane], self.index[lane])
     }
 
     pub fn is_empty(&self) -> bool {
@@ -126,7 +137,7 @@ impl Tri4 {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::math::{Ray, Vec3};
+    use crate::math::Ray;
 
     fn lcg(s: &mut u64) -> f32 {
         *s = s.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
@@ -155,9 +166,12 @@ mod tests {
             let ray = Ray::new(o, (target - o).normalize());
             let pre = RayPre::new(&ray);
             let (t_min, t_max) = (0.0, if case % 5 == 0 { 2.0 } else { f32::INFINITY });
-            let ids: Vec<(&Triangle, u32)> = tris.iter().enumerate().map(|(i, t)| (t, 10 + i as u32)).collect();
-            let packet = Tri4::new(&ids);
+            let refs: Vec<&Triangle> = tris.iter().collect();
+            let packet = Tri4::new(&refs);
             assert_eq!(packet.len(), n);
+            for (lane, t) in tris.iter().enumerate() {
+                assert_eq!(packet.triangle(lane), *t, "a packet gives its triangles back as they were");
+            }
             // one by one, each over the whole range: the nearest, the last of equal ones
             let mut best: Option<(usize, PrimHit)> = None;
             for (i, t) in tris.iter().enumerate() {
