@@ -324,7 +324,11 @@ impl<P: Primitive> Bvh<P> {
 /// keeps the primitives of the other leaves whole in a new array, and points the leaves at
 /// them.
 fn pack_leaves<P: Primitive>(nodes: &mut [WideNode], prims: Vec<P>) -> (Vec<P>, Vec<Tri4>) {
-    let mut packets = Vec::new();
+    // at most one partly filled packet per leaf; the capacity never used is never touched
+    let leaves = nodes.iter().map(|n| (0..WIDTH).filter(|&k| n.used(k) && n.count[k] > 0).count()).sum::<usize>();
+    let mut packets = Vec::with_capacity(prims.len() / 4 + leaves);
+    // traversal reads the packets at random, as it does the nodes
+    advise_huge_pages(&packets);
     let mut keep = vec![false; prims.len()];
     // the leaves kept whole: (first primitive, node, lane)
     let mut kept = Vec::new();
