@@ -109,9 +109,9 @@ impl<P: Primitive> Bvh<P> {
         let bounds = binary[0].aabb();
         let mut nodes = wide::collapse(&binary);
         drop(binary);
-        // (with the build's arrays gone, the two copies take less than the build did)
-        let prims = permute(prims, &order);
-        let (prims, packets) = pack_leaves(&mut nodes, prims);
+        // (with the build's arrays gone, the packets and the primitives take less than the
+        // build did)
+        let (prims, packets) = pack_leaves(&mut nodes, prims, &order);
         let bvh = Bvh { nodes, prims, packets, bounds };
         // the traversal stack holds at most WIDTH - 1 pending entries per level, plus one
         assert!(bvh.stats().max_depth * (WIDTH - 1) < STACK, "BVH deeper than the traversal stack allows");
@@ -322,78 +322,110 @@ impl<P: Primitive> Bvh<P> {
 
 /// Moves the triangles of every leaf that holds only triangles into packets of four, and
 /// keeps the primitives of the other leaves whole in a new array, and points the leaves at
-/// them.
-fn pack_leaves<P: Primitive>(nodes: &mut [WideNode], prims: Vec<P>) -> (Vec<P>, Vec<Tri4>) {
-    // at most one partly filled packet per leaf; the capacity never used is never touched
-    let leaves = nodes.iter().map(|n| (0..WIDTH).filter(|&k| n.used(k) && n.count[k] > 0).count()).sum::<usize>();
-    let mut packets = Vec::with_capacity(prims.len() / 4 + leaves);
-    // traversal reads the packets at random, as it does the nodes
-    advise_huge_pages(&packets);
-    let mut keep = vec![false; prims.len()];
-    // the leaves kept whole: (first primitive, node, lane)
-    let mut kept = Vec::new();
-    for (i, n) in nodes.iter_mut().enumerate() {
-        for k in 0..WIDTH {
-            let (first, count) = (n.child[k] as usize, n.count[k] as usize);
-            if !n.used(k) || count == 0 {
-                continue;
-            }
-            let tris: Option<Vec<&Triangle>> = prims[first..first + count].iter().map(|p| p.triangle()).collect();
-            match tris {
-                Some(tris) => {
-                    n.child[k] = packets.len() as u32;
-                    n.count[k] = PACKETS | count.div_ceil(4) as u32;
-                    packets.extend(tris.chunks(4).map(Tri4::new));
-                }
-                None => {
-                    keep[first..first + count].fill(true);
-                    kept.push((first, i, k));
-                }
-            }
+/// them. Leaf ranges count in the build's order: position `j` is primitive `order[j]`.
+fn pack_leaves<P: Primitive>(nodes: &mut [WideNode], prims: Vec<P>, order: &[u32]) -> (Vec<P>, Vec<Tri4>) {
+    use rayon::prelude::*;
+    // the leaves in node order, as (node, lane)
+    let leaves: Vec<(usize, usize)> =
+        nodes.iter().enumerate().flat_map(|(i, n)| (0..WIDTH).filter(move |&k| n.used(k) && n.count[k] > 0).map(move |k| (i, k))).collect();
+    let range = |&(i, k): &(usize, usize)| {
+        let (first, count) = (nodes[i].child[k] as usize, nodes[i].count[k] as usize);
+        &order[first..first + count]
+    };
+    let packed: Vec<bool> = leaves.par_iter().map(|l| range(l).iter().all(|&o| prims[o as usize].triangle().is_some())).collect();
+    // where each leaf's packets, or its primitives kept whole, start
+    let mut starts = Vec::with_capacity(leaves.len());
+    let (mut n_packets, mut n_kept) = (0usize, 0usize);
+    for (l, &p) in leaves.iter().zip(&packed) {
+        let n = range(l).len();
+        if p {
+            starts.push(n_packets);
+            n_packets += n.div_ceil(4);
+        } else {
+            starts.push(n_kept);
+            n_kept += n;
         }
     }
-    // the kept primitives stay in their order, so a kept leaf starts at the number of kept
-    // primitives before it
-    kept.sort_unstable();
-    let mut before = 0u32;
-    for &(_, i, k) in &kept {
-        nodes[i].child[k] = before;
-        before += nodes[i].count[k];
+    let mut packets: Vec<Tri4> = Vec::with_capacity(n_packets);
+    // traversal reads the packets at random, as it does the nodes
+    advise_huge_pages(&packets);
+    let out = SlotPtr(packets.as_mut_ptr());
+    leaves.par_iter().zip(&packed).zip(&starts).for_each(|((l, &p), &start)| {
+        if !p {
+            return;
+        }
+        for (j, chunk) in range(l).chunks(4).enumerate() {
+            let tri = |o: u32| prims[o as usize].triangle().expect("a packed leaf holds only triangles");
+            let mut tris = [tri(chunk[0]); 4];
+            for (t, &o) in tris.iter_mut().zip(chunk) {
+                *t = tri(o);
+            }
+            // SAFETY: the leaves' packet ranges `start..start + ⌈n/4⌉` are disjoint and
+            // together make up `0..n_packets`, within the capacity: each slot is written once
+            unsafe { out.at(start + j).write(Tri4::new(&tris[..chunk.len()])) };
+        }
+    });
+    // SAFETY: every one of the n_packets slots was written above
+    unsafe { packets.set_len(n_packets) };
+    let mut kept_order = Vec::with_capacity(n_kept);
+    for ((&(i, k), &p), &start) in leaves.iter().zip(&packed).zip(&starts) {
+        let n = &mut nodes[i];
+        if p {
+            n.count[k] = PACKETS | n.count[k].div_ceil(4);
+        } else {
+            kept_order.extend_from_slice(&order[n.child[k] as usize..(n.child[k] + n.count[k]) as usize]);
+        }
+        n.child[k] = start as u32;
     }
-    let prims = prims.into_iter().zip(keep).filter_map(|(p, keep)| keep.then_some(p)).collect();
-    (prims, packets)
+    (gather(prims, &kept_order), packets)
 }
 
-/// Reorders `v` so that `v_new[i] = v_old[order[i]]`: a gather into a new array, in
-/// parallel (sequential writes; the reads are independent, so their cache misses overlap,
-/// where following the permutation's cycles in place waits on one miss after another).
-/// Panics unless `order` is a permutation of `0..v.len()`.
-fn permute<T: Send>(v: Vec<T>, order: &[u32]) -> Vec<T> {
+/// A pointer into the spare capacity of a vector, shared by the tasks that fill it.
+struct SlotPtr(*mut Tri4);
+
+// SAFETY: the tasks write disjoint slots (see `pack_leaves`)
+unsafe impl Sync for SlotPtr {}
+
+impl SlotPtr {
+    /// The slot `i` (a method, so that closures capture the whole `SlotPtr`).
+    fn at(&self, i: usize) -> *mut Tri4 {
+        self.0.wrapping_add(i)
+    }
+}
+
+/// Keeps the elements `pick` names, in its order (`v_new[i] = v_old[pick[i]]`), and drops
+/// the others: a gather into a new array, in parallel (sequential writes; the reads are
+/// independent, so their cache misses overlap). Panics unless the indices of `pick` are
+/// distinct and below `v.len()`.
+fn gather<T: Send>(v: Vec<T>, pick: &[u32]) -> Vec<T> {
     use rayon::prelude::*;
     let n = v.len();
-    assert_eq!(order.len(), n, "not a permutation");
     let mut seen = vec![0u64; n.div_ceil(64)];
-    for &i in order {
+    for &i in pick {
+        assert!(i < n as u32, "an index out of range");
         let (w, bit) = (i as usize / 64, 1u64 << (i % 64));
-        assert!(i < n as u32 && seen[w] & bit == 0, "not a permutation");
+        assert!(seen[w] & bit == 0, "an index picked twice");
         seen[w] |= bit;
     }
     // the elements move out of `v`, which then frees its buffer without dropping them
     let mut v = std::mem::ManuallyDrop::new(v);
     let src = v.as_ptr() as usize;
-    let mut out: Vec<T> = Vec::with_capacity(n);
+    let mut out: Vec<T> = Vec::with_capacity(pick.len());
     // traversal reads the primitives at random, as it does the nodes
     advise_huge_pages(&out);
-    out.spare_capacity_mut()[..n].par_iter_mut().zip(order.par_iter()).for_each(|(slot, &i)| {
-        // SAFETY: `order` is a permutation of 0..n (checked above): every element of `v` is
-        // in bounds and read exactly once, so each is moved once and never dropped twice
+    out.spare_capacity_mut()[..pick.len()].par_iter_mut().zip(pick.par_iter()).for_each(|(slot, &i)| {
+        // SAFETY: the indices of `pick` are distinct and in bounds (checked above): each
+        // element picked is read exactly once, so it is moved once and never dropped twice
         slot.write(unsafe { std::ptr::read((src as *const T).add(i as usize)) });
     });
-    // SAFETY: the first n slots were all written above
-    unsafe { out.set_len(n) };
-    // SAFETY: every element of `v` was moved out; with its length 0, dropping `v` frees its
-    // buffer and drops nothing
+    // SAFETY: the first pick.len() slots were all written above
+    unsafe { out.set_len(pick.len()) };
+    // SAFETY: the elements not picked are still in `v`, each dropped here once; then, with
+    // its length 0, dropping `v` frees its buffer and drops nothing
     unsafe {
+        for i in (0..n).filter(|&i| seen[i / 64] & (1u64 << (i % 64)) == 0) {
+            std::ptr::drop_in_place((src as *mut T).add(i));
+        }
         v.set_len(0);
         std::mem::ManuallyDrop::drop(&mut v);
     }
@@ -485,7 +517,7 @@ impl<P: Primitive> Accel for Bvh<P> {
 
 #[cfg(test)]
 mod tests {
-    use super::permute;
+    use super::gather;
     use std::sync::atomic::{AtomicUsize, Ordering};
     use std::sync::Arc;
 
@@ -498,13 +530,13 @@ mod tests {
     }
 
     #[test]
-    fn permute_moves_every_element_once() {
+    fn gather_moves_every_element_once() {
         let drops = Arc::new(AtomicUsize::new(0));
         let n = 1000u32;
         let v: Vec<Counted> = (0..n).map(|i| Counted(i, drops.clone())).collect();
         // a permutation with long cycles: i -> 7i + 3 mod n (7 is prime to 1000)
         let order: Vec<u32> = (0..n).map(|i| (7 * i + 3) % n).collect();
-        let out = permute(v, &order);
+        let out = gather(v, &order);
         assert_eq!(drops.load(Ordering::Relaxed), 0, "nothing dropped while moving");
         assert!(out.iter().zip(&order).all(|(c, &o)| c.0 == o));
         drop(out);
@@ -512,14 +544,25 @@ mod tests {
     }
 
     #[test]
-    #[should_panic(expected = "not a permutation")]
-    fn permute_refuses_a_repeated_index() {
-        let _ = permute(vec![1, 2, 3], &[0, 2, 2]);
+    fn gather_of_a_subset_drops_the_rest_once() {
+        let drops = Arc::new(AtomicUsize::new(0));
+        let v: Vec<Counted> = (0..10).map(|i| Counted(i, drops.clone())).collect();
+        let out = gather(v, &[7, 2, 5]);
+        assert_eq!(drops.load(Ordering::Relaxed), 7, "the 7 not picked are dropped, once each");
+        assert_eq!(out.iter().map(|c| c.0).collect::<Vec<_>>(), [7, 2, 5]);
+        drop(out);
+        assert_eq!(drops.load(Ordering::Relaxed), 10);
     }
 
     #[test]
-    #[should_panic(expected = "not a permutation")]
-    fn permute_refuses_an_index_out_of_range() {
-        let _ = permute(vec![1, 2, 3], &[0, 1, 3]);
+    #[should_panic(expected = "an index picked twice")]
+    fn gather_refuses_a_repeated_index() {
+        let _ = gather(vec![1, 2, 3], &[0, 2, 2]);
+    }
+
+    #[test]
+    #[should_panic(expected = "an index out of range")]
+    fn gather_refuses_an_index_out_of_range() {
+        let _ = gather(vec![1, 2, 3], &[0, 1, 3]);
     }
 }
