@@ -1,7 +1,8 @@
 //! The binary SAH build: centroids binned into [`BINS`] bins along each axis, the split of
 //! least surface-area-heuristic cost `C = C_trav + (N_l A_l + N_r A_r) / A` (cost of one
-//! primitive test = 1), a leaf when no split is cheaper than testing the node's primitives
-//! (at most [`MAX_LEAF`]). The top levels are built in parallel (rayon), the subtrees serially,
+//! primitive test = 1; in a node of triangles only, `N` counts packets of four, each at
+//! `PACKET_COST`), a leaf when no split is cheaper than testing the node's primitives (at
+//! most [`MAX_LEAF`]). The top levels are built in parallel (rayon), the subtrees serially,
 //! into a depth-first array (first child of node `i` at `i + 1`), which
 //! [`super::wide`] then collapses into 8-wide nodes.
 //!

@@ -7,7 +7,12 @@
 //! starts beyond the closest hit found so far. Leaves are stack entries too, so their
 //! primitives are tested in distance order. `occluded` stops at the first hit.
 //!
-//! A wide node is 256 bytes; `mcrt raybench` reports bytes per triangle and node counts.
+//! **Leaves.** A leaf of triangles holds them in packets of four ([`tri4`]), tested at once;
+//! those packets are the only copy of the triangles the BVH keeps. Other primitives (and the
+//! triangles of a leaf shared with them) are kept whole and tested one by one.
+//!
+//! A wide node is 256 bytes and a packet 176; `mcrt raybench` reports bytes per triangle and
+//! what a traversal visits per ray ([`Bvh::trace_counted`]).
 
 pub mod build;
 pub mod tri4;
