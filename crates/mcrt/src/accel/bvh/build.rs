@@ -104,8 +104,9 @@ impl BuildRef {
         self.lo.w.to_bits() & !(INDEX_TAG | PACKABLE)
     }
 
+    /// Whether the primitive goes into a packet of four (a triangle).
     #[inline(always)]
-    fn packable(&self) -> bool {
+    pub fn packable(&self) -> bool {
         self.lo.w.to_bits() & PACKABLE != 0
     }
 

@@ -110,13 +110,15 @@ impl<P: Primitive> Bvh<P> {
         let binary = build_tree(&mut refs);
         // position i of the final order holds primitive order[i]
         let order: Vec<u32> = refs.iter().map(|r| r.index()).collect();
+        // and whether it is a triangle (read here in order, not from the primitives at random)
+        let tri: Vec<bool> = refs.iter().map(BuildRef::packable).collect();
         drop(refs);
         let bounds = binary[0].aabb();
         let mut nodes = wide::collapse(&binary);
         drop(binary);
         // (with the build's arrays gone, the packets and the primitives take less than the
         // build did)
-        let (prims, packets) = pack_leaves(&mut nodes, prims, &order);
+        let (prims, packets) = pack_leaves(&mut nodes, prims, &order, &tri);
         let bvh = Bvh { nodes, prims, packets, bounds };
         // the traversal stack holds at most WIDTH - 1 pending entries per level, plus one
         assert!(bvh.stats().max_depth * (WIDTH - 1) < STACK, "BVH deeper than the traversal stack allows");
@@ -327,17 +329,19 @@ impl<P: Primitive> Bvh<P> {
 
 /// Moves the triangles of every leaf that holds only triangles into packets of four, and
 /// keeps the primitives of the other leaves whole in a new array, and points the leaves at
-/// them. Leaf ranges count in the build's order: position `j` is primitive `order[j]`.
-fn pack_leaves<P: Primitive>(nodes: &mut [WideNode], prims: Vec<P>, order: &[u32]) -> (Vec<P>, Vec<Tri4>) {
+/// them. Leaf ranges count in the build's order: position `j` is primitive `order[j]`, a
+/// triangle when `tri[j]`.
+fn pack_leaves<P: Primitive>(nodes: &mut [WideNode], prims: Vec<P>, order: &[u32], tri: &[bool]) -> (Vec<P>, Vec<Tri4>) {
     use rayon::prelude::*;
     // the leaves in node order, as (node, lane)
     let leaves: Vec<(usize, usize)> =
         nodes.iter().enumerate().flat_map(|(i, n)| (0..WIDTH).filter(move |&k| n.used(k) && n.count[k] > 0).map(move |k| (i, k))).collect();
-    let range = |&(i, k): &(usize, usize)| {
+    let span = |&(i, k): &(usize, usize)| {
         let (first, count) = (nodes[i].child[k] as usize, nodes[i].count[k] as usize);
-        &order[first..first + count]
+        first..first + count
     };
-    let packed: Vec<bool> = leaves.par_iter().map(|l| range(l).iter().all(|&o| prims[o as usize].triangle().is_some())).collect();
+    let range = |l: &(usize, usize)| &order[span(l)];
+    let packed: Vec<bool> = leaves.iter().map(|l| tri[span(l)].iter().all(|&t| t)).collect();
     // where each leaf's packets, or its primitives kept whole, start
     let mut starts = Vec::with_capacity(leaves.len());
     let (mut n_packets, mut n_kept) = (0usize, 0usize);
