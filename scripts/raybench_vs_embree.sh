@@ -5,8 +5,8 @@
 #
 # EMBREE_BENCH  the compiled raybench/embree_bench.c, DATA the output folder of raybench/gen.py
 # (set-up in docs/benchmarks.md). For each mesh (MESHES, default "sphere-1m soup-1m"), ray set
-# (primary, incoherent), query (closest, occluded) and thread count (1, 2), it runs Embree and
-# mcrt alternately ROUNDS times (default 3, 5 repetitions each) and keeps each one's best
+# (RAYSETS, default "primary incoherent"), query (closest, occluded) and thread count (1, 2),
+# it runs Embree and mcrt alternately ROUNDS times (default 3, 5 repetitions each) and keeps each one's best
 # repetition, so that a slow moment of a shared machine hurts neither side. It prints one
 # line per case: both throughputs in Mrays/s, their ratio, both build times and their ratio,
 # and what mcrt's traversal visits per ray.
@@ -19,7 +19,7 @@ mcrt="$root/target/release/mcrt"
 echo "# $(date -u +%FT%TZ) loadavg $(cut -d' ' -f1-3 /proc/loadavg) $(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2)"
 printf '%-10s %-10s %-8s %2s %9s %9s %6s %9s %9s %6s %s\n' mesh rays query th embree mcrt ratio e_build m_build ratio "mcrt per ray"
 for m in $meshes; do
-  for r in primary incoherent; do
+  for r in ${RAYSETS:-primary incoherent}; do
     for q in closest occluded; do
       for t in 1 2; do
         flag=()
