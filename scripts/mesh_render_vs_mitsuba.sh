@@ -5,7 +5,8 @@
 #
 # Needs python3 with numpy and mitsuba==3.9.1 (llvm_ad_rgb needs libllvm19), see
 # docs/benchmarks.md. For each triangle count in SIZES (default "20000 2000000 8000000") it
-# writes, once, OUT_DIR/bumpy-N.obj (a sphere with bumps on it, N triangles) and
+# writes, once, OUT_DIR/bumpy-N.obj (a sphere with bumps on it, N triangles: the surface of
+# scripts/raybench_sizes.py) and
 # OUT_DIR/bumpy-N.xml (that OBJ above a floor under a constant sky: path tracer, max_depth 8,
 # 256x256, 16 spp, independent sampler). Then it renders the XML ROUNDS times (default 2)
 # with each renderer, alternately, on 2 threads:
@@ -25,23 +26,13 @@ mcrt="$root/target/release/mcrt"
 mkdir -p "$out"
 echo "# $(date -u +%FT%TZ) loadavg $(cut -d' ' -f1-3 /proc/loadavg) $(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2)"
 for n in $sizes; do
-  [ -f "$out/bumpy-$n.xml" ] || python3 - "$out" "$n" <<'EOF'
+  [ -f "$out/bumpy-$n.xml" ] || python3 - "$out" "$n" "$root/scripts" <<'EOF'
 import sys, numpy as np
+sys.path.insert(0, sys.argv[3])
+from raybench_sizes import bumpy
 out, n = sys.argv[1], int(sys.argv[2])
-# a UV sphere of k x 2k quads (two triangles each, poles as thin quads), radius displaced by
-# bumps of 4% along both angles
-k = max(4, int(round((n / 4) ** 0.5)))
-th = np.linspace(0.0, np.pi, k + 1)
-ph = np.linspace(0.0, 2 * np.pi, 2 * k + 1)[:-1]
-T, P = np.meshgrid(th, ph, indexing="ij")
-r = 1.0 + 0.04 * np.sin(24 * T) * np.sin(24 * P)
-v = np.stack([r * np.sin(T) * np.cos(P), 1.0 + r * np.cos(T), r * np.sin(T) * np.sin(P)], axis=-1).reshape(-1, 3)
-i = np.arange(k)[:, None] * (2 * k)
-j = np.arange(2 * k)[None, :]
-a = (i + j).ravel()
-b = (i + (j + 1) % (2 * k)).ravel()
-c, d = a + 2 * k, b + 2 * k
-f = np.concatenate([np.stack([a, b, c], 1), np.stack([b, d, c], 1)]) + 1
+v, f = bumpy(n)
+f = f + 1
 with open(f"{out}/bumpy-{n}.obj", "w") as fh:
     fh.write(f"# {len(f)} triangles\n")
     np.savetxt(fh, v, fmt="v %.6f %.6f %.6f")

@@ -4,8 +4,8 @@
     python3 scripts/raybench_sizes.py OUT_DIR [N ...]
 
 For each triangle count N (default 10000 100000 1000000 8000000) writes OUT_DIR/bumpy-N.mesh,
-a sphere with bumps (the surface of scripts/mesh_render_vs_mitsuba.sh: k x 2k quads of a UV
-sphere, two triangles each), and OUT_DIR/bumpy-N.incoherent.rays, 10^6 rays with origins
+a sphere with bumps (`bumpy`, which scripts/mesh_render_vs_mitsuba.sh writes as OBJ: k x 2k
+quads of a UV sphere, two triangles each), and OUT_DIR/bumpy-N.incoherent.rays, 10^6 rays with origins
 uniform in the mesh's bounding box and directions uniform on the sphere (fixed seed). The
 formats are those of the shared raybench inputs (24-byte header, little-endian), so both
 `mcrt raybench` and the Embree baseline read them:
@@ -22,6 +22,8 @@ import numpy as np
 
 
 def bumpy(n):
+    """A sphere of radius 1 about (0, 1, 0) with bumps of 4% along both angles, as about n
+    triangles: vertices (float32) and 0-based faces (uint32)."""
     k = max(4, int(round((n / 4) ** 0.5)))
     th = np.linspace(0.0, np.pi, k + 1)
     ph = np.linspace(0.0, 2 * np.pi, 2 * k + 1)[:-1]

@@ -7,7 +7,7 @@
 
 use anyhow::Result;
 use clap::Args;
-use mcrt::accel::{Accel, Bvh, PrimRef, TraversalCounts};
+use mcrt::accel::{Accel, Bvh, TraversalCounts};
 use mcrt::geometry::{Prim, Triangle};
 use mcrt::math::{Ray, Vec3};
 use mcrt::Error;
@@ -113,11 +113,7 @@ fn trace(bvh: &Bvh<Prim>, rays: &[Ray], occlusion: bool) -> Hits {
                     c.iter()
                         .map(|r| match bvh.intersect(r) {
                             // the triangle's index, from the packet just tested
-                            Some(h) => match bvh.primitive(h.prim) {
-                                PrimRef::Triangle(t) => (h.hit.t, t.index),
-                                PrimRef::Other(Prim::Triangle(t)) => (h.hit.t, t.index),
-                                PrimRef::Other(_) => (h.hit.t, u32::MAX),
-                            },
+                            Some(h) => (h.hit.t, bvh.primitive(h.prim).triangle().map_or(u32::MAX, |t| t.index)),
                             None => (f32::INFINITY, u32::MAX),
                         })
                         .collect::<Vec<_>>()

@@ -41,6 +41,17 @@ pub enum PrimRef<'a, P> {
     Other(&'a P),
 }
 
+impl<P: Primitive> PrimRef<'_, P> {
+    /// The primitive as a triangle, whether from a packet or kept whole.
+    #[inline(always)]
+    pub fn triangle(&self) -> Option<Triangle> {
+        match self {
+            PrimRef::Triangle(t) => Some(*t),
+            PrimRef::Other(p) => p.triangle().copied(),
+        }
+    }
+}
+
 /// `1 + 2 γ(3)`: the far slab distance is scaled up by this so rounding cannot make a ray
 /// miss a box it touches (Ize 2013).
 const ROBUST_SCALE: f32 = 1.0 + 2.0 * crate::math::aabb::gamma(3);

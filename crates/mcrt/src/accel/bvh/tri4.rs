@@ -126,12 +126,6 @@ impl Tri4 {
         }
         Some((best, PrimHit { t: t[best], u: v[best] * inv[best], v: w[best] * inv[best] }))
     }
-
-    /// Whether any of the four is hit in `[t_min, t_max]`.
-    #[inline(always)]
-    pub fn occluded(&self, r: &RayPre, t_min: f32, t_max: f32) -> bool {
-        self.intersect(r, t_min, t_max).is_some()
-    }
 }
 
 #[cfg(test)]
@@ -183,9 +177,40 @@ mod tests {
             }
             let got = packet.intersect(&pre, t_min, t_max);
             assert_eq!(got, best, "case {case}");
-            assert_eq!(packet.occluded(&pre, t_min, t_max), best.is_some());
             hits += best.is_some() as usize;
         }
         assert!(hits > 1500, "the rays are aimed at the triangles: {hits} hits");
+    }
+
+    /// Rays along an axis through a shared vertex or edge, where the edge functions are exactly
+    /// zero in `f32` and the lanes are recomputed in `f64`: the packet still agrees with the
+    /// one-by-one test, and the fan of triangles around the vertex is hit (watertight).
+    #[test]
+    fn a_packet_recomputes_exact_zero_edges_as_one_triangle_does() {
+        let v = |x: f32, y: f32| Vec3::new(x, y, 0.0);
+        // four triangles around the origin, and one whose edge runs along the x axis
+        let fan = [
+            Triangle::new(v(0.0, 0.0), v(1.0, 0.0), v(0.0, 1.0), 0, 0),
+            Triangle::new(v(0.0, 0.0), v(0.0, 1.0), v(-1.0, 0.0), 0, 1),
+            Triangle::new(v(0.0, 0.0), v(-1.0, 0.0), v(0.0, -1.0), 0, 2),
+            Triangle::new(v(0.0, 0.0), v(0.0, -1.0), v(1.0, 0.0), 0, 3),
+        ];
+        let packet = Tri4::new(&fan.iter().collect::<Vec<_>>());
+        for (x, y) in [(0.0, 0.0), (0.5, 0.0), (0.0, -0.25), (-0.5, 0.0)] {
+            for dz in [1.0, -1.0] {
+                let ray = Ray::new(Vec3::new(x, y, -3.0 * dz), Vec3::new(0.0, 0.0, dz));
+                let pre = RayPre::new(&ray);
+                let mut best: Option<(usize, PrimHit)> = None;
+                for (i, t) in fan.iter().enumerate() {
+                    if let Some(h) = t.intersect(&pre, 0.0, f32::INFINITY) {
+                        if best.is_none_or(|(_, b)| h.t <= b.t) {
+                            best = Some((i, h));
+                        }
+                    }
+                }
+                assert!(best.is_some(), "a ray through ({x}, {y}) leaks through the fan");
+                assert_eq!(packet.intersect(&pre, 0.0, f32::INFINITY), best, "ray through ({x}, {y}) along z {dz}");
+            }
+        }
     }
 }
