@@ -61,7 +61,27 @@ pub fn run(a: InfoArgs) -> Result<()> {
         human_bytes(st.prim_bytes as u64)
     );
     println!("instances   0");
-    println!("textures    0");
+    // images shared by several textures counted once
+    let mut images: Vec<*const mcrt::texture::Texels> = Vec::new();
+    let mut kinds: BTreeMap<&str, usize> = BTreeMap::new();
+    let mut image_bytes = 0usize;
+    for (_, t) in scene.materials.iter().flat_map(|m| &m.textures) {
+        *kinds.entry(t.kind()).or_default() += 1;
+        if let mcrt::texture::Texture::Bitmap(b) = t {
+            let p = std::sync::Arc::as_ptr(&b.texels);
+            if !images.contains(&p) {
+                images.push(p);
+                image_bytes += b.texels.bytes();
+            }
+        }
+    }
+    let ts: Vec<String> = kinds.iter().map(|(k, n)| format!("{n} {k}")).collect();
+    let n: usize = kinds.values().sum();
+    if n == 0 {
+        println!("textures    0");
+    } else {
+        println!("textures    {n} ({}), {} images decoded, {}", ts.join(", "), images.len(), human_bytes(image_bytes as u64));
+    }
     println!("materials   {}", scene.materials.len());
     let mut lights: BTreeMap<&str, usize> = BTreeMap::new();
     for l in &scene.lights {

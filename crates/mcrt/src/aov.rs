@@ -373,7 +373,7 @@ impl Pass for AovPass<'_> {
         let (scene, ray) = (self.scene, at.ray);
         if self.geometric {
             if let Some(si) = scene.intersect(&ray) {
-                let albedo = scene.bsdf(si.shape).reflectance().to_array();
+                let albedo = scene.bsdf(&si).reflectance().to_array();
                 let n = si.frame.n.to_array();
                 let depth = si.t * ray.d.length();
                 if all_finite(albedo) && all_finite(n) && depth.is_finite() {

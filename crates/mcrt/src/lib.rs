@@ -43,6 +43,7 @@ pub mod names;
 pub mod render;
 pub mod sampling;
 pub mod scene;
+pub mod texture;
 
 pub use error::{Error, Result, Setting, Text};
 pub use scene::Scene;

@@ -43,7 +43,7 @@ fn nan_wall_scene() -> (Scene, Integrator) {
     let (mut scene, integrator) = scene_of(&cornell(24, None));
     let wall = scene.shapes.iter().position(|s| s.name == "red-wall").expect("a red wall");
     let m = scene.shapes[wall].material as usize;
-    scene.materials[m] = Bsdf::Diffuse(Diffuse { reflectance: Rgb::new(0.5, f32::NAN, 0.5) });
+    scene.materials[m].bsdf = Bsdf::Diffuse(Diffuse { reflectance: Rgb::new(0.5, f32::NAN, 0.5) });
     (scene, integrator)
 }
 

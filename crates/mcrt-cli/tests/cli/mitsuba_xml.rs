@@ -138,3 +138,21 @@ fn bad_xml_is_refused_on_one_line_naming_file_and_line() {
     d.write("bad.xml", scene(r#"<shape type="cylinder"/>"#));
     d.fails(&["convert", "bad.xml", "-o", "out.toml"], &["bad.xml:20", "cylinder"]);
 }
+
+#[test]
+fn a_textured_scene_converts_bit_for_bit_and_info_counts_its_textures() {
+    let d = Dir::new();
+    let data = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../mcrt/tests/data/mitsuba");
+    for f in ["textures.xml", "tiles.png", "rough.png", "uvsphere.obj"] {
+        std::fs::copy(data.join(f), d.file(f)).unwrap();
+    }
+    d.ok_quiet(&["convert", "textures.xml", "-o", "t.toml"]);
+    let toml = std::fs::read_to_string(d.file("t.toml")).unwrap();
+    assert!(toml.contains("type = \"bitmap\"") && toml.contains("file = \"tiles.png\""), "{toml}");
+    for (scene, out) in [("textures.xml", "x.exr"), ("t.toml", "t.exr")] {
+        d.ok_quiet(&["render", scene, "-o", out, "-q", "--spp", "4", "--seed", "5"]);
+    }
+    assert_eq!(std::fs::read(d.file("x.exr")).unwrap(), std::fs::read(d.file("t.exr")).unwrap());
+    let info = d.ok_quiet(&["info", "textures.xml"]);
+    assert!(info.contains("textures    6 (4 bitmap, 2 checkerboard), 2 images decoded"), "{info}");
+}

@@ -50,7 +50,7 @@
 use super::{reflect, BsdfModel, BsdfSample, Lobe};
 use crate::math::{Rgb, Vec2, Vec3};
 
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Dielectric {
     /// Index of refraction below the surface (inside).
     pub int_ior: f32,

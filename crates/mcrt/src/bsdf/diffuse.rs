@@ -15,7 +15,7 @@ use crate::math::{Rgb, Vec2, Vec3};
 use crate::sampling::warp;
 use std::f32::consts::FRAC_1_PI;
 
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Diffuse {
     pub reflectance: Rgb,
 }

@@ -21,7 +21,7 @@
 use super::{reflect, BsdfModel, BsdfSample, Lobe};
 use crate::math::{Rgb, Vec2, Vec3};
 
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Mirror {
     pub reflectance: Rgb,
 }

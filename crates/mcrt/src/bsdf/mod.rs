@@ -32,12 +32,14 @@
 
 mod dielectric;
 mod diffuse;
+mod material;
 mod mirror;
 mod phong;
 mod roughconductor;
 
 pub use dielectric::{fresnel_dielectric, Dielectric};
 pub use diffuse::Diffuse;
+pub use material::{Material, Slot};
 pub use mirror::Mirror;
 pub use phong::Phong;
 pub use roughconductor::RoughConductor;
@@ -91,7 +93,7 @@ pub trait BsdfModel {
 }
 
 /// Any BSDF of a scene (static dispatch over the models).
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, PartialEq)]
 pub enum Bsdf {
     Diffuse(Diffuse),
     Phong(Phong),

@@ -50,7 +50,7 @@ use crate::math::{Frame, Rgb, Vec2, Vec3};
 use crate::sampling::warp;
 use std::f32::consts::{FRAC_1_PI, PI};
 
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Phong {
     /// Diffuse reflectance `k_d`.
     pub kd: Rgb,

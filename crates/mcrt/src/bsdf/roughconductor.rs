@@ -41,7 +41,7 @@ use super::{BsdfModel, BsdfSample, Lobe};
 use crate::math::{Rgb, Vec2, Vec3};
 use std::f32::consts::FRAC_1_PI;
 
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, PartialEq)]
 pub struct RoughConductor {
     /// GGX roughness `α` (the scene loader requires `1e-4 ≤ α ≤ 1`).
     pub alpha: f32,

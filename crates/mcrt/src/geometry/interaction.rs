@@ -1,6 +1,6 @@
 //! The local description of a surface point hit by a ray.
 
-use crate::math::{Frame, Vec3};
+use crate::math::{Frame, Vec2, Vec3};
 
 /// A point on a surface as the integrators see it.
 #[derive(Clone, Copy, Debug)]
@@ -11,6 +11,9 @@ pub struct SurfaceInteraction {
     pub ng: Vec3,
     /// Shading frame; `frame.n` is the shading normal, on the same side as `ng`.
     pub frame: Frame,
+    /// Texture coordinates, as Mitsuba defines them for each shape (a mesh's own, or its
+    /// barycentrics where it has none).
+    pub uv: Vec2,
     /// Distance along the ray (in units of the ray direction's length).
     pub t: f32,
     /// Scene shape index (material, emitter).

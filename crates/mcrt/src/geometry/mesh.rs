@@ -129,12 +129,30 @@ impl Mesh {
         for (n, u, v) in Mesh::cube_faces() {
             let base = m.positions.len() as u32;
             for (su, sv) in [(-1.0, -1.0), (1.0, -1.0), (1.0, 1.0), (-1.0, 1.0)] {
-                m.positions.push((n + u * su + v * sv).into());
+                let p = n + u * su + v * sv;
+                m.positions.push(p.into());
+                m.uvs.get_or_insert_with(Vec::new).push(Mesh::cube_uv(n, p));
             }
             m.indices.push([base, base + 1, base + 2]);
             m.indices.push([base, base + 2, base + 3]);
         }
         m
+    }
+
+    /// Mitsuba's texture coordinates of the point `p` of the cube's face with outward normal
+    /// `n` (measured on Mitsuba 3.9.1's `cube`: each face maps to the unit square, a face's
+    /// own axes in its own order and sense).
+    pub fn cube_uv(n: Vec3, p: Vec3) -> Vec2 {
+        let h = |x: f32| 0.5 + 0.5 * x;
+        let l = |x: f32| 0.5 - 0.5 * x;
+        match (n.x as i32, n.y as i32, n.z as i32) {
+            (1, _, _) => Vec2::new(h(p.y), l(p.z)),
+            (-1, _, _) => Vec2::new(h(p.y), h(p.z)),
+            (_, 1, _) => Vec2::new(l(p.x), l(p.z)),
+            (_, -1, _) => Vec2::new(h(p.z), h(p.x)),
+            (_, _, 1) => Vec2::new(h(p.y), h(p.x)),
+            _ => Vec2::new(l(p.y), h(p.x)),
+        }
     }
 
     /// The faces of the cube `[-1,1]^3` as `(centre = outward normal, u, v)` with

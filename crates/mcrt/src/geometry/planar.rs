@@ -6,6 +6,9 @@
 use super::prim::{PrimHit, RayPre};
 use crate::math::{Aabb, Frame, Transform, Vec2, Vec3};
 
+/// Mitsuba's texture coordinates of a rectangle: `((s + 1) / 2, (t + 1) / 2)`.
+pub const RECTANGLE_UV: [[f32; 3]; 2] = [[0.5, 0.0, 0.5], [0.0, 0.5, 0.5]];
+
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum PlanarKind {
     Rectangle,
@@ -25,6 +28,10 @@ pub struct Planar {
     /// Dual basis: `u = (p - c) . a_dual`, `v = (p - c) . b_dual`.
     a_dual: Vec3,
     b_dual: Vec3,
+    /// Texture coordinates of a rectangle's local point `(s, t)`: `uv = M (s, t, 1)`, rows of
+    /// `M`. Mitsuba's `((s + 1) / 2, (t + 1) / 2)` unless set (a cube's faces). A disk's are
+    /// polar and fixed ([`Planar::tex_uv`]).
+    pub uv: [[f32; 3]; 2],
     pub shape: u32,
 }
 
@@ -43,7 +50,7 @@ impl Planar {
         if !(a_dual.is_finite() && b_dual.is_finite()) {
             return None;
         }
-        Some(Planar { kind, center, a, b, n, frame: Frame::from_normal(n), a_dual, b_dual, shape })
+        Some(Planar { kind, center, a, b, n, frame: Frame::from_normal(n), a_dual, b_dual, uv: RECTANGLE_UV, shape })
     }
 
     /// Turns the shape's front side to the back.
@@ -57,6 +64,24 @@ impl Planar {
         match self.kind {
             PlanarKind::Rectangle => 4.0 * par,
             PlanarKind::Disk => std::f32::consts::PI * par,
+        }
+    }
+
+    /// The texture coordinates of the point with local coordinates `st` (Mitsuba's): the
+    /// rectangle's map [`Planar::uv`]; for the disk, the radius and the angle from the local
+    /// x axis over 2π, in `[0, 1)`.
+    #[inline]
+    pub fn tex_uv(&self, st: Vec2) -> Vec2 {
+        match self.kind {
+            PlanarKind::Rectangle => {
+                let [a, b] = self.uv;
+                Vec2::new(a[0] * st.x + a[1] * st.y + a[2], b[0] * st.x + b[1] * st.y + b[2])
+            }
+            PlanarKind::Disk => {
+                let phi = st.y.atan2(st.x);
+                let u = phi * std::f32::consts::FRAC_1_PI * 0.5;
+                Vec2::new(st.length(), if u < 0.0 { u + 1.0 } else { u })
+            }
         }
     }
 
@@ -125,6 +150,19 @@ mod tests {
         let h = p.intersect(&RayPre::new(&Ray::new(Vec3::new(0.2, 0.0, 0.15), Vec3::Y)), 0.0, f32::INFINITY).unwrap();
         assert!((h.t - 0.99).abs() < 1e-6);
         assert!(p.intersect(&RayPre::new(&Ray::new(Vec3::new(0.25, 0.0, 0.0), Vec3::Y)), 0.0, f32::INFINITY).is_none());
+    }
+
+    // Expected values: Mitsuba 3.9.1's `rectangle` and `disk`, hit by rays along -z.
+    #[test]
+    fn texture_coordinates_are_mitsubas() {
+        let r = Planar::new(PlanarKind::Rectangle, &Transform::IDENTITY, 0).unwrap();
+        assert_eq!(r.tex_uv(Vec2::new(0.5, 0.25)), Vec2::new(0.75, 0.625));
+        assert!((r.tex_uv(Vec2::new(-0.9, -0.9)) - Vec2::new(0.05, 0.05)).abs().max_element() < 1e-6);
+        let d = Planar::new(PlanarKind::Disk, &Transform::IDENTITY, 0).unwrap();
+        for (st, uv) in [((0.5, 0.0), (0.5, 0.0)), ((0.0, 0.5), (0.5, 0.25)), ((-0.25, -0.25), (0.35355, 0.625))] {
+            let got = d.tex_uv(Vec2::new(st.0, st.1));
+            assert!((got - Vec2::new(uv.0, uv.1)).abs().max_element() < 1e-5, "{st:?}: {got}");
+        }
     }
 
     #[test]

@@ -388,6 +388,16 @@ pub fn read_exr(path: &Path) -> Result<(u32, u32, Vec<f32>), Error> {
     decode_exr_rgb(read, &path.display().to_string())
 }
 
+/// The size of the first layer of an EXR file, from its headers alone.
+pub fn exr_size(path: &Path) -> Result<(u32, u32), Error> {
+    let shown = path.display().to_string();
+    let file = std::fs::File::open(path).map_err(|e| io_err(path, e))?;
+    let len = file.metadata().map_err(|e| io_err(path, e))?.len();
+    let (meta, _) = check_exr_header(std::io::BufReader::new(file), len, &shown)?;
+    let h = meta.headers.first().ok_or_else(|| shown_err(&shown, "an EXR file without a layer"))?;
+    Ok((h.layer_size.width() as u32, h.layer_size.height() as u32))
+}
+
 /// [`read_exr`] of a whole EXR file held in memory; `shown` names it in messages.
 pub fn read_exr_bytes(bytes: &[u8], shown: &str) -> Result<(u32, u32, Vec<f32>), Error> {
     check_exr(&mut std::io::Cursor::new(bytes), bytes.len() as u64, shown)?;

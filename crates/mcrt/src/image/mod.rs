@@ -16,7 +16,7 @@ pub mod metrics;
 pub mod part;
 
 pub use io::{
-    read_exr, read_exr_bytes, read_exr_channels, read_exr_channels_bytes, read_pfm, read_rgb, write_image, write_image_tagged,
+    exr_size, read_exr, read_exr_bytes, read_exr_channels, read_exr_channels_bytes, read_pfm, read_rgb, write_image, write_image_tagged,
     write_png_rgb8, ExrChannels, ExrTag, MAX_EXR_DECODED_BYTES, MAX_EXR_INPUT_BYTES, MAX_EXR_INPUT_SIDE, MAX_EXR_SAMPLES_PER_BYTE,
 };
 pub use layers::{ExrLayer, ExtraChannels, ImageFormat, ImageLayers, RenderLayers};

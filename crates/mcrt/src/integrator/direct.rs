@@ -348,7 +348,7 @@ impl DirectIntegrator {
             _ => P::ZERO,
         };
         let Some(si) = hit else { return l };
-        let bsdf = scene.bsdf(si.shape);
+        let bsdf = &scene.bsdf(&si);
         let wo = si.frame.to_local(-ray.d);
         let (n, m) = (o.light_samples, o.bsdf_samples);
         match o.strategy {

@@ -112,7 +112,7 @@ impl DistributionIntegrator {
         if depth >= self.opt.max_depth {
             return l;
         }
-        let bsdf = scene.bsdf(si.shape);
+        let bsdf = &scene.bsdf(&si);
         let wo = si.frame.to_local(-ray.d);
         let delta = bsdf.is_delta();
         let vertex = depth as u32;

@@ -230,7 +230,7 @@ impl PathIntegrator {
                 obs.end("max_depth reached");
                 break;
             }
-            let bsdf = scene.bsdf(si.shape);
+            let bsdf = &scene.bsdf(&si);
             let wo = si.frame.to_local(wo_world);
             // The continuation is sampled before the light: the two are independent, and the
             // sampling arithmetic then overlaps with the shadow ray's traversal.

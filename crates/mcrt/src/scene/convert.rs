@@ -44,10 +44,19 @@ fn object(o: &Object, dir: &Path) -> Table {
         t.insert("type".into(), T::String(k.name.clone()));
     }
     for p in &o.params {
-        let v = if p.name == "file" { relative(&p.value, dir) } else { value(&p.value) };
-        t.insert(p.name.clone(), v);
+        t.insert(p.name.clone(), entry(&p.name, &p.value, dir));
     }
     t
+}
+
+/// The value of an entry `key`; a `file` (also inside a nested table: a texture) relative to
+/// `dir`.
+fn entry(key: &str, v: &Value, dir: &Path) -> T {
+    match v {
+        _ if key == "file" => relative(v, dir),
+        Value::Table(entries) => T::Table(entries.iter().map(|(k, i)| (k.clone(), entry(k, &i.value, dir))).collect()),
+        other => value(other),
+    }
 }
 
 fn relative(v: &Value, dir: &Path) -> T {

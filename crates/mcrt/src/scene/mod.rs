@@ -18,12 +18,12 @@ pub mod load;
 pub use build::{load_scene, load_scene_with, load_scene_within, LoadOptions, SceneSource};
 
 use crate::accel::{Accel, Bvh, PrimRef};
-use crate::bsdf::Bsdf;
+use crate::bsdf::{Bsdf, Material};
 use crate::camera::Camera;
 use crate::film::Filter;
 use crate::geometry::{Mesh, Prim, SurfaceInteraction, Triangle};
 use crate::light::{Light, LightSelection, LightSelector};
-use crate::math::{offset_origin, Aabb, Frame, Ray, Rgb, Vec3};
+use crate::math::{offset_origin, Aabb, Frame, Ray, Rgb, Vec2, Vec3};
 use crate::sampling::SamplerKind;
 pub use integrator_spec::IntegratorSpec;
 
@@ -34,8 +34,12 @@ pub struct ShapeInfo {
     pub material: u32,
     /// Index into [`Scene::lights`] when the shape emits.
     pub light: Option<u32>,
-    /// Index into [`Scene::meshes`] for meshes with shading normals.
+    /// Index into [`Scene::meshes`] for meshes with shading normals or texture coordinates.
     pub mesh: Option<u32>,
+    /// For a sphere: the rotation from world to its local frame, where its texture
+    /// coordinates are measured (Mitsuba's: the azimuth about local z over 2π, the polar
+    /// angle over π).
+    pub sphere_frame: glam::Mat3,
     /// Spheres with `flip_normals`: the front side is the inside. (Planar shapes and meshes
     /// are flipped when they are built.)
     pub flip: bool,
@@ -59,7 +63,7 @@ pub struct Scene {
     pub accel: Bvh<Prim>,
     pub shapes: Vec<ShapeInfo>,
     pub meshes: Vec<Mesh>,
-    pub materials: Vec<Bsdf>,
+    pub materials: Vec<Material>,
     pub lights: Vec<Light>,
     /// Index of the environment light in `lights`.
     pub background: Option<usize>,
@@ -79,6 +83,14 @@ pub struct Scene {
     pub files: Vec<std::path::PathBuf>,
 }
 
+/// Mitsuba's texture coordinates of the unit direction `d` (local) on a sphere: the azimuth
+/// `atan2(y, x)` over 2π in `[0, 1)`, and the polar angle `acos(z)` over π.
+#[inline]
+pub fn sphere_uv(d: Vec3) -> Vec2 {
+    let u = d.y.atan2(d.x) * (0.5 * std::f32::consts::FRAC_1_PI);
+    Vec2::new(if u < 0.0 { u + 1.0 } else { u }, d.z.clamp(-1.0, 1.0).acos() * std::f32::consts::FRAC_1_PI)
+}
+
 /// Offset of a shadow ray's end before the light sample, relative to its length.
 const SHADOW_EPS: f32 = 1e-4;
 
@@ -88,9 +100,10 @@ impl Scene {
         &self.selectors[how as usize]
     }
 
+    /// The BSDF at a surface point: its shape's material, textures looked up at its `uv`.
     #[inline]
-    pub fn bsdf(&self, shape: u32) -> &Bsdf {
-        &self.materials[self.shapes[shape as usize].material as usize]
+    pub fn bsdf(&self, si: &SurfaceInteraction) -> Bsdf {
+        self.materials[self.shapes[si.shape as usize].material as usize].bsdf_at(si.uv)
     }
 
     #[inline]
@@ -137,25 +150,36 @@ impl Scene {
             let (b1, b2) = (h.hit.u, h.hit.v);
             let p = t.point(b1, b2);
             let ng = t.normal_unnormalized().normalize();
-            let ns = self.shapes[t.shape as usize].mesh.and_then(|m| self.meshes[m as usize].shading_normal(t.index as usize, b1, b2));
+            let (uv, ns) = match self.shapes[t.shape as usize].mesh {
+                Some(m) => {
+                    let s = self.meshes[m as usize].shading(t.index as usize, b1, b2);
+                    (s.uv, s.normal)
+                }
+                // Mitsuba's texture coordinates of a mesh without them: the barycentrics
+                None => (Vec2::new(b1, b2), None),
+            };
             match ns {
                 // keep the geometric normal on the shading normal's side
-                Some(ns) => (p, if ng.dot(ns) < 0.0 { -ng } else { ng }, Frame::from_normal(ns), t.shape),
-                None => (p, ng, Frame::from_normal(ng), t.shape),
+                Some(ns) => (p, if ng.dot(ns) < 0.0 { -ng } else { ng }, Frame::from_normal(ns), uv, t.shape),
+                None => (p, ng, Frame::from_normal(ng), uv, t.shape),
             }
         };
-        let (p, ng, frame, shape) = match self.accel.primitive(h.prim) {
+        let (p, ng, frame, uv, shape) = match self.accel.primitive(h.prim) {
             PrimRef::Triangle(t) => triangle(&t),
             PrimRef::Other(Prim::Triangle(t)) => triangle(t),
             PrimRef::Other(Prim::Sphere(s)) => {
                 let d = (ray.at(h.hit.t) - s.center).normalize();
-                let n = if self.shapes[s.shape as usize].flip { -d } else { d };
-                (s.center + d * s.radius, n, Frame::from_normal(n), s.shape)
+                let info = &self.shapes[s.shape as usize];
+                let n = if info.flip { -d } else { d };
+                (s.center + d * s.radius, n, Frame::from_normal(n), sphere_uv(info.sphere_frame * d), s.shape)
             }
             // a planar shape's frame is the same everywhere: built with the shape
-            PrimRef::Other(Prim::Planar(q)) => (q.point(crate::math::Vec2::new(h.hit.u, h.hit.v)), q.n, q.frame, q.shape),
+            PrimRef::Other(Prim::Planar(q)) => {
+                let st = Vec2::new(h.hit.u, h.hit.v);
+                (q.point(st), q.n, q.frame, q.tex_uv(st), q.shape)
+            }
         };
-        Some(SurfaceInteraction { p, ng, frame, t: h.hit.t, shape, prim: h.prim })
+        Some(SurfaceInteraction { p, ng, frame, uv, t: h.hit.t, shape, prim: h.prim })
     }
 
     /// Radius of the bounding sphere of the scene's geometry.

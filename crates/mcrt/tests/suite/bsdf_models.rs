@@ -93,7 +93,7 @@ fn ggx_cases() -> Vec<(String, RoughConductor)> {
 /// `2 θ_h`).
 fn glossy_cases() -> Vec<(String, Bsdf, f64)> {
     let mut v: Vec<(String, Bsdf, f64)> =
-        phong_cases().into_iter().map(|(n, p)| (n, Bsdf::Phong(p.clone()), 0.05f64.powf(1.0 / (p.exponent as f64 + 1.0)))).collect();
+        phong_cases().into_iter().map(|(n, p)| (n, Bsdf::Phong(p), 0.05f64.powf(1.0 / (p.exponent as f64 + 1.0)))).collect();
     for (n, g) in ggx_cases() {
         let cap = (2.0 * (3.0 * g.alpha as f64).atan()).min(PI - 0.1).cos();
         v.push((n, Bsdf::RoughConductor(g), cap));
@@ -204,7 +204,7 @@ fn chi2_sample_matches_pdf() {
     let mut jobs = Vec::new();
     for (name, bsdf, cap) in glossy_cases() {
         for wo in wos() {
-            jobs.push((name.clone(), bsdf.clone(), cap, wo));
+            jobs.push((name.clone(), bsdf, cap, wo));
         }
     }
     assert_eq!(2 * jobs.len(), N_CHI2, "N_CHI2 must count every chi-square test of this file");
@@ -330,9 +330,9 @@ fn energy_is_conserved() {
     for (name, bsdf, exact) in models {
         let two_sided = matches!(bsdf, Bsdf::Dielectric(_));
         for wo in wos() {
-            jobs.push((name.clone(), bsdf.clone(), exact, wo));
+            jobs.push((name.clone(), bsdf, exact, wo));
             if two_sided {
-                jobs.push((name.clone(), bsdf.clone(), exact, -wo));
+                jobs.push((name.clone(), bsdf, exact, -wo));
             }
         }
     }
@@ -360,7 +360,7 @@ fn albedo_matches_quadrature() {
     let mut jobs = Vec::new();
     for (name, bsdf, _) in glossy_cases() {
         for wo in wos() {
-            jobs.push((name.clone(), bsdf.clone(), wo));
+            jobs.push((name.clone(), bsdf, wo));
         }
     }
     jobs.push(("phong kd + ks = 1".into(), Bsdf::Phong(Phong { kd: Rgb::splat(0.4), ks: Rgb::splat(0.6), exponent: 5.0 }), wos()[2]));
@@ -420,7 +420,7 @@ fn ggx_normalisation() {
     let mut jobs = Vec::new();
     for (name, g) in ggx_cases() {
         for wo in wos() {
-            jobs.push((name.clone(), g.clone(), wo));
+            jobs.push((name.clone(), g, wo));
         }
     }
     par_map(&jobs, |_, (name, g, wo)| {
@@ -663,12 +663,12 @@ fn dielectric_total_internal_reflection() {
 fn load(materials: &str) -> Result<Vec<Bsdf>, String> {
     let text = format!("[camera]\norigin = [0, 0, 5]\ntarget = [0, 0, 0]\nup = [0, 1, 0]\nfov = 40\n\n[materials.m]\n{materials}\n");
     let src = Source { name: "t.toml".into(), text, dir: ".".into() };
-    build_scene(&src).map(|s| s.materials).map_err(|e| e.to_string())
+    build_scene(&src).map(|s| s.materials.into_iter().map(|m| m.bsdf).collect()).map_err(|e| e.to_string())
 }
 
 #[test]
 fn scene_materials_and_defaults() {
-    let first = |m: &str| load(m).unwrap_or_else(|e| panic!("{m}: {e}"))[0].clone();
+    let first = |m: &str| load(m).unwrap_or_else(|e| panic!("{m}: {e}"))[0];
     assert_eq!(first("type = \"diffuse\""), Bsdf::Diffuse(Diffuse { reflectance: Rgb::splat(0.5) }));
     assert_eq!(first("type = \"phong\""), Bsdf::Phong(Phong { kd: Rgb::splat(0.5), ks: Rgb::splat(0.2), exponent: 30.0 }));
     assert_eq!(

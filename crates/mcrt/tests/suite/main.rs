@@ -23,4 +23,5 @@ mod mitsuba_scenes;
 mod render_determinism;
 mod samplers;
 mod scene_proptest;
+mod textures;
 mod warps;

@@ -116,3 +116,8 @@ fn a_thin_lens_a_tent_filter_and_a_crop_window_match_mitsuba() {
 fn an_orthographic_camera_a_gaussian_stddev_and_multijitter_match_mitsuba() {
     check("ortho");
 }
+
+#[test]
+fn bitmaps_checkerboards_and_the_texture_coordinates_of_every_shape_match_mitsuba() {
+    check("textures");
+}

@@ -19,6 +19,7 @@ pub mod light;
 pub mod material;
 pub mod param;
 pub mod shape;
+pub mod texture;
 pub mod transform;
 
 use super::desc::{Object, SceneDesc, Value};
@@ -26,7 +27,7 @@ use super::load::xml::XmlOptions;
 use super::load::Source;
 use super::{builtin, IntegratorSpec, Scene, ShapeInfo};
 use crate::accel::Bvh;
-use crate::bsdf::{Bsdf, Diffuse};
+use crate::bsdf::{Bsdf, Diffuse, Material};
 use crate::error::Error;
 use crate::geometry::Prim;
 use crate::light::{Light, LightSelection, LightSelector};
@@ -36,6 +37,8 @@ use std::path::Path;
 
 /// Largest film side accepted.
 pub const MAX_RESOLUTION: i64 = 16384;
+/// The largest side of a texture image, in pixels.
+pub const MAX_TEXTURE_SIDE: i64 = 32768;
 /// Largest number of triangles in one scene.
 pub const MAX_TRIANGLES: usize = 64 << 20;
 
@@ -127,12 +130,13 @@ pub fn build(d: SceneDesc, src: &Source, opt: &LoadOptions) -> Result<Scene, Err
 
     let mut materials = Vec::with_capacity(d.materials.len() + 1);
     let mut by_name: BTreeMap<&str, u32> = BTreeMap::new();
+    let mut textures = texture::TexCx::new(src.dir.clone(), opt.max_memory, d.files.clone());
     for m in &d.materials {
         by_name.insert(m.id.as_deref().unwrap_or_default(), materials.len() as u32);
-        materials.push(material::material(m)?);
+        materials.push(material::material(m, &mut textures)?);
     }
     let default_material = materials.len() as u32;
-    materials.push(Bsdf::Diffuse(Diffuse { reflectance: Rgb::splat(0.5) }));
+    materials.push(Material::constant(Bsdf::Diffuse(Diffuse { reflectance: Rgb::splat(0.5) })));
 
     let mut prims: Vec<Prim> = Vec::new();
     let mut shapes = Vec::with_capacity(d.shapes.len());
@@ -141,7 +145,7 @@ pub fn build(d: SceneDesc, src: &Source, opt: &LoadOptions) -> Result<Scene, Err
     let mut geo = shape::Geo {
         dir: src.dir.clone(),
         max_memory: opt.max_memory,
-        files: d.files.clone(),
+        files: std::mem::take(&mut textures.files),
         to_world: crate::math::Transform::IDENTITY,
         flip: false,
         shape: 0,
@@ -165,11 +169,19 @@ pub fn build(d: SceneDesc, src: &Source, opt: &LoadOptions) -> Result<Scene, Err
             material,
             light: None,
             mesh: None,
+            sphere_frame: match g.area {
+                // the rotation of the transform: its linear part over the (uniform) scale
+                crate::light::AreaShape::Sphere(_) => {
+                    let l = glam::Mat3::from_mat4(geo.to_world.m);
+                    (l * (1.0 / l.x_axis.length())).transpose()
+                }
+                _ => glam::Mat3::IDENTITY,
+            },
             flip: g.flip_at_hit,
         };
         prims.extend(g.prims);
         if let Some(m) = g.mesh {
-            if m.normals.is_some() {
+            if m.normals.is_some() || m.uvs.is_some() {
                 info.mesh = Some(meshes.len() as u32);
             }
             meshes.push(m);

@@ -32,7 +32,11 @@ pub enum Ty {
     /// An RGB colour, one number or `[r, g, b]`: finite, non-negative, each channel at most
     /// the bound when there is one (reflectances: 1).
     Rgb(Option<f32>),
+    /// An RGB colour as [`Ty::Rgb`], or a texture: a table with its `type`.
+    Tex(Option<f32>),
     Float(Rule),
+    /// A number as [`Ty::Float`], or a texture (read as a scalar).
+    FloatTex(Rule),
     /// An integer in `lo..=hi`.
     Int(i64, i64),
     Bool,
@@ -371,7 +375,13 @@ fn type_name(v: &Value) -> &'static str {
 fn read_value(v: &Value, ty: Ty, at: &Origin) -> Result<Val, Error> {
     let bad = |m: String| at.error(m);
     Ok(match (ty, v) {
+        (Ty::Tex(_) | Ty::FloatTex(_), Value::Table(t)) => Val::Object(Object::from_entries(t.clone(), at.clone())?),
         (Ty::Rgb(max), v) => Val::Rgb(read_rgb(v, max).map_err(bad)?),
+        (Ty::Tex(max), v) => Val::Rgb(read_rgb(v, max).map_err(|m| match v {
+            Value::Int(_) | Value::Float(_) | Value::List(_) => bad(m),
+            _ => bad(format!("{m}, or a texture (a table with `type`)")),
+        })?),
+        (Ty::FloatTex(r), v) => return read_value(v, Ty::Float(r), at),
         (Ty::Float(r), Value::Int(_) | Value::Float(_)) => {
             let x = v.number().unwrap_or(f64::NAN) as f32;
             if !(r.ok)(x) {

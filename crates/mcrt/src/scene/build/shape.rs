@@ -129,6 +129,10 @@ fn cube(a: &Args, g: &mut Geo) -> Result<Geometry, Error> {
         if g.flip {
             f.flip();
         }
+        // the face's uv map, affine in its local (s, t): its value at (0, 0), (1, 0), (0, 1)
+        let at = |s: f32, t: f32| Mesh::cube_uv(n, n + u * s + v * t);
+        let (o, ds, dt) = (at(0.0, 0.0), at(1.0, 0.0) - at(0.0, 0.0), at(0.0, 1.0) - at(0.0, 0.0));
+        f.uv = [[ds.x, dt.x, o.x], [ds.y, dt.y, o.y]];
         faces.push(f);
     }
     let Some(by_area) = Distribution1D::new(&faces.iter().map(|f| f.area()).collect::<Vec<_>>()) else {

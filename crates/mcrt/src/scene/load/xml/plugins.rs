@@ -302,7 +302,10 @@ impl<'r> Mapper<'r> {
                     self.emitter(o, &format!("emitter[{emitters}]"))?;
                     emitters += 1;
                 }
-                "texture" => return Err(self.unsupported(o, "texture", "textures are not supported yet")),
+                // used where a `<ref>` names it; mapped here too, so that its errors show
+                "texture" => {
+                    self.texture(o, &format!("texture.{}", o.id.as_deref().unwrap_or("?")))?;
+                }
                 _ => return Err(o.error_at(o.line, o.tag.clone(), format!("{} is not supported at the top of a scene", o.shown()))),
             }
         }
@@ -556,7 +559,7 @@ impl<'r> Mapper<'r> {
         let mut p = Props::new(o, field);
         let mut out = object(&o.kind, p.here());
         match o.kind.as_str() {
-            "diffuse" => p.pass("reflectance", "reflectance", &mut out)?,
+            "diffuse" => self.pass_tex(&mut p, "reflectance", "reflectance", &mut out)?,
             "conductor" | "roughconductor" => {
                 if let Some((m, line)) = p.string("material")? {
                     if m != "none" {
@@ -574,7 +577,7 @@ impl<'r> Mapper<'r> {
                 }
                 if o.kind == "conductor" {
                     out.kind.as_mut().unwrap().name = "mirror".into();
-                    p.pass("specular_reflectance", "reflectance", &mut out)?;
+                    self.pass_tex(&mut p, "specular_reflectance", "reflectance", &mut out)?;
                 } else {
                     let dist = p.string("distribution")?;
                     if dist.as_ref().is_none_or(|(d, _)| d != "ggx") {
@@ -589,12 +592,12 @@ impl<'r> Mapper<'r> {
                             }
                             out.params.push(Param { name: "alpha".into(), value: Value::Float(u), origin: p.origin("alpha_u", lu) });
                         }
-                        (None, None) => p.pass("alpha", "alpha", &mut out)?,
+                        (None, None) => self.pass_tex(&mut p, "alpha", "alpha", &mut out)?,
                         _ => return Err(p.err(o.line, "alpha_u", "give both alpha_u and alpha_v")),
                     }
                     // visible-normal sampling changes the noise, not the mean
                     p.ignore("sample_visible");
-                    p.pass("specular_reflectance", "specular_reflectance", &mut out)?;
+                    self.pass_tex(&mut p, "specular_reflectance", "specular_reflectance", &mut out)?;
                 }
             }
             "dielectric" => {
@@ -616,8 +619,8 @@ impl<'r> Mapper<'r> {
                     };
                     out.params.push(Param { name: name.into(), value: Value::Float(v), origin: p.origin(name, line) });
                 }
-                p.pass("specular_reflectance", "specular_reflectance", &mut out)?;
-                p.pass("specular_transmittance", "specular_transmittance", &mut out)?;
+                self.pass_tex(&mut p, "specular_reflectance", "specular_reflectance", &mut out)?;
+                self.pass_tex(&mut p, "specular_transmittance", "specular_transmittance", &mut out)?;
             }
             k => {
                 let supported = "diffuse, conductor, roughconductor, dielectric";
@@ -626,6 +629,60 @@ impl<'r> Mapper<'r> {
         }
         p.finish(self)?;
         Ok(out)
+    }
+
+    /// The property `name` as the parameter `to` of `out`: a value, or a texture (nested, or
+    /// named by a `<ref>`), mapped to an inline table.
+    fn pass_tex(&mut self, p: &mut Props, name: &'static str, to: &str, out: &mut Object) -> Result<(), Error> {
+        let Some(n) = p.get(name) else { return Ok(()) };
+        let value = match &n.prop {
+            Prop::Object(o) if o.tag == "texture" => self.texture(o, &format!("{}.{name}", p.field))?,
+            Prop::Ref(id) => match self.ids.iter().find(|(k, _)| k == id).map(|(_, o)| o.clone()) {
+                Some(o) if o.tag == "texture" => self.texture(&o, &format!("texture.{id}"))?,
+                Some(o) => return Err(p.err(n.line, name, format!("`{id}` is {}, not a texture", o.shown()))),
+                None => return Err(p.err(n.line, name, format!("no object has id `{id}`"))),
+            },
+            _ => p.value(n)?,
+        };
+        out.params.push(Param { name: to.to_string(), value, origin: p.origin(name, n.line) });
+        Ok(())
+    }
+
+    /// A `<texture>` as the inline table of mcrt's texture of the same kind.
+    fn texture(&mut self, o: &Obj, field: &str) -> Result<Value, Error> {
+        let mut p = Props::new(o, field);
+        let mut entries = vec![("type".to_string(), Item { value: Value::Str(o.kind.clone()), line: o.line })];
+        let put = |entries: &mut Vec<(String, Item)>, k: &str, value: Value, line: u32| entries.push((k.to_string(), Item { value, line }));
+        match o.kind.as_str() {
+            "bitmap" => {
+                let Some((file, line)) = p.string("filename")? else {
+                    return Err(p.err(o.line, "filename", format!("{} needs a `filename`", o.shown())));
+                };
+                let path = self.reader.resolve(&file).map_err(|why| p.err(line, "filename", why))?;
+                put(&mut entries, "file", Value::Str(path.display().to_string()), line);
+                for (from, to) in [("filter_type", "filter"), ("wrap_mode", "wrap")] {
+                    if let Some((v, line)) = p.string(from)? {
+                        put(&mut entries, to, Value::Str(v), line);
+                    }
+                }
+                if let Some(n) = p.get("raw") {
+                    put(&mut entries, "raw", p.value(n)?, n.line);
+                }
+            }
+            "checkerboard" => {
+                for k in ["color0", "color1"] {
+                    if let Some(n) = p.get(k) {
+                        put(&mut entries, k, p.value(n)?, n.line);
+                    }
+                }
+            }
+            k => return Err(self.unsupported(o, field, &format!("texture `{k}` is not supported yet; supported: bitmap, checkerboard"))),
+        }
+        if let Some(n) = p.get("to_uv") {
+            put(&mut entries, "to_uv", p.value(n)?, n.line);
+        }
+        p.finish(self)?;
+        Ok(Value::Table(entries))
     }
 
     /// Under `lenient`, grey diffuse for a BSDF mcrt cannot render (one warning per kind);

@@ -108,7 +108,9 @@ impl Reader {
         for d in &dirs {
             let c = d.join(p);
             if c.exists() {
-                return Ok(c);
+                // absolute: the builder joins file names to the scene's folder, which a
+                // path found from a relative folder would then repeat
+                return Ok(std::path::absolute(&c).unwrap_or(c));
             }
         }
         let shown: Vec<String> = dirs.iter().map(|d| d.join(p).display().to_string()).collect();

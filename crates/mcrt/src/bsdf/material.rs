@@ -1,0 +1,92 @@
+//! Materials: a BSDF whose parameters may be textures. The integrators never see a texture:
+//! at a surface point, [`Material::bsdf_at`] looks every texture up at the point's texture
+//! coordinates and returns the plain [`Bsdf`] of that point (pbrt-v4's split of materials
+//! and BSDFs), so each model keeps its one contract and its tests.
+
+use super::Bsdf;
+use crate::math::Vec2;
+use crate::texture::Texture;
+
+/// A parameter of a model that a texture may drive.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Slot {
+    /// `diffuse` and `mirror`: `reflectance`.
+    Reflectance,
+    /// `phong`: `kd`.
+    Kd,
+    /// `phong`: `ks`.
+    Ks,
+    /// `dielectric`, `roughconductor`: `specular_reflectance`.
+    SpecularReflectance,
+    /// `dielectric`: `specular_transmittance`.
+    SpecularTransmittance,
+    /// `roughconductor`: `alpha`, a scalar (the texture's luminance).
+    Alpha,
+}
+
+impl Slot {
+    /// Sets the parameter of `b` to the texture's value at `uv`. (A slot the model does not
+    /// have is left alone: the scene builder only pairs slots with their models.)
+    #[inline]
+    fn apply(self, b: &mut Bsdf, t: &Texture, uv: Vec2) {
+        match (self, b) {
+            (Slot::Reflectance, Bsdf::Diffuse(d)) => d.reflectance = t.eval(uv),
+            (Slot::Reflectance, Bsdf::Mirror(m)) => m.reflectance = t.eval(uv),
+            (Slot::Kd, Bsdf::Phong(p)) => p.kd = t.eval(uv),
+            (Slot::Ks, Bsdf::Phong(p)) => p.ks = t.eval(uv),
+            (Slot::SpecularReflectance, Bsdf::Dielectric(d)) => d.specular_reflectance = t.eval(uv),
+            (Slot::SpecularReflectance, Bsdf::RoughConductor(c)) => c.specular_reflectance = t.eval(uv),
+            (Slot::SpecularTransmittance, Bsdf::Dielectric(d)) => d.specular_transmittance = t.eval(uv),
+            (Slot::Alpha, Bsdf::RoughConductor(c)) => c.alpha = t.eval_1(uv),
+            _ => {}
+        }
+    }
+}
+
+/// A BSDF and the textures that drive some of its parameters.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Material {
+    /// The BSDF with every untextured parameter set (a textured one holds a placeholder).
+    pub bsdf: Bsdf,
+    pub textures: Vec<(Slot, Texture)>,
+}
+
+impl Material {
+    /// A material without textures.
+    pub fn constant(bsdf: Bsdf) -> Material {
+        Material { bsdf, textures: Vec::new() }
+    }
+
+    /// The BSDF at a point with texture coordinates `uv`.
+    #[inline]
+    pub fn bsdf_at(&self, uv: Vec2) -> Bsdf {
+        let mut b = self.bsdf;
+        for (slot, t) in &self.textures {
+            slot.apply(&mut b, t, uv);
+        }
+        b
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::bsdf::{Diffuse, RoughConductor};
+    use crate::math::Rgb;
+    use crate::texture::{Checkerboard, UvTransform};
+
+    #[test]
+    fn a_textured_parameter_takes_the_texture_value_and_the_rest_stay() {
+        let check =
+            Texture::Checkerboard(Checkerboard { color0: Rgb::splat(0.8), color1: Rgb::new(0.1, 0.2, 0.3), to_uv: UvTransform::IDENTITY });
+        let m = Material { bsdf: Bsdf::Diffuse(Diffuse { reflectance: Rgb::BLACK }), textures: vec![(Slot::Reflectance, check.clone())] };
+        assert_eq!(m.bsdf_at(Vec2::new(0.1, 0.1)), Bsdf::Diffuse(Diffuse { reflectance: Rgb::splat(0.8) }));
+        assert_eq!(m.bsdf_at(Vec2::new(0.6, 0.1)), Bsdf::Diffuse(Diffuse { reflectance: Rgb::new(0.1, 0.2, 0.3) }));
+        let rough = RoughConductor { alpha: 0.3, specular_reflectance: Rgb::splat(0.9) };
+        let m = Material { bsdf: Bsdf::RoughConductor(rough), textures: vec![(Slot::Alpha, check)] };
+        let Bsdf::RoughConductor(r) = m.bsdf_at(Vec2::new(0.6, 0.1)) else { panic!() };
+        assert_eq!(r.specular_reflectance, Rgb::splat(0.9));
+        assert!((r.alpha - Rgb::new(0.1, 0.2, 0.3).luminance()).abs() < 1e-7);
+        assert_eq!(Material::constant(Bsdf::RoughConductor(rough)).bsdf_at(Vec2::ZERO), Bsdf::RoughConductor(rough));
+    }
+}

@@ -1,0 +1,138 @@
+//! Textures through the scene builder: the texture coordinates of every shape where a ray
+//! hits it (against Mitsuba 3.9.1's own `si.uv` for the same rays), a texture on a material
+//! looked up at the hit point, one image decoded once for several textures, and bad
+//! textures refused with the file, the line and the field.
+
+use mcrt::math::{Ray, Rgb, Vec2, Vec3};
+use mcrt::scene::build::build_scene;
+use mcrt::scene::load::Source;
+use mcrt::texture::Texture;
+use mcrt::Scene;
+use std::path::Path;
+
+const CAMERA: &str = r#"
+[camera]
+origin = [0, 0, 5]
+target = [0, 0, 0]
+up = [0, 1, 0]
+[film]
+width = 8
+height = 8
+"#;
+
+fn build(dir: &Path, body: &str) -> Result<Scene, String> {
+    let text = format!("{CAMERA}{body}\n");
+    build_scene(&Source { name: "t.toml".into(), text, dir: dir.to_path_buf() }).map_err(|e| e.to_string())
+}
+
+/// `(origin, direction, Mitsuba's uv)` for rays at a shape of the kind `kind` with its
+/// default placement, measured with Mitsuba 3.9.1 (`scene.ray_intersect(ray).uv`).
+fn mitsuba_uvs(kind: &str) -> Vec<([f32; 3], [f32; 3], [f32; 2])> {
+    match kind {
+        "sphere" => vec![
+            ([5.0, 0.0, 0.0], [-1.0, 0.0, 0.0], [0.0, 0.5]),
+            ([0.0, 5.0, 0.0], [0.0, -1.0, 0.0], [0.25, 0.5]),
+            ([0.0, -5.0, 0.0], [0.0, 1.0, 0.0], [0.75, 0.5]),
+            ([-5.0, 0.3, 0.0], [1.0, 0.0, 0.0], [0.4515, 0.5]),
+            ([0.3, 0.4, 5.0], [0.0, 0.0, -1.0], [0.1476, 0.1667]),
+        ],
+        "rectangle" => vec![([0.5, 0.25, 5.0], [0.0, 0.0, -1.0], [0.75, 0.625]), ([-0.9, -0.9, 5.0], [0.0, 0.0, -1.0], [0.05, 0.05])],
+        "disk" => vec![
+            ([0.5, 0.0, 5.0], [0.0, 0.0, -1.0], [0.5, 0.0]),
+            ([0.0, 0.5, 5.0], [0.0, 0.0, -1.0], [0.5, 0.25]),
+            ([-0.25, -0.25, 5.0], [0.0, 0.0, -1.0], [0.3536, 0.625]),
+        ],
+        "cube" => vec![
+            ([0.5, 0.25, 5.0], [0.0, 0.0, -1.0], [0.625, 0.75]),
+            ([0.5, 0.25, -5.0], [0.0, 0.0, 1.0], [0.375, 0.75]),
+            ([5.0, 0.5, 0.25], [-1.0, 0.0, 0.0], [0.75, 0.375]),
+            ([-5.0, 0.5, 0.25], [1.0, 0.0, 0.0], [0.75, 0.625]),
+            ([0.5, 5.0, 0.25], [0.0, -1.0, 0.0], [0.25, 0.375]),
+            ([0.5, -5.0, 0.25], [0.0, 1.0, 0.0], [0.625, 0.75]),
+        ],
+        _ => unreachable!(),
+    }
+}
+
+#[test]
+fn every_shape_has_mitsubas_texture_coordinates() {
+    let dir = tempfile::tempdir().unwrap();
+    for kind in ["sphere", "rectangle", "disk", "cube"] {
+        let scene = build(dir.path(), &format!("[[shapes]]\ntype = \"{kind}\"")).unwrap();
+        for (o, d, uv) in mitsuba_uvs(kind) {
+            let si = scene.intersect(&Ray::new(Vec3::from_array(o), Vec3::from_array(d))).unwrap_or_else(|| panic!("{kind}: no hit"));
+            // Mitsuba's values are rounded to 4 decimals
+            assert!((si.uv - Vec2::from_array(uv)).abs().max_element() < 1e-4, "{kind} from {o:?}: uv {} (Mitsuba {uv:?})", si.uv);
+        }
+    }
+}
+
+#[test]
+fn a_turned_sphere_measures_its_coordinates_in_its_own_frame() {
+    // turned 90° about x (y goes to z, z to -y): the local pole +z is at world -y
+    let dir = tempfile::tempdir().unwrap();
+    let scene = build(dir.path(), "[[shapes]]\ntype = \"sphere\"\nto_world = [{ rotate = { axis = [1, 0, 0], angle = 90 } }]").unwrap();
+    // the world point (0, 1, 0) is the local (0, 0, -1): the other pole, v = 1; world
+    // (0, 0, -1) is local (0, -1, 0): u = 0.75 on the equator
+    let top = scene.intersect(&Ray::new(Vec3::new(0.0, 5.0, 0.0), -Vec3::Y)).unwrap();
+    assert!((top.uv.y - 1.0).abs() < 1e-4, "{}", top.uv);
+    let back = scene.intersect(&Ray::new(Vec3::new(0.0, 0.0, -5.0), Vec3::Z)).unwrap();
+    assert!((back.uv - Vec2::new(0.75, 0.5)).abs().max_element() < 1e-4, "{}", back.uv);
+}
+
+#[test]
+fn a_texture_is_looked_up_at_the_hit_and_one_image_is_decoded_once() {
+    let dir = tempfile::tempdir().unwrap();
+    // a 2 x 1 PNG: left texel black, right texel white
+    let img = image::RgbImage::from_raw(2, 1, vec![0, 0, 0, 255, 255, 255]).unwrap();
+    img.save(dir.path().join("bw.png")).unwrap();
+    let body = r#"
+[materials.a]
+type = "diffuse"
+reflectance = { type = "bitmap", file = "bw.png", filter = "nearest" }
+[materials.b]
+type = "mirror"
+reflectance = { type = "bitmap", file = "bw.png", wrap = "clamp" }
+[materials.c]
+type = "diffuse"
+reflectance = { type = "bitmap", file = "bw.png", raw = true }
+[[shapes]]
+type = "rectangle"
+material = "a"
+"#;
+    let scene = build(dir.path(), body).unwrap();
+    let texels = |m: usize| match &scene.materials[m].textures[0].1 {
+        Texture::Bitmap(b) => b.texels.clone(),
+        other => panic!("{other:?}"),
+    };
+    assert!(std::sync::Arc::ptr_eq(&texels(0), &texels(1)), "the same file with the same `raw` is decoded once");
+    assert!(!std::sync::Arc::ptr_eq(&texels(0), &texels(2)), "raw texels are their own");
+    // u < 1/2 on the rectangle's left half (x < 0): black; right half: white
+    for (x, want) in [(-0.5, 0.0), (0.5, 1.0)] {
+        let si = scene.intersect(&Ray::new(Vec3::new(x, 0.0, 5.0), -Vec3::Z)).unwrap();
+        assert_eq!(scene.bsdf(&si).reflectance(), Rgb::splat(want), "at x = {x}");
+    }
+}
+
+#[test]
+fn bad_textures_are_refused_with_their_place() {
+    let dir = tempfile::tempdir().unwrap();
+    image::RgbImage::from_raw(1, 1, vec![10, 20, 30]).unwrap().save(dir.path().join("one.png")).unwrap();
+    std::fs::write(dir.path().join("broken.png"), b"\x89PNG\r\n\x1a\nnot really").unwrap();
+    let shape = "[[shapes]]\ntype = \"sphere\"\nmaterial = \"m\"\n";
+    let cases = [
+        ("type = \"diffuse\"\nreflectance = { type = \"bitmap\", file = \"none.png\" }", "none.png"),
+        ("type = \"diffuse\"\nreflectance = { type = \"bitmap\", file = \"broken.png\" }", "broken.png"),
+        ("type = \"diffuse\"\nreflectance = { type = \"bitmap\", file = \"one.png\", wrap = \"tile\" }", "unknown wrap mode `tile`"),
+        ("type = \"diffuse\"\nreflectance = { type = \"marble\" }", "marble"),
+        ("type = \"diffuse\"\nreflectance = { type = \"checkerboard\", color0 = 2 }", "must stay in [0, 1]"),
+        ("type = \"diffuse\"\nreflectance = \"wood\"", "or a texture"),
+        ("type = \"roughconductor\"\nalpha = { type = \"checkerboard\", color1 = 0 }", "must be in [0.0001, 1]"),
+    ];
+    let line = CAMERA.lines().count() + 1;
+    for (material, needle) in cases {
+        let e = build(dir.path(), &format!("[materials.m]\n{material}\n{shape}")).err().unwrap_or_else(|| panic!("{material}: accepted"));
+        assert!(e.contains(needle) && e.contains(&format!("t.toml:{}", line + 2)), "{material}: {e}");
+        assert!(e.contains("materials.m.") && !e.contains('\n'), "{material}: {e}");
+    }
+}
