@@ -41,6 +41,7 @@ pub fn run(a: InfoArgs) -> Result<()> {
             PrimRef::Triangle(_) | PrimRef::Other(Prim::Triangle(_)) => "triangles",
             PrimRef::Other(Prim::Sphere(_)) => "spheres",
             PrimRef::Other(Prim::Planar(_)) => "planar",
+            PrimRef::Other(Prim::Cylinder(_)) => "cylinders",
         };
         *kinds.entry(k).or_default() += 1;
     }

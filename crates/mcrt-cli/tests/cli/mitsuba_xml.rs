@@ -96,7 +96,7 @@ fn bad_xml_is_refused_on_one_line_naming_file_and_line() {
         // a parameter no plugin of the kind takes, with what it accepts
         (r#"<shape type="sphere"><float name="radiuss" value="1"/></shape>"#, MORE_LINE, &["radiuss", "accepts", "center", "radius"]),
         // a plugin mcrt does not have
-        (r#"<shape type="cylinder"/>"#, MORE_LINE, &["cylinder", "not supported", "sphere"]),
+        (r#"<shape type="linearcurve"/>"#, MORE_LINE, &["linearcurve", "not supported", "sphere"]),
         // a bad number
         (r#"<shape type="sphere"><float name="radius" value="1,5x"/></shape>"#, MORE_LINE, &["radius", "not a number"]),
         // a value the builder refuses, at its own line
@@ -135,8 +135,8 @@ fn bad_xml_is_refused_on_one_line_naming_file_and_line() {
     d.write("s.xml", scene(""));
     d.fails(&["render", "s.xml", "-D", "novalue", "-o", "out.exr"], &["NAME=VALUE"]);
     // convert refuses what render refuses, and writes nothing
-    d.write("bad.xml", scene(r#"<shape type="cylinder"/>"#));
-    d.fails(&["convert", "bad.xml", "-o", "out.toml"], &["bad.xml:20", "cylinder"]);
+    d.write("bad.xml", scene(r#"<shape type="linearcurve"/>"#));
+    d.fails(&["convert", "bad.xml", "-o", "out.toml"], &["bad.xml:20", "linearcurve"]);
 }
 
 #[test]

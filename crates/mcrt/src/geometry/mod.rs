@@ -9,6 +9,7 @@
 //! - [`prim`]: the [`Prim`] enum over all kinds, which the BVH is built on;
 //! - [`interaction`]: what a hit tells the integrator (point, normals, shape).
 
+pub mod cylinder;
 pub mod interaction;
 pub mod mesh;
 pub mod normals;
@@ -17,6 +18,7 @@ pub mod prim;
 pub mod sphere;
 pub mod triangle;
 
+pub use cylinder::Cylinder;
 pub use interaction::SurfaceInteraction;
 pub use mesh::{Mesh, MeshAttribute, MeshAttributes, MeshShading};
 pub use planar::{Planar, PlanarKind};

@@ -1,7 +1,7 @@
 //! The primitive contract the acceleration structures build on, and the [`Prim`] enum that
 //! dispatches statically over triangles, spheres and planar shapes.
 
-use super::{Planar, Sphere, Triangle};
+use super::{Cylinder, Planar, Sphere, Triangle};
 use crate::math::{Aabb, Ray, Vec3};
 use glam::Vec4;
 use std::cell::OnceCell;
@@ -106,6 +106,7 @@ pub enum Prim {
     Triangle(Triangle),
     Sphere(Sphere),
     Planar(Box<Planar>),
+    Cylinder(Box<Cylinder>),
 }
 
 impl Prim {
@@ -116,6 +117,7 @@ impl Prim {
             Prim::Triangle(t) => t.shape,
             Prim::Sphere(s) => s.shape,
             Prim::Planar(p) => p.shape,
+            Prim::Cylinder(c) => c.shape,
         }
     }
 }
@@ -127,6 +129,7 @@ impl Primitive for Prim {
             Prim::Triangle(t) => t.bounds(),
             Prim::Sphere(s) => s.bounds(),
             Prim::Planar(p) => p.bounds(),
+            Prim::Cylinder(c) => c.bounds(),
         }
     }
 
@@ -136,6 +139,7 @@ impl Primitive for Prim {
             Prim::Triangle(t) => t.intersect(r, t_min, t_max),
             Prim::Sphere(s) => s.intersect(r, t_min, t_max),
             Prim::Planar(p) => p.intersect(r, t_min, t_max),
+            Prim::Cylinder(c) => c.intersect(r, t_min, t_max),
         }
     }
 

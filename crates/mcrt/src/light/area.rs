@@ -14,7 +14,7 @@
 //! ```
 
 use super::LightSample;
-use crate::geometry::{Planar, PlanarKind, Sphere, Triangle};
+use crate::geometry::{Cylinder, Planar, PlanarKind, Sphere, Triangle};
 use crate::math::{Rgb, Vec2, Vec3};
 use crate::sampling::{warp, Distribution1D};
 use std::f32::consts::PI;
@@ -24,6 +24,7 @@ use std::f32::consts::PI;
 pub enum AreaShape {
     Planar(Planar),
     Sphere(Sphere),
+    Cylinder(Cylinder),
     Mesh {
         triangles: Vec<Triangle>,
         by_area: Option<Distribution1D>,
@@ -40,6 +41,7 @@ impl AreaShape {
         match self {
             AreaShape::Planar(p) => p.area(),
             AreaShape::Sphere(s) => s.area(),
+            AreaShape::Cylinder(c) => c.area(),
             AreaShape::Mesh { by_area, .. } => by_area.as_ref().map_or(0.0, |d| d.total() as f32),
             AreaShape::Faces { by_area, .. } => by_area.total() as f32,
         }
@@ -58,6 +60,7 @@ impl AreaShape {
                 (p.point(uv), p.n)
             }
             AreaShape::Sphere(s) => sample_sphere(s, u),
+            AreaShape::Cylinder(c) => sample_cylinder(c, u),
             AreaShape::Mesh { triangles, by_area } => sample_mesh(triangles, by_area.as_ref(), u),
             AreaShape::Faces { faces, by_area } => sample_faces(faces, by_area, u),
         }
@@ -71,6 +74,12 @@ impl AreaShape {
 fn sample_sphere(s: &Sphere, u: Vec2) -> (Vec3, Vec3) {
     let d = warp::square_to_uniform_sphere(u);
     (s.center + d * s.radius, d)
+}
+
+/// Uniform in area: the height and the angle about the axis uniform.
+#[inline(never)]
+fn sample_cylinder(c: &Cylinder, u: Vec2) -> (Vec3, Vec3) {
+    c.point(2.0 * PI * u.y, c.length * u.x)
 }
 
 /// A triangle chosen by area, then a point uniform on it; an all-degenerate mesh (no

@@ -173,6 +173,12 @@ impl Scene {
                 let n = if info.flip { -d } else { d };
                 (s.center + d * s.radius, n, Frame::from_normal(n), sphere_uv(info.sphere_frame * d), s.shape)
             }
+            PrimRef::Other(Prim::Cylinder(c)) => {
+                let p = ray.at(h.hit.t);
+                let d = c.normal(p);
+                let n = if self.shapes[c.shape as usize].flip { -d } else { d };
+                (p, n, Frame::from_normal(n), c.uv(p), c.shape)
+            }
             // a planar shape's frame is the same everywhere: built with the shape
             PrimRef::Other(Prim::Planar(q)) => {
                 let st = Vec2::new(h.hit.u, h.hit.v);

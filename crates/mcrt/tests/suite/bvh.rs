@@ -206,6 +206,7 @@ fn targets(prims: &[Prim]) -> Vec<Vec3> {
             Prim::Triangle(tr) => t.extend([tr.p0(), tr.p1(), tr.p2(), (tr.p0() + tr.p1()) * 0.5, (tr.p0() + tr.p1() + tr.p2()) / 3.0]),
             Prim::Sphere(s) => t.extend([s.center, s.center + Vec3::X * s.radius]),
             Prim::Planar(q) => t.extend([q.center, q.center + q.a, q.center + q.a + q.b]),
+            Prim::Cylinder(c) => t.extend([c.point(0.0, 0.0).0, c.point(2.0, c.length).0]),
         }
     }
     t

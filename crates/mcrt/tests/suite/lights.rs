@@ -22,7 +22,7 @@
 //! file's [`N_CHI2`] tests. z-tests fail at `|z| >= 5` (probability 5.7e-7 each for a correct
 //! sampler, with the variance estimated from the same 2·10^5 samples). Seeds are fixed.
 
-use mcrt::geometry::{Planar, PlanarKind, RayPre, Sphere, Triangle};
+use mcrt::geometry::{Cylinder, Planar, PlanarKind, RayPre, Sphere, Triangle};
 use mcrt::light::{AreaLight, AreaShape, EmitterSampling, Light};
 use mcrt::math::{Frame, Ray, Rgb, Transform, Vec2, Vec3};
 use mcrt::sampling::{Distribution1D, Pcg32};
@@ -31,8 +31,8 @@ use testkit::{MeanVar, PlaneGrid, SphereGrid};
 
 const ALPHA: f64 = 0.01;
 /// Rectangle, disk, sphere, planar mesh, non-planar mesh, cube faces (points); rectangle, disk,
-/// sphere by solid angle (directions).
-const N_CHI2: usize = 9;
+/// sphere by solid angle (directions); cylinder (points).
+const N_CHI2: usize = 10;
 const Z_MAX: f64 = 5.0;
 const CHI2_SAMPLES: u64 = 1_000_000;
 const Z_SAMPLES: usize = 200_000;
@@ -296,6 +296,13 @@ fn pdf_towards(l: &AreaLight, x: Vec3, w: Vec3) -> f32 {
             }
             None => return 0.0,
         },
+        AreaShape::Cylinder(c) => match c.intersect(&r, 0.0, f32::INFINITY) {
+            Some(h) => {
+                let y = ray.at(h.t);
+                (y, c.normal(y))
+            }
+            None => return 0.0,
+        },
         AreaShape::Mesh { .. } | AreaShape::Faces { .. } => unreachable!("directions are tested on single shapes"),
     };
     if n.dot(w) >= 0.0 {
@@ -390,6 +397,37 @@ fn disk_directions_follow_pdf_li() {
     let p = disk(0.9);
     let x = p.center + p.n * 0.5 + p.a * 0.3 + p.b * 0.6;
     directions("disk light directions", 8, &light(AreaShape::Planar(p)), x, p.center, &planar_rim(&p));
+}
+
+fn cylinder() -> Cylinder {
+    let axis = Vec3::new(0.3, 1.0, -0.4).normalize();
+    let f = Frame::from_normal(axis);
+    Cylinder { base: Vec3::new(0.2, -0.3, 1.0), axis, x: f.s, y: f.t, length: 1.2, radius: 0.3, shape: 3 }
+}
+
+/// Points uniform on a tube: in its coordinates `(angle / 2π, height / length)` the density
+/// is 1 on the unit square; each point lies on the tube with its outward normal.
+#[test]
+fn cylinder_points_are_uniform() {
+    let c = cylinder();
+    let l = light(AreaShape::Cylinder(c));
+    let mut rng = Pcg32::new(10, 3);
+    let res = PlaneGrid::new(-0.05, 1.05, -0.05, 1.05).chi2(
+        "cylinder",
+        CHI2_SAMPLES,
+        || {
+            let (y, n) = l.shape.sample_area(next_u(&mut rng));
+            let q = y - c.base;
+            let radial = q - c.axis * q.dot(c.axis);
+            assert!((radial.length() - c.radius).abs() < 1e-5, "{y} is off the tube");
+            assert!((n - radial / c.radius).length() < 1e-4, "normal {n} at {y} does not point outwards");
+            let uv = c.uv(y);
+            Some([uv.x as f64, uv.y as f64])
+        },
+        |p| if (0.0..=1.0).contains(&p[0]) && (0.0..=1.0).contains(&p[1]) { 1.0 } else { 0.0 },
+    );
+    res.assert_passes(ALPHA, N_CHI2);
+    assert!((l.area() - 2.0 * std::f32::consts::PI * 0.3 * 1.2).abs() < 1e-5);
 }
 
 /// Means of `g(sample)` over `Z_SAMPLES` calls of `sample_li(x, ·)`, counting failed samples
@@ -506,6 +544,7 @@ fn pdf_li_agrees_with_sample_li() {
         solid_angle_light(),
         light(rectangle_mesh()),
         light(mesh_shape(scattered_mesh())),
+        light(AreaShape::Cylinder(cylinder())),
     ];
     let points = [Vec3::new(0.5, 0.5, 3.5), Vec3::new(-1.0, 0.3, 0.2), Vec3::new(2.0, -1.5, 1.0), Vec3::new(1.5, 0.7, 2.5)];
     let mut rng = Pcg32::new(70, 5);

@@ -121,3 +121,13 @@ fn an_orthographic_camera_a_gaussian_stddev_and_multijitter_match_mitsuba() {
 fn bitmaps_checkerboards_and_the_texture_coordinates_of_every_shape_match_mitsuba() {
     check("textures");
 }
+
+#[test]
+fn defaults_includes_refs_and_an_emitter_without_a_bsdf_match_mitsuba() {
+    check("include");
+}
+
+#[test]
+fn cylinders_placed_stretched_flipped_and_emitting_match_mitsuba() {
+    check("cylinders");
+}

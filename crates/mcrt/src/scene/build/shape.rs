@@ -16,9 +16,9 @@
 use super::param::{build_one, find_kind, Args, Default::*, KindDef, Param, Ty, POSITIVE};
 use super::MAX_TRIANGLES;
 use crate::error::Error;
-use crate::geometry::{Mesh, Planar, PlanarKind, Prim, Sphere};
+use crate::geometry::{Cylinder, Mesh, Planar, PlanarKind, Prim, Sphere};
 use crate::light::{AreaLight, AreaShape};
-use crate::math::{PackedVec3, Transform};
+use crate::math::{PackedVec3, Transform, Vec3};
 use crate::sampling::Distribution1D;
 use crate::scene::desc::Object;
 use crate::scene::load::obj::load_obj_with;
@@ -63,6 +63,15 @@ pub const SHAPES: &[KindDef<Geometry, Geo>] = &[
     KindDef { name: "rectangle", params: &[], build: |a, g| planar(a, g, PlanarKind::Rectangle) },
     KindDef { name: "disk", params: &[], build: |a, g| planar(a, g, PlanarKind::Disk) },
     KindDef { name: "cube", params: &[], build: cube },
+    KindDef {
+        name: "cylinder",
+        params: &[
+            Param::new("p0", Ty::Vec3, Num(0.0)),
+            Param::new("p1", Ty::Vec3, Absent),
+            Param::new("radius", Ty::Float(POSITIVE), Num(1.0)),
+        ],
+        build: cylinder,
+    },
     KindDef {
         name: "sphere",
         params: &[Param::new("center", Ty::Vec3, Num(0.0)), Param::new("radius", Ty::Float(POSITIVE), Num(1.0))],
@@ -148,6 +157,26 @@ fn sphere(a: &Args, g: &mut Geo) -> Result<Geometry, Error> {
     };
     let s = Sphere { center: g.to_world.point(a.vec3("center")), radius: a.float("radius") * scale, shape: g.shape };
     Ok(Geometry { prims: vec![Prim::Sphere(s)], area: AreaShape::Sphere(s), mesh: None, flip_at_hit: g.flip })
+}
+
+/// Mitsuba's cylinder: the unit tube about local z from 0 to 1, placed by `p0`, `p1` and
+/// `radius` (its frame about `p1 - p0` as Mitsuba builds it), then by `to_world`, which may
+/// stretch it along its axis but must keep its section a circle.
+fn cylinder(a: &Args, g: &mut Geo) -> Result<Geometry, Error> {
+    let (p0, p1) = (a.vec3("p0"), if a.given("p1").is_some() { a.vec3("p1") } else { Vec3::Z });
+    let Some(dir) = (p1 - p0).try_normalize() else { return a.err("p1", "p0 and p1 must differ") };
+    let f = crate::math::Frame::from_normal(dir);
+    let r = a.float("radius");
+    let t = &g.to_world;
+    let (x, y, axis) = (t.vector(f.s * r), t.vector(f.t * r), t.vector(p1 - p0));
+    let (rx, ry) = (x.length(), y.length());
+    let round = (rx - ry).abs() <= 1e-4 * rx && x.dot(y).abs() <= 1e-4 * rx * ry;
+    let square = x.dot(axis).abs() <= 1e-4 * rx * axis.length() && y.dot(axis).abs() <= 1e-4 * ry * axis.length();
+    if !(rx > 0.0 && axis.length() > 0.0 && round && square) {
+        return a.err("to_world", "a cylinder's transform must keep its section a circle (no shear, no unequal scale across the axis)");
+    }
+    let c = Cylinder { base: t.point(p0), axis: axis.normalize(), x: x / rx, y: y / ry, length: axis.length(), radius: rx, shape: g.shape };
+    Ok(Geometry { prims: vec![Prim::Cylinder(Box::new(c))], area: AreaShape::Cylinder(c), mesh: None, flip_at_hit: g.flip })
 }
 
 /// The path of the shape's `file`, which must exist.

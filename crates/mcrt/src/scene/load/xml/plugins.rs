@@ -16,7 +16,7 @@
 //! | `bsdf` `conductor` (`material` `none`) | `mirror` |
 //! | `bsdf` `roughconductor` (`material` `none`, `distribution` `ggx`) | `roughconductor` |
 //! | `bsdf` `dielectric` | `dielectric` |
-//! | `shape` `obj`, `ply`, `serialized`, `sphere`, `rectangle`, `disk`, `cube` | the same |
+//! | `shape` `obj`, `ply`, `serialized`, `sphere`, `rectangle`, `disk`, `cube`, `cylinder` | the same |
 //! | `emitter` `area` (on a shape), `point`, `constant`, `envmap` | area, `point`, the background |
 //!
 //! With `lenient`, a BSDF mcrt does not have becomes grey diffuse, an emitter it does not
@@ -731,11 +731,16 @@ impl<'r> Mapper<'r> {
                 p.pass("radius", "radius", &mut out)?;
             }
             "rectangle" | "disk" | "cube" => {}
+            "cylinder" => {
+                for k in ["p0", "p1", "radius"] {
+                    p.pass(k, k, &mut out)?;
+                }
+            }
             k => {
                 return Err(self.unsupported(
                     o,
                     field,
-                    &format!("shape `{k}` is not supported yet; supported: obj, ply, serialized, sphere, rectangle, disk, cube"),
+                    &format!("shape `{k}` is not supported yet; supported: obj, ply, serialized, sphere, rectangle, disk, cube, cylinder"),
                 ));
             }
         }
@@ -771,6 +776,15 @@ impl<'r> Mapper<'r> {
                 Prop::Object(c) => return Err(c.error_at(c.line, field.to_string(), format!("unexpected {} in {}", c.shown(), o.shown()))),
                 other => return Err(p.err(n.line, field, format!("a <{}> needs a `name`", other.kind()))),
             }
+        }
+        if material.is_none() && emitter.is_some() {
+            // Mitsuba gives an emitter without a BSDF a black diffuse one: it only emits
+            let id = format!("{field}.bsdf");
+            let mut m = object("diffuse", p.here());
+            param(&mut m, "reflectance", Value::Float(0.0));
+            m.id = Some(id.clone());
+            self.desc.materials.push(m);
+            material = Some((id, o.line));
         }
         if let Some((id, line)) = material {
             out.params.push(Param { name: "material".into(), value: Value::Ref(id), origin: p.origin("bsdf", line) });
