@@ -1,6 +1,6 @@
 //! `mcrt info SCENE`: what a scene holds, without rendering it: film, camera, sampler and
 //! integrator, shapes by kind, triangles and the memory of meshes and BVH, materials, lights
-//! by kind, the bounding box and the files read.
+//! by kind, the bounding box, the time the scene took to load and the files read.
 
 use crate::args::{self, XmlArgs};
 use anyhow::Result;
@@ -21,7 +21,9 @@ pub struct InfoArgs {
 }
 
 pub fn run(a: InfoArgs) -> Result<()> {
+    let start = std::time::Instant::now();
     let scene = args::open_scene(&a.scene, None, &a.xml)?;
+    let loaded = start.elapsed().as_secs_f64();
     let spec = args::resolve_spec(&scene, None)?;
     let integrator = mcrt::integrator::Integrator::from_spec(&spec)?;
     println!("scene       {}", scene.name);
@@ -61,7 +63,29 @@ pub fn run(a: InfoArgs) -> Result<()> {
         human_bytes(st.packet_bytes as u64),
         human_bytes(st.prim_bytes as u64)
     );
-    println!("instances   0");
+    match &scene.instances {
+        None => println!("instances   0"),
+        Some(top) => {
+            // each group's BVH once, however many instances share it
+            let mut groups: BTreeMap<u32, usize> = BTreeMap::new();
+            let mut n = 0usize;
+            for p in top.primitives() {
+                if let PrimRef::Other(i) = p {
+                    n += 1;
+                    let s = i.blas.stats();
+                    groups.insert(i.group, s.node_bytes + s.packet_bytes + s.prim_bytes);
+                }
+            }
+            let st = top.stats();
+            println!(
+                "instances   {n} of {} groups, {} (group BVHs {} + top level {})",
+                groups.len(),
+                human_bytes((groups.values().sum::<usize>() + st.node_bytes + st.prim_bytes) as u64),
+                human_bytes(groups.values().sum::<usize>() as u64),
+                human_bytes((st.node_bytes + st.prim_bytes) as u64)
+            );
+        }
+    }
     // images shared by several textures counted once
     let mut images: Vec<*const mcrt::texture::Texels> = Vec::new();
     let mut kinds: BTreeMap<&str, usize> = BTreeMap::new();
@@ -102,6 +126,7 @@ pub fn run(a: InfoArgs) -> Result<()> {
     } else {
         println!("bounds      [{:.4}, {:.4}, {:.4}] to [{:.4}, {:.4}, {:.4}]", b.min.x, b.min.y, b.min.z, b.max.x, b.max.y, b.max.z);
     }
+    println!("loaded      {loaded:.3} s (files read, meshes and images decoded, BVH built)");
     for f in &scene.files {
         println!("file        {}", f.display());
     }

@@ -156,3 +156,21 @@ fn a_textured_scene_converts_bit_for_bit_and_info_counts_its_textures() {
     let info = d.ok_quiet(&["info", "textures.xml"]);
     assert!(info.contains("textures    6 (4 bitmap, 2 checkerboard), 2 images decoded"), "{info}");
 }
+
+#[test]
+fn an_instanced_scene_converts_bit_for_bit_and_info_counts_its_instances() {
+    let d = Dir::new();
+    let data = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../mcrt/tests/data/mitsuba");
+    for f in ["instances.xml", "tiles.png", "uvsphere.obj"] {
+        std::fs::copy(data.join(f), d.file(f)).unwrap();
+    }
+    d.ok_quiet(&["convert", "instances.xml", "-o", "t.toml"]);
+    let toml = std::fs::read_to_string(d.file("t.toml")).unwrap();
+    assert!(toml.contains("[[groups.thing.shapes]]") && toml.contains("type = \"instance\""), "{toml}");
+    for (scene, out) in [("instances.xml", "x.exr"), ("t.toml", "t.exr")] {
+        d.ok_quiet(&["render", scene, "-o", out, "-q", "--spp", "4", "--seed", "5"]);
+    }
+    assert_eq!(std::fs::read(d.file("x.exr")).unwrap(), std::fs::read(d.file("t.exr")).unwrap());
+    let info = d.ok_quiet(&["info", "instances.xml"]);
+    assert!(info.contains("instances   5 of 1 groups"), "{info}");
+}

@@ -5,9 +5,11 @@
 
 mod brute;
 pub mod bvh;
+mod instance;
 
 pub use brute::BruteForce;
 pub use bvh::{Bvh, BvhStats, PrimRef, TraversalCounts};
+pub use instance::Instance;
 
 use crate::geometry::PrimHit;
 use crate::math::Ray;

@@ -87,7 +87,7 @@ impl Cylinder {
         for t in [t0, t1] {
             let z = qa + t * da;
             if t >= t_min && t <= t_max && (0.0..=self.length).contains(&z) {
-                return Some(PrimHit { t, u: 0.0, v: z });
+                return Some(PrimHit { t, u: 0.0, v: z, inner: 0 });
             }
         }
         None

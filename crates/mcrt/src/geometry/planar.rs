@@ -130,7 +130,7 @@ impl Planar {
             PlanarKind::Rectangle => u.abs() <= 1.0 && v.abs() <= 1.0,
             PlanarKind::Disk => u * u + v * v <= 1.0,
         };
-        inside.then_some(PrimHit { t, u, v })
+        inside.then_some(PrimHit { t, u, v, inner: 0 })
     }
 }
 

@@ -85,6 +85,9 @@ pub struct PrimHit {
     pub t: f32,
     pub u: f32,
     pub v: f32,
+    /// For an instance: the primitive of its group that the ray hit (a name for the group's
+    /// `Bvh::primitive`); 0 for every other primitive.
+    pub inner: u32,
 }
 
 /// What the BVH needs of a primitive.

@@ -51,7 +51,7 @@ impl Sphere {
         } else {
             return None;
         };
-        Some(PrimHit { t, u: 0.0, v: 0.0 })
+        Some(PrimHit { t, u: 0.0, v: 0.0, inner: 0 })
     }
 }
 

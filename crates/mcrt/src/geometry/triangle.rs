@@ -121,7 +121,7 @@ impl Triangle {
         if !(t >= t_min && t <= t_max) {
             return None;
         }
-        Some(PrimHit { t, u: v * inv, v: w * inv })
+        Some(PrimHit { t, u: v * inv, v: w * inv, inner: 0 })
     }
 }
 

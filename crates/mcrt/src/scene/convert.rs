@@ -26,6 +26,13 @@ pub fn to_toml(d: &SceneDesc, dir: &Path) -> String {
         }
         root.insert("materials".into(), T::Table(m));
     }
+    if !d.groups.is_empty() {
+        let mut g = Table::new();
+        for o in &d.groups {
+            g.insert(o.id.clone().unwrap_or_default(), T::Table(object(o, dir)));
+        }
+        root.insert("groups".into(), T::Table(g));
+    }
     for (key, list) in [("shapes", &d.shapes), ("lights", &d.lights)] {
         if !list.is_empty() {
             root.insert(key.into(), T::Array(list.iter().map(|o| T::Table(object(o, dir))).collect()));
@@ -55,6 +62,8 @@ fn entry(key: &str, v: &Value, dir: &Path) -> T {
     match v {
         _ if key == "file" => relative(v, dir),
         Value::Table(entries) => T::Table(entries.iter().map(|(k, i)| (k.clone(), entry(k, &i.value, dir))).collect()),
+        // (the shapes of a group: tables in a list)
+        Value::List(items) => T::Array(items.iter().map(|i| entry("", &i.value, dir)).collect()),
         other => value(other),
     }
 }

@@ -147,6 +147,7 @@ impl SceneDesc {
             integrator: None,
             materials: Vec::new(),
             shapes: Vec::new(),
+            groups: Vec::new(),
             lights: Vec::new(),
             background: None,
             files: Vec::new(),
@@ -167,6 +168,9 @@ pub struct SceneDesc {
     /// Each with its name as id, in the order of the names.
     pub materials: Vec<Object>,
     pub shapes: Vec<Object>,
+    /// Shape groups, each with its name as id and its `shapes` (a list of shape tables),
+    /// placed by the shapes of kind `instance`.
+    pub groups: Vec<Object>,
     pub lights: Vec<Object>,
     /// The environment: a `constant` (radiance) or an `envmap` (file, scale) emitter.
     pub background: Option<Object>,

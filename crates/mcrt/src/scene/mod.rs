@@ -17,7 +17,7 @@ pub mod load;
 
 pub use build::{load_scene, load_scene_with, load_scene_within, LoadOptions, SceneSource};
 
-use crate::accel::{Accel, Bvh, PrimRef};
+use crate::accel::{Accel, Bvh, Hit, Instance, PrimRef};
 use crate::bsdf::{Bsdf, Material};
 use crate::camera::Camera;
 use crate::film::Filter;
@@ -61,6 +61,9 @@ pub struct Scene {
     /// Whether images keep an alpha channel (`pixel_format = "rgba"`).
     pub alpha: bool,
     pub accel: Bvh<Prim>,
+    /// The instances of shape groups, in a BVH of their own over the groups' shared BVHs
+    /// (`None` for a scene without instances: its rays pay nothing for them).
+    pub instances: Option<Bvh<Instance>>,
     pub shapes: Vec<ShapeInfo>,
     pub meshes: Vec<Mesh>,
     pub materials: Vec<Material>,
@@ -125,7 +128,7 @@ impl Scene {
 
     #[inline(always)]
     pub fn occluded(&self, ray: &Ray) -> bool {
-        self.accel.occluded(ray)
+        self.accel.occluded(ray) || self.instances.as_ref().is_some_and(|i| i.occluded(ray))
     }
 
     /// The shadow ray from `si` towards `wi`, to the light point `p` with normal `n` (zero for
@@ -145,7 +148,36 @@ impl Scene {
     /// only callers, and a call here measurably costs.)
     #[inline(always)]
     pub fn intersect(&self, ray: &Ray) -> Option<SurfaceInteraction> {
-        let h = self.accel.intersect(ray)?;
+        let h = self.accel.intersect(ray);
+        if let Some(top) = &self.instances {
+            let nearer = Ray { t_max: h.map_or(ray.t_max, |h| h.hit.t), ..*ray };
+            if let Some(hi) = top.intersect(&nearer) {
+                return Some(self.at_instance(top, hi, ray));
+            }
+        }
+        let h = h?;
+        let (p, ng, frame, uv, shape) = self.surface(&self.accel, h, ray);
+        Some(SurfaceInteraction { p, ng, frame, uv, t: h.hit.t, shape, prim: h.prim })
+    }
+
+    /// The surface an instance shows where `ray` hits it: found in the group's space, its
+    /// normals carried back by the inverse transpose (as Mitsuba's instances carry them).
+    #[inline(never)]
+    fn at_instance(&self, top: &Bvh<Instance>, hi: Hit, ray: &Ray) -> SurfaceInteraction {
+        let PrimRef::Other(inst) = top.primitive(hi.prim) else { unreachable!("instances are not triangles") };
+        let local = inst.local_ray(ray.o, ray.d, ray.t_min, ray.t_max);
+        let inner = Hit { prim: hi.hit.inner, hit: crate::geometry::PrimHit { inner: 0, ..hi.hit } };
+        let (_, ng, frame, uv, shape) = self.surface(&inst.blas, inner, &local);
+        let t = &inst.to_world;
+        let ng = t.normal(ng).normalize();
+        let ns = t.normal(frame.n).normalize();
+        SurfaceInteraction { p: ray.at(hi.hit.t), ng, frame: Frame::from_normal(ns), uv, t: hi.hit.t, shape, prim: hi.prim }
+    }
+
+    /// Position, geometric normal, shading frame, texture coordinates and shape of the hit
+    /// `h` of `ray` on a primitive of `bvh`.
+    #[inline(always)]
+    fn surface(&self, bvh: &Bvh<Prim>, h: Hit, ray: &Ray) -> (Vec3, Vec3, Frame, Vec2, u32) {
         let triangle = |t: &Triangle| {
             let (b1, b2) = (h.hit.u, h.hit.v);
             let p = t.point(b1, b2);
@@ -164,7 +196,7 @@ impl Scene {
                 None => (p, ng, Frame::from_normal(ng), uv, t.shape),
             }
         };
-        let (p, ng, frame, uv, shape) = match self.accel.primitive(h.prim) {
+        match bvh.primitive(h.prim) {
             PrimRef::Triangle(t) => triangle(&t),
             PrimRef::Other(Prim::Triangle(t)) => triangle(t),
             PrimRef::Other(Prim::Sphere(s)) => {
@@ -184,8 +216,7 @@ impl Scene {
                 let st = Vec2::new(h.hit.u, h.hit.v);
                 (q.point(st), q.n, q.frame, q.tex_uv(st), q.shape)
             }
-        };
-        Some(SurfaceInteraction { p, ng, frame, uv, t: h.hit.t, shape, prim: h.prim })
+        }
     }
 
     /// Radius of the bounding sphere of the scene's geometry.

@@ -12,6 +12,7 @@ mod cornell_agreement;
 mod filters;
 mod furnace;
 mod fuzz_regressions;
+mod instancing;
 mod lights;
 mod mc_lab;
 mod mesh_ply;

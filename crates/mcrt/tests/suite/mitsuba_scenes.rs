@@ -131,3 +131,8 @@ fn defaults_includes_refs_and_an_emitter_without_a_bsdf_match_mitsuba() {
 fn cylinders_placed_stretched_flipped_and_emitting_match_mitsuba() {
     check("cylinders");
 }
+
+#[test]
+fn instances_of_a_shapegroup_match_mitsuba() {
+    check("instances");
+}

@@ -124,7 +124,7 @@ impl Tri4 {
                 best = l;
             }
         }
-        Some((best, PrimHit { t: t[best], u: v[best] * inv[best], v: w[best] * inv[best] }))
+        Some((best, PrimHit { t: t[best], u: v[best] * inv[best], v: w[best] * inv[best], inner: 0 }))
     }
 }
 

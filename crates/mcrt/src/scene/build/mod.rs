@@ -22,18 +22,19 @@ pub mod shape;
 pub mod texture;
 pub mod transform;
 
-use super::desc::{Object, SceneDesc, Value};
+use super::desc::{Object, Origin, SceneDesc, Value};
 use super::load::xml::XmlOptions;
 use super::load::Source;
 use super::{builtin, IntegratorSpec, Scene, ShapeInfo};
-use crate::accel::Bvh;
+use crate::accel::{Bvh, Instance};
 use crate::bsdf::{Bsdf, Diffuse, Material};
 use crate::error::Error;
 use crate::geometry::Prim;
 use crate::light::{Light, LightSelection, LightSelector};
-use crate::math::{Aabb, Rgb};
+use crate::math::{Aabb, Rgb, Transform};
 use std::collections::BTreeMap;
 use std::path::Path;
+use std::sync::Arc;
 
 /// Largest film side accepted.
 pub const MAX_RESOLUTION: i64 = 16384;
@@ -139,63 +140,62 @@ pub fn build(d: SceneDesc, src: &Source, opt: &LoadOptions) -> Result<Scene, Err
     materials.push(Material::constant(Bsdf::Diffuse(Diffuse { reflectance: Rgb::splat(0.5) })));
 
     let mut prims: Vec<Prim> = Vec::new();
-    let mut shapes = Vec::with_capacity(d.shapes.len());
-    let mut meshes = Vec::new();
-    let mut lights = Vec::new();
-    let mut geo = shape::Geo {
-        dir: src.dir.clone(),
-        max_memory: opt.max_memory,
-        files: std::mem::take(&mut textures.files),
-        to_world: crate::math::Transform::IDENTITY,
-        flip: false,
-        shape: 0,
+    let mut b = Shapes {
+        shapes: Vec::with_capacity(d.shapes.len()),
+        meshes: Vec::new(),
+        lights: Vec::new(),
+        geo: shape::Geo {
+            dir: src.dir.clone(),
+            max_memory: opt.max_memory,
+            files: std::mem::take(&mut textures.files),
+            to_world: crate::math::Transform::IDENTITY,
+            flip: false,
+            shape: 0,
+        },
+        by_name: &by_name,
+        default_material,
     };
-    for (i, obj) in d.shapes.iter().enumerate() {
-        geo.shape = i as u32;
-        let (a, g) = shape::shape(obj, &mut geo)?;
-        let material = match a.str("material") {
-            None => default_material,
-            Some(m) => match by_name.get(m) {
-                Some(&k) => k,
-                None => {
-                    let known: Vec<&str> = by_name.keys().copied().collect();
-                    let known = if known.is_empty() { "none".into() } else { known.join(", ") };
-                    return a.err("material", format!("unknown material `{m}`; defined: {known}"));
-                }
-            },
-        };
-        let mut info = ShapeInfo {
-            name: a.str("name").map_or_else(|| format!("shape{i}"), str::to_string),
-            material,
-            light: None,
-            mesh: None,
-            sphere_frame: match g.area {
-                // the rotation of the transform: its linear part over the (uniform) scale
-                crate::light::AreaShape::Sphere(_) => {
-                    let l = glam::Mat3::from_mat4(geo.to_world.m);
-                    (l * (1.0 / l.x_axis.length())).transpose()
-                }
-                _ => glam::Mat3::IDENTITY,
-            },
-            flip: g.flip_at_hit,
-        };
-        prims.extend(g.prims);
-        if let Some(m) = g.mesh {
-            if m.normals.is_some() || m.uvs.is_some() {
-                info.mesh = Some(meshes.len() as u32);
-            }
-            meshes.push(m);
-        }
-        if let Some(e) = a.object("emitter") {
-            let mut host = shape::Host { area: Some(g.area), shape: geo.shape, flip: info.flip };
-            info.light = Some(lights.len() as u32);
-            lights.push(Light::Area(shape::emitter(e, &mut host)?));
-        }
-        shapes.push(info);
-        if prims.len() > MAX_TRIANGLES {
-            return Err(obj.origin.error(format!("the scene has more than {MAX_TRIANGLES} primitives")));
+    // instances wait for their groups: (group name, placement, the instance's arguments' place)
+    let mut pending = Vec::new();
+    for obj in &d.shapes {
+        if let Some(inst) = b.add(obj, &mut prims, false)? {
+            pending.push(inst);
         }
     }
+    // each group's shapes into a BVH of their own, shared by its instances
+    let mut groups: BTreeMap<&str, (u32, Arc<Bvh<Prim>>)> = BTreeMap::new();
+    for (gi, g) in d.groups.iter().enumerate() {
+        let name = g.id.as_deref().unwrap_or_default();
+        let list = match g.param("shapes").map(|p| (&p.value, &p.origin)) {
+            Some((Value::List(items), at)) => items.iter().enumerate().map(|(j, it)| (j, it, at)).collect::<Vec<_>>(),
+            Some((v, at)) => return Err(at.error(format!("invalid type: {}, expected an array of shape tables", v.describe()))),
+            None => return Err(g.origin.error("a shape group needs `shapes`")),
+        };
+        let mut group_prims = Vec::new();
+        for (j, it, at) in list {
+            let Value::Table(t) = &it.value else { return Err(param::element(at, j, it).error("expected a shape table")) };
+            let obj = Object::from_entries(t.clone(), param::element(at, j, it))?;
+            b.add(&obj, &mut group_prims, true)?;
+        }
+        if group_prims.is_empty() {
+            return Err(g.origin.error(format!("shape group `{name}` has no shapes")));
+        }
+        groups.insert(name, (gi as u32, Arc::new(Bvh::build(group_prims))));
+    }
+    let mut instances = Vec::with_capacity(pending.len());
+    for (name, to_world, at) in pending {
+        let Some((gi, blas)) = groups.get(name.as_str()) else {
+            let known: Vec<&str> = groups.keys().copied().collect();
+            let known = if known.is_empty() { "none".into() } else { known.join(", ") };
+            return Err(at.error(format!("unknown shape group `{name}`; defined: {known}")));
+        };
+        instances.push(Instance::new(blas.clone(), *gi, to_world));
+    }
+    if instances.len() > MAX_TRIANGLES {
+        return Err(Error::Invalid(format!("the scene has more than {MAX_TRIANGLES} instances")));
+    }
+    let Shapes { shapes, meshes, mut lights, geo, .. } = b;
+    let mut geo = geo;
 
     for l in &d.lights {
         lights.push(light::light(l)?);
@@ -213,10 +213,14 @@ pub fn build(d: SceneDesc, src: &Source, opt: &LoadOptions) -> Result<Scene, Err
     for p in &prims {
         bounds = bounds.union(&crate::geometry::Primitive::bounds(p));
     }
+    for i in &instances {
+        bounds = bounds.union(&i.bounds);
+    }
     let radius = if bounds.is_empty() { 1.0 } else { 0.5 * bounds.extent().length() };
     let selectors =
         [LightSelector::new(&lights, LightSelection::Uniform, radius), LightSelector::new(&lights, LightSelection::Power, radius)];
     let accel = Bvh::build(prims);
+    let instances = (!instances.is_empty()).then(|| Bvh::build(instances));
     // eight bytes per word, folded in place (no copy of the text)
     let source_hash = src.text.as_bytes().chunks(8).fold(src.text.len() as u64, |h, c| {
         let mut w = [0u8; 8];
@@ -233,6 +237,7 @@ pub fn build(d: SceneDesc, src: &Source, opt: &LoadOptions) -> Result<Scene, Err
         filter: spec.filter,
         alpha: spec.alpha,
         accel,
+        instances,
         shapes,
         meshes,
         materials,
@@ -247,6 +252,98 @@ pub fn build(d: SceneDesc, src: &Source, opt: &LoadOptions) -> Result<Scene, Err
         files: files.read,
         warnings: d.warnings.clone(),
     })
+}
+
+/// The shapes built so far and what they refer to.
+struct Shapes<'a> {
+    shapes: Vec<ShapeInfo>,
+    meshes: Vec<crate::geometry::Mesh>,
+    lights: Vec<Light>,
+    geo: shape::Geo,
+    by_name: &'a BTreeMap<&'a str, u32>,
+    default_material: u32,
+}
+
+impl Shapes<'_> {
+    /// Builds the shape `obj` into `prims` (and its info, mesh and emitter beside the
+    /// others); an instance is returned instead, to be placed once the groups are built.
+    /// `in_group`: the shape belongs to a shape group, which may hold neither emitters nor
+    /// instances (as in Mitsuba).
+    fn add(&mut self, obj: &Object, prims: &mut Vec<Prim>, in_group: bool) -> Result<Option<(String, Transform, Origin)>, Error> {
+        let i = self.shapes.len();
+        self.geo.shape = i as u32;
+        let (a, g) = shape::shape(obj, &mut self.geo)?;
+        if let Some(group) = g.instance {
+            if in_group {
+                return Err(obj.origin.error("a shape group cannot hold an instance"));
+            }
+            for k in ["material", "emitter"] {
+                if a.given(k).is_some() {
+                    return a.err(k, "an instance takes its materials from its group's shapes and cannot emit");
+                }
+            }
+            let to_world = self.geo.to_world;
+            if to_world.determinant().abs() < 1e-12 || !to_world.inv.is_finite() {
+                return a.err("to_world", "an instance's transform must be invertible");
+            }
+            // a placeholder keeps shape indices those of the description
+            self.shapes.push(ShapeInfo {
+                name: a.str("name").map_or_else(|| format!("shape{i}"), str::to_string),
+                material: self.default_material,
+                light: None,
+                mesh: None,
+                sphere_frame: glam::Mat3::IDENTITY,
+                flip: false,
+            });
+            return Ok(Some((group, to_world, a.origin("group"))));
+        }
+        let material = match a.str("material") {
+            None => self.default_material,
+            Some(m) => match self.by_name.get(m) {
+                Some(&k) => k,
+                None => {
+                    let known: Vec<&str> = self.by_name.keys().copied().collect();
+                    let known = if known.is_empty() { "none".into() } else { known.join(", ") };
+                    return a.err("material", format!("unknown material `{m}`; defined: {known}"));
+                }
+            },
+        };
+        let mut info = ShapeInfo {
+            name: a.str("name").map_or_else(|| format!("shape{i}"), str::to_string),
+            material,
+            light: None,
+            mesh: None,
+            sphere_frame: match g.area {
+                // the rotation of the transform: its linear part over the (uniform) scale
+                crate::light::AreaShape::Sphere(_) => {
+                    let l = glam::Mat3::from_mat4(self.geo.to_world.m);
+                    (l * (1.0 / l.x_axis.length())).transpose()
+                }
+                _ => glam::Mat3::IDENTITY,
+            },
+            flip: g.flip_at_hit,
+        };
+        prims.extend(g.prims);
+        if let Some(m) = g.mesh {
+            if m.normals.is_some() || m.uvs.is_some() {
+                info.mesh = Some(self.meshes.len() as u32);
+            }
+            self.meshes.push(m);
+        }
+        if let Some(e) = a.object("emitter") {
+            if in_group {
+                return a.err("emitter", "a shape in a shape group cannot emit (instanced emitters are not supported, as in Mitsuba)");
+            }
+            let mut host = shape::Host { area: Some(g.area), shape: self.geo.shape, flip: info.flip };
+            info.light = Some(self.lights.len() as u32);
+            self.lights.push(Light::Area(shape::emitter(e, &mut host)?));
+        }
+        self.shapes.push(info);
+        if prims.len() > MAX_TRIANGLES {
+            return Err(obj.origin.error(format!("the scene has more than {MAX_TRIANGLES} primitives")));
+        }
+        Ok(None)
+    }
 }
 
 /// The `[integrator]` object as data, with the place of each entry in the order written,

@@ -56,6 +56,8 @@ pub struct Geometry {
     pub mesh: Option<Mesh>,
     /// The orientation is applied where the surface is shaded (spheres), not in the prims.
     pub flip_at_hit: bool,
+    /// For an instance: the name of its shape group (and no primitives of its own).
+    pub instance: Option<String>,
 }
 
 /// Every kind of shape.
@@ -63,6 +65,14 @@ pub const SHAPES: &[KindDef<Geometry, Geo>] = &[
     KindDef { name: "rectangle", params: &[], build: |a, g| planar(a, g, PlanarKind::Rectangle) },
     KindDef { name: "disk", params: &[], build: |a, g| planar(a, g, PlanarKind::Disk) },
     KindDef { name: "cube", params: &[], build: cube },
+    KindDef {
+        name: "instance",
+        params: &[Param::new("group", Ty::Ref, Required)],
+        build: |a, _| {
+            let none = AreaShape::Mesh { triangles: Vec::new(), by_area: None };
+            Ok(Geometry { prims: Vec::new(), area: none, mesh: None, flip_at_hit: false, instance: a.str("group").map(str::to_string) })
+        },
+    },
     KindDef {
         name: "cylinder",
         params: &[
@@ -123,7 +133,7 @@ fn planar(a: &Args, g: &mut Geo, kind: PlanarKind) -> Result<Geometry, Error> {
     if g.flip {
         p.flip();
     }
-    Ok(Geometry { prims: vec![Prim::Planar(Box::new(p))], area: AreaShape::Planar(p), mesh: None, flip_at_hit: false })
+    Ok(Geometry { prims: vec![Prim::Planar(Box::new(p))], area: AreaShape::Planar(p), mesh: None, flip_at_hit: false, instance: None })
 }
 
 /// Six parallelograms: the surface of Mitsuba's twelve-triangle cube, with half the
@@ -148,7 +158,7 @@ fn cube(a: &Args, g: &mut Geo) -> Result<Geometry, Error> {
         return a.err("to_world", "the transform gives the cube no finite area");
     };
     let prims = faces.iter().map(|f| Prim::Planar(Box::new(*f))).collect();
-    Ok(Geometry { prims, area: AreaShape::Faces { faces, by_area }, mesh: None, flip_at_hit: false })
+    Ok(Geometry { prims, area: AreaShape::Faces { faces, by_area }, mesh: None, flip_at_hit: false, instance: None })
 }
 
 fn sphere(a: &Args, g: &mut Geo) -> Result<Geometry, Error> {
@@ -156,7 +166,7 @@ fn sphere(a: &Args, g: &mut Geo) -> Result<Geometry, Error> {
         return a.err("to_world", "a sphere's transform must be a similarity (rotation, uniform scale, translation)");
     };
     let s = Sphere { center: g.to_world.point(a.vec3("center")), radius: a.float("radius") * scale, shape: g.shape };
-    Ok(Geometry { prims: vec![Prim::Sphere(s)], area: AreaShape::Sphere(s), mesh: None, flip_at_hit: g.flip })
+    Ok(Geometry { prims: vec![Prim::Sphere(s)], area: AreaShape::Sphere(s), mesh: None, flip_at_hit: g.flip, instance: None })
 }
 
 /// Mitsuba's cylinder: the unit tube about local z from 0 to 1, placed by `p0`, `p1` and
@@ -176,7 +186,7 @@ fn cylinder(a: &Args, g: &mut Geo) -> Result<Geometry, Error> {
         return a.err("to_world", "a cylinder's transform must keep its section a circle (no shear, no unequal scale across the axis)");
     }
     let c = Cylinder { base: t.point(p0), axis: axis.normalize(), x: x / rx, y: y / ry, length: axis.length(), radius: rx, shape: g.shape };
-    Ok(Geometry { prims: vec![Prim::Cylinder(Box::new(c))], area: AreaShape::Cylinder(c), mesh: None, flip_at_hit: g.flip })
+    Ok(Geometry { prims: vec![Prim::Cylinder(Box::new(c))], area: AreaShape::Cylinder(c), mesh: None, flip_at_hit: g.flip, instance: None })
 }
 
 /// The path of the shape's `file`, which must exist.
@@ -265,7 +275,7 @@ fn mesh_geometry(mut mesh: Mesh, g: &Geo) -> Geometry {
     let prims = triangles.iter().map(|t| Prim::Triangle(*t)).collect();
     // None for an all-degenerate mesh: zero area, which the emitter check rejects
     let by_area = Distribution1D::new(&areas);
-    Geometry { prims, area: AreaShape::Mesh { triangles, by_area }, mesh: Some(mesh), flip_at_hit: false }
+    Geometry { prims, area: AreaShape::Mesh { triangles, by_area }, mesh: Some(mesh), flip_at_hit: false, instance: None }
 }
 
 /// The shape `obj` describes, with its arguments (for the common parameters).

@@ -196,7 +196,7 @@ impl Lines {
 }
 
 /// The top-level keys of the format, in the order messages list them.
-const TOP_LEVEL: &[&str] = &["name", "camera", "film", "sampler", "integrator", "materials", "shapes", "lights", "background"];
+const TOP_LEVEL: &[&str] = &["name", "camera", "film", "sampler", "integrator", "materials", "groups", "shapes", "lights", "background"];
 
 /// The parsed document into the scene description.
 fn convert(root: Node, file: &str, text: &str) -> Result<SceneDesc, Error> {
@@ -224,6 +224,13 @@ fn convert(root: Node, file: &str, text: &str) -> Result<SceneDesc, Error> {
                     let mut obj = object(m.clone(), origin.child(&name, m.line))?;
                     obj.id = Some(name);
                     d.materials.push(obj);
+                }
+            }
+            "groups" => {
+                for (name, g) in entries(it, &origin)? {
+                    let mut obj = object(g.clone(), origin.child(&name, g.line))?;
+                    obj.id = Some(name);
+                    d.groups.push(obj);
                 }
             }
             "shapes" | "lights" => {

@@ -293,6 +293,11 @@ impl<'r> Mapper<'r> {
                     m.id = Some(id);
                     self.desc.materials.push(m);
                 }
+                "shape" if o.kind == "shapegroup" => {
+                    let g = self.group(o, &format!("shape[{shapes}]"))?;
+                    shapes += 1;
+                    self.desc.groups.push(g);
+                }
                 "shape" => {
                     let s = self.shape(o, &format!("shape[{shapes}]"))?;
                     shapes += 1;
@@ -705,8 +710,68 @@ impl<'r> Mapper<'r> {
         }
     }
 
+    /// A `shapegroup`: its shapes, as the description's group of that id (placed by
+    /// `instance` shapes, drawn only through them).
+    fn group(&mut self, o: &Obj, field: &str) -> Result<Object, Error> {
+        let Some(id) = o.id.clone() else { return Err(o.error_at(o.line, field.to_string(), "a shapegroup needs an `id`")) };
+        let mut p = Props::new(o, field);
+        let mut list = Vec::new();
+        for n in p.children() {
+            match &n.prop {
+                Prop::Object(c) if c.tag == "shape" && c.kind != "shapegroup" && c.kind != "instance" => {
+                    for s in self.shape(c, &format!("{field}.shape[{}]", list.len()))? {
+                        let mut entries = Vec::with_capacity(s.params.len() + 1);
+                        if let Some(k) = &s.kind {
+                            entries.push(("type".to_string(), Item { value: Value::Str(k.name.clone()), line: k.origin.line }));
+                        }
+                        entries.extend(s.params.into_iter().map(|q| (q.name, Item { value: q.value, line: q.origin.line })));
+                        list.push(Item { value: Value::Table(entries), line: c.line });
+                    }
+                }
+                Prop::Object(c) => {
+                    return Err(c.error_at(
+                        c.line,
+                        field.to_string(),
+                        format!("unexpected {} in a shapegroup (shapes only, no groups or instances)", c.shown()),
+                    ))
+                }
+                _ => return Err(p.err(n.line, field, "unexpected reference in a shapegroup")),
+            }
+        }
+        p.finish(self)?;
+        let mut g = Object {
+            id: Some(id),
+            kind: None,
+            params: Vec::new(),
+            origin: Origin { file: o.file.clone(), line: o.line, field: field.to_string() },
+        };
+        param(&mut g, "shapes", Value::List(list));
+        Ok(g)
+    }
+
+    /// An `instance`: the group its `<ref>` names, placed by its `to_world`.
+    fn instance(&mut self, o: &Obj, field: &str) -> Result<Vec<Object>, Error> {
+        let mut p = Props::new(o, field);
+        let mut out = object("instance", p.here());
+        p.pass("to_world", "to_world", &mut out)?;
+        let kids = p.children();
+        let [n] = kids.as_slice() else { return Err(p.err(o.line, "ref", "an instance takes exactly one <ref> to a shapegroup")) };
+        let Prop::Ref(id) = &n.prop else { return Err(p.err(n.line, "ref", "an instance takes a <ref> to a shapegroup")) };
+        match self.ids.iter().find(|(k, _)| k == id) {
+            Some((_, g)) if g.tag == "shape" && g.kind == "shapegroup" => {}
+            Some((_, g)) => return Err(p.err(n.line, "ref", format!("`{id}` is {}, not a shapegroup", g.shown()))),
+            None => return Err(p.err(n.line, "ref", format!("no object has id `{id}`"))),
+        }
+        out.params.push(Param { name: "group".into(), value: Value::Ref(id.clone()), origin: p.origin("ref", n.line) });
+        p.finish(self)?;
+        Ok(vec![out])
+    }
+
     /// The shapes `o` describes (none when it is left out).
     fn shape(&mut self, o: &Obj, field: &str) -> Result<Vec<Object>, Error> {
+        if o.kind == "instance" {
+            return self.instance(o, field);
+        }
         let mut p = Props::new(o, field);
         let mut out = object(&o.kind, p.here());
         match o.kind.as_str() {
@@ -740,7 +805,7 @@ impl<'r> Mapper<'r> {
                 return Err(self.unsupported(
                     o,
                     field,
-                    &format!("shape `{k}` is not supported yet; supported: obj, ply, serialized, sphere, rectangle, disk, cube, cylinder"),
+                    &format!("shape `{k}` is not supported yet; supported: obj, ply, serialized, sphere, rectangle, disk, cube, cylinder, shapegroup, instance"),
                 ));
             }
         }
