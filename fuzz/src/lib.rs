@@ -1,7 +1,7 @@
 //! Shared pieces of the fuzz targets: the folder of small valid files that scene text may
 //! refer to, and the checks every error must pass.
 
-use mcrt::image::{write_image, ImageLayers};
+use mcrt::image::{write_image, write_png_rgb8, ImageLayers};
 use std::path::Path;
 use std::sync::OnceLock;
 
@@ -18,6 +18,8 @@ pub fn assets() -> &'static Path {
         let rgb: Vec<f32> = (0..24).map(|i| 0.1 * (i % 7) as f32).collect();
         let img = ImageLayers { width: 4, height: 2, rgb: &rgb, extra: vec![], mono: vec![], exposure: 0.0 };
         write_image(&p.join("sky.exr"), &img).expect("write sky.exr");
+        // a 2 x 2 PNG for bitmap textures
+        write_png_rgb8(&p.join("tex.png"), 2, 2, vec![0, 0, 0, 255, 0, 0, 0, 255, 0, 255, 255, 255]).expect("write tex.png");
         dir
     })
     .path()

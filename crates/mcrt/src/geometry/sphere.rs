@@ -3,6 +3,14 @@
 use super::prim::{PrimHit, RayPre};
 use crate::math::{Aabb, Vec3};
 
+/// Mitsuba's texture coordinates of the unit direction `d` (in the sphere's own frame): the
+/// azimuth `atan2(y, x)` over 2π in `[0, 1)`, and the polar angle `acos(z)` over π.
+#[inline]
+pub fn sphere_uv(d: Vec3) -> crate::math::Vec2 {
+    let u = d.y.atan2(d.x) * (0.5 * std::f32::consts::FRAC_1_PI);
+    crate::math::Vec2::new(if u < 0.0 { u + 1.0 } else { u }, d.z.clamp(-1.0, 1.0).acos() * std::f32::consts::FRAC_1_PI)
+}
+
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Sphere {
     pub center: Vec3,

@@ -154,7 +154,7 @@ pub fn emission(scene: &Scene, ray: &Ray, hit: Option<&SurfaceInteraction>) -> O
     match hit {
         Some(si) => {
             let k = scene.shapes[si.shape as usize].light? as usize;
-            (si.ng.dot(ray.d) < 0.0).then(|| Emission { le: scene.area_radiance(k as u32), light: k, p: si.p, n: si.ng })
+            (si.ng.dot(ray.d) < 0.0).then(|| Emission { le: scene.area_radiance(k as u32, si.uv), light: k, p: si.p, n: si.ng })
         }
         None => {
             let k = scene.background?;

@@ -14,9 +14,11 @@
 //! ```
 
 use super::LightSample;
+use crate::geometry::sphere::sphere_uv;
 use crate::geometry::{Cylinder, Planar, PlanarKind, Sphere, Triangle};
 use crate::math::{Rgb, Vec2, Vec3};
 use crate::sampling::{warp, Distribution1D};
+use crate::texture::Texture;
 use std::f32::consts::PI;
 
 /// The geometry an area light samples points on.
@@ -101,6 +103,46 @@ fn sample_faces(faces: &[Planar], by_area: &Distribution1D, u: Vec2) -> (Vec3, V
     (f.point(2.0 * Vec2::new(ux, u.y) - Vec2::ONE), f.n)
 }
 
+/// Radiance that varies over an emitter: a texture looked up at the texture coordinates of
+/// the point (as the shape defines them when it is hit), with what sampled points need to
+/// find theirs.
+#[derive(Clone, Debug)]
+pub struct RadianceTexture {
+    pub texture: Texture,
+    /// For a sphere: the rotation from world to its own frame.
+    pub sphere_frame: glam::Mat3,
+    /// For a mesh with texture coordinates: those of each triangle's corners.
+    pub triangle_uvs: Option<Vec<[Vec2; 3]>>,
+}
+
+impl AreaShape {
+    /// The texture coordinates of the point `sample_area(u)` gives (`y`), found from the same
+    /// numbers.
+    fn sample_uv(&self, u: Vec2, y: Vec3, t: &RadianceTexture) -> Vec2 {
+        match self {
+            AreaShape::Planar(p) => p.tex_uv(match p.kind {
+                PlanarKind::Rectangle => 2.0 * u - Vec2::ONE,
+                PlanarKind::Disk => warp::square_to_uniform_disk_concentric(u),
+            }),
+            AreaShape::Sphere(s) => sphere_uv(t.sphere_frame * ((y - s.center) / s.radius)),
+            AreaShape::Cylinder(c) => c.uv(y),
+            AreaShape::Mesh { by_area: Some(by_area), .. } => {
+                let (i, _, ux) = by_area.sample(u.x);
+                let b = warp::square_to_uniform_triangle(Vec2::new(ux, u.y));
+                match &t.triangle_uvs {
+                    Some(uvs) => uvs[i][0] * (1.0 - b.x - b.y) + uvs[i][1] * b.x + uvs[i][2] * b.y,
+                    None => b,
+                }
+            }
+            AreaShape::Mesh { by_area: None, .. } => Vec2::ZERO,
+            AreaShape::Faces { faces, by_area } => {
+                let (i, _, ux) = by_area.sample(u.x);
+                faces[i].tex_uv(2.0 * Vec2::new(ux, u.y) - Vec2::ONE)
+            }
+        }
+    }
+}
+
 /// How an area light picks its sample points.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub enum EmitterSampling {
@@ -114,7 +156,10 @@ pub enum EmitterSampling {
 #[derive(Clone, Debug)]
 pub struct AreaLight {
     pub shape: AreaShape,
+    /// The radiance; with a texture, its greatest value in each channel.
     pub radiance: Rgb,
+    /// Radiance that varies over the surface (`None`: `radiance` everywhere).
+    pub texture: Option<Box<RadianceTexture>>,
     pub sampling: EmitterSampling,
     /// The front side is the inside (spheres with `flip_normals`).
     pub flip: bool,
@@ -126,7 +171,16 @@ pub struct AreaLight {
 impl AreaLight {
     pub fn new(shape: AreaShape, radiance: Rgb, shape_index: u32) -> Self {
         let area = shape.area();
-        AreaLight { shape, radiance, sampling: EmitterSampling::Area, flip: false, shape_index, area }
+        AreaLight { shape, radiance, texture: None, sampling: EmitterSampling::Area, flip: false, shape_index, area }
+    }
+
+    /// The radiance at a point with texture coordinates `uv`.
+    #[inline]
+    pub fn radiance_at(&self, uv: Vec2) -> Rgb {
+        match &self.texture {
+            None => self.radiance,
+            Some(t) => t.texture.eval(uv),
+        }
     }
 
     /// Sampling by solid angle; only spheres support it (else `None`).
@@ -181,6 +235,10 @@ impl AreaLight {
         }
         let (y, n) = self.shape.sample_area(u);
         let n = if self.flip { -n } else { n };
+        let li = match &self.texture {
+            None => self.radiance,
+            Some(t) => t.texture.eval(self.shape.sample_uv(u, y, t)),
+        };
         let d = y - x;
         let dist2 = d.length_squared();
         if dist2 <= 0.0 {
@@ -196,7 +254,7 @@ impl AreaLight {
         let wi = d / dist;
         // dist² / (cos_y area)
         let pdf = dist2 * dist / (nd * self.area);
-        Some(LightSample { wi, dist, p: y, n, li: self.radiance, pdf, is_delta: false })
+        Some(LightSample { wi, dist, p: y, n, li, pdf, is_delta: false })
     }
 
     /// Solid-angle sampling of a sphere seen from `x` (outside it): uniform in the cone of
@@ -216,7 +274,11 @@ impl AreaLight {
         let y = x + wi * t;
         let n = (y - s.center).normalize();
         let pdf = 1.0 / (2.0 * PI * one_minus);
-        Some(LightSample { wi, dist: t, p: y, n, li: self.radiance, pdf, is_delta: false })
+        let li = match &self.texture {
+            None => self.radiance,
+            Some(tex) => tex.texture.eval(sphere_uv(tex.sphere_frame * n)),
+        };
+        Some(LightSample { wi, dist: t, p: y, n, li, pdf, is_delta: false })
     }
 
     #[inline]
@@ -235,6 +297,7 @@ impl AreaLight {
 
     /// Flux `π A · mean(Le)` (one-sided Lambertian emitter).
     pub fn power(&self) -> f32 {
-        PI * self.area * self.radiance.mean()
+        let mean = self.texture.as_ref().map_or(self.radiance, |t| t.texture.mean());
+        PI * self.area * mean.mean()
     }
 }

@@ -29,7 +29,7 @@ mod envmap;
 mod point;
 mod select;
 
-pub use area::{AreaLight, AreaShape, EmitterSampling};
+pub use area::{AreaLight, AreaShape, EmitterSampling, RadianceTexture};
 pub use background::ConstantBackground;
 pub use envmap::EnvMap;
 pub use point::PointLight;

@@ -21,6 +21,7 @@ use crate::accel::{Accel, Bvh, Hit, Instance, PrimRef};
 use crate::bsdf::{Bsdf, Material};
 use crate::camera::Camera;
 use crate::film::Filter;
+use crate::geometry::sphere::sphere_uv;
 use crate::geometry::{Mesh, Prim, SurfaceInteraction, Triangle};
 use crate::light::{Light, LightSelection, LightSelector};
 use crate::math::{offset_origin, Aabb, Frame, Ray, Rgb, Vec2, Vec3};
@@ -86,14 +87,6 @@ pub struct Scene {
     pub files: Vec<std::path::PathBuf>,
 }
 
-/// Mitsuba's texture coordinates of the unit direction `d` (local) on a sphere: the azimuth
-/// `atan2(y, x)` over 2π in `[0, 1)`, and the polar angle `acos(z)` over π.
-#[inline]
-pub fn sphere_uv(d: Vec3) -> Vec2 {
-    let u = d.y.atan2(d.x) * (0.5 * std::f32::consts::FRAC_1_PI);
-    Vec2::new(if u < 0.0 { u + 1.0 } else { u }, d.z.clamp(-1.0, 1.0).acos() * std::f32::consts::FRAC_1_PI)
-}
-
 /// Offset of a shadow ray's end before the light sample, relative to its length.
 const SHADOW_EPS: f32 = 1e-4;
 
@@ -109,10 +102,11 @@ impl Scene {
         self.materials[self.shapes[si.shape as usize].material as usize].bsdf_at(si.uv)
     }
 
+    /// The radiance of area light `light` at a point with texture coordinates `uv`.
     #[inline]
-    pub fn area_radiance(&self, light: u32) -> Rgb {
+    pub fn area_radiance(&self, light: u32, uv: Vec2) -> Rgb {
         match &self.lights[light as usize] {
-            Light::Area(a) => a.radiance,
+            Light::Area(a) => a.radiance_at(uv),
             _ => Rgb::BLACK,
         }
     }

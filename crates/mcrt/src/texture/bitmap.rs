@@ -137,6 +137,16 @@ impl Texels {
         self.hi
     }
 
+    /// The mean of the texels.
+    pub fn mean(&self) -> Rgb {
+        let n = self.width * self.height;
+        let sum = (0..n).fold([0f64; 3], |s, i| {
+            let c = self.texel(i);
+            [s[0] + c.r as f64, s[1] + c.g as f64, s[2] + c.b as f64]
+        });
+        Rgb::new((sum[0] / n as f64) as f32, (sum[1] / n as f64) as f32, (sum[2] / n as f64) as f32)
+    }
+
     pub fn range_1(&self) -> (f32, f32) {
         self.lum
     }

@@ -112,6 +112,16 @@ impl Texture {
         }
     }
 
+    /// The mean colour over the unit square of texture coordinates (for a bitmap, of its
+    /// texels; for a checkerboard, of its two colours).
+    pub fn mean(&self) -> Rgb {
+        match self {
+            Texture::Constant(c) => *c,
+            Texture::Bitmap(b) => b.texels.mean(),
+            Texture::Checkerboard(c) => (c.color0 + c.color1) * 0.5,
+        }
+    }
+
     /// Bytes of image data the texture holds (shared data counted in full).
     pub fn bytes(&self) -> usize {
         match self {

@@ -136,3 +136,8 @@ fn cylinders_placed_stretched_flipped_and_emitting_match_mitsuba() {
 fn instances_of_a_shapegroup_match_mitsuba() {
     check("instances");
 }
+
+#[test]
+fn area_lights_with_textured_radiance_on_every_kind_of_shape_match_mitsuba() {
+    check("emitters");
+}

@@ -136,3 +136,52 @@ fn bad_textures_are_refused_with_their_place() {
         assert!(e.contains("materials.m.") && !e.contains('\n'), "{material}: {e}");
     }
 }
+
+/// A textured emitter gives a light sample the radiance the surface shows where a ray along
+/// the sample's direction hits it: the texture coordinates found for a sampled point are
+/// those of the hit, on every kind of shape (each alone in its scene, seen from a point off
+/// every axis).
+#[test]
+fn a_textured_light_samples_the_radiance_its_surface_shows() {
+    use mcrt::light::Light;
+    let dir = tempfile::tempdir().unwrap();
+    let img = image::RgbImage::from_fn(5, 3, |x, y| image::Rgb([(40 * x + 30) as u8, (70 * y + 20) as u8, 200]));
+    img.save(dir.path().join("ramp.png")).unwrap();
+    let radiance = r#"radiance = { type = "bitmap", file = "ramp.png", filter = "nearest", to_uv = [{ scale = [3, 2, 1] }] }"#;
+    let shapes = [
+        "type = \"rectangle\"\nto_world = [{ rotate = { axis = [1, 0.3, 0], angle = 30 } }]",
+        "type = \"disk\"\nto_world = [{ rotate = { axis = [0.2, 1, 0], angle = 20 } }]",
+        "type = \"sphere\"\nradius = 0.8\nto_world = [{ rotate = { axis = [1, 1, 0], angle = 50 } }]",
+        "type = \"cylinder\"\np0 = [0, -0.5, 0]\np1 = [0.2, 0.6, 0.1]\nradius = 0.4",
+        "type = \"cube\"\nto_world = [{ rotate = { axis = [0.3, 1, 0.2], angle = 40 } }, { scale = 0.6 }]",
+        "type = \"mesh\"\nvertices = [[-1, -1, 0], [1, -1, 0.2], [0, 1, -0.1], [1, 1, 0.3]]\nindices = [[0, 1, 2], [1, 3, 2]]",
+    ];
+    let x = Vec3::new(0.7, 0.9, 3.0);
+    for s in shapes {
+        let scene = build(dir.path(), &format!("[[shapes]]\n{s}\nemitter = {{ type = \"area\", {radiance} }}"))
+            .unwrap_or_else(|e| panic!("{s}: {e}"));
+        let Light::Area(light) = &scene.lights[0] else { panic!() };
+        let mut rng = mcrt::sampling::Pcg32::new(9, 2);
+        let mut checked = 0;
+        for _ in 0..2000 {
+            let Some(ls) = light.sample_li(x, Vec2::new(rng.next_f32(), rng.next_f32())) else { continue };
+            let Some(si) = scene.intersect(&Ray::new(x, ls.wi)) else { continue };
+            // the sampled point is the first the ray meets (else another part of the surface
+            // hides it, and shows its own texel)
+            if (si.p - ls.p).length() > 1e-3 {
+                continue;
+            }
+            let seen = scene.area_radiance(0, si.uv);
+            // texel borders: a point within rounding of one may fall either side
+            if seen.to_array().iter().zip(ls.li.to_array()).all(|(a, b)| (a - b).abs() < 1e-6) {
+                checked += 1;
+            } else {
+                let near_border =
+                    (si.uv * Vec2::new(15.0, 6.0)).fract().min_element().min((1.0 - (si.uv * Vec2::new(15.0, 6.0)).fract()).min_element())
+                        < 1e-3;
+                assert!(near_border, "{s}: sampled {:?} at {}, the hit shows {:?} (uv {})", ls.li, ls.p, seen, si.uv);
+            }
+        }
+        assert!(checked > 300, "{s}: only {checked} samples checked");
+    }
+}

@@ -154,6 +154,7 @@ pub fn build(d: SceneDesc, src: &Source, opt: &LoadOptions) -> Result<Scene, Err
         },
         by_name: &by_name,
         default_material,
+        textures,
     };
     // instances wait for their groups: (group name, placement, the instance's arguments' place)
     let mut pending = Vec::new();
@@ -194,8 +195,9 @@ pub fn build(d: SceneDesc, src: &Source, opt: &LoadOptions) -> Result<Scene, Err
     if instances.len() > MAX_TRIANGLES {
         return Err(Error::Invalid(format!("the scene has more than {MAX_TRIANGLES} instances")));
     }
-    let Shapes { shapes, meshes, mut lights, geo, .. } = b;
+    let Shapes { shapes, meshes, mut lights, geo, textures, .. } = b;
     let mut geo = geo;
+    geo.files.extend(textures.files);
 
     for l in &d.lights {
         lights.push(light::light(l)?);
@@ -262,6 +264,8 @@ struct Shapes<'a> {
     geo: shape::Geo,
     by_name: &'a BTreeMap<&'a str, u32>,
     default_material: u32,
+    /// For textured emitters (the materials' textures are built before the shapes).
+    textures: texture::TexCx,
 }
 
 impl Shapes<'_> {
@@ -324,19 +328,46 @@ impl Shapes<'_> {
             flip: g.flip_at_hit,
         };
         prims.extend(g.prims);
+        let emitter = match a.object("emitter") {
+            Some(e) if in_group => {
+                return Err(e.origin.error("a shape in a shape group cannot emit (instanced emitters are not supported, as in Mitsuba)"))
+            }
+            Some(e) => {
+                let mut host = shape::Host { area: Some(g.area), shape: self.geo.shape, flip: info.flip };
+                let mut light = shape::emitter(e, &mut host)?;
+                if let Some(p) = e.param("radiance").filter(|p| matches!(p.value, Value::Table(_))) {
+                    let Value::Table(t) = &p.value else { unreachable!() };
+                    let texture = texture::texture(&Object::from_entries(t.clone(), p.origin.clone())?, &mut self.textures)?;
+                    let (lo, _) = texture.range();
+                    if lo < 0.0 {
+                        return Err(p
+                            .origin
+                            .error(format!("a {} texture with values down to {lo}; radiance must not be negative", texture.kind())));
+                    }
+                    // the corners' texture coordinates of each emitting triangle, by its index
+                    let triangle_uvs = match (&light.shape, g.mesh.as_ref().and_then(|m| m.uvs.as_ref().map(|uv| (m, uv)))) {
+                        (crate::light::AreaShape::Mesh { triangles, .. }, Some((m, uv))) => {
+                            Some(triangles.iter().map(|t| m.indices[t.index as usize].map(|k| uv[k as usize])).collect())
+                        }
+                        _ => None,
+                    };
+                    light.radiance = texture.max_rgb();
+                    light.texture =
+                        Some(Box::new(crate::light::RadianceTexture { texture, sphere_frame: info.sphere_frame, triangle_uvs }));
+                }
+                Some(light)
+            }
+            None => None,
+        };
         if let Some(m) = g.mesh {
             if m.normals.is_some() || m.uvs.is_some() {
                 info.mesh = Some(self.meshes.len() as u32);
             }
             self.meshes.push(m);
         }
-        if let Some(e) = a.object("emitter") {
-            if in_group {
-                return a.err("emitter", "a shape in a shape group cannot emit (instanced emitters are not supported, as in Mitsuba)");
-            }
-            let mut host = shape::Host { area: Some(g.area), shape: self.geo.shape, flip: info.flip };
+        if let Some(light) = emitter {
             info.light = Some(self.lights.len() as u32);
-            self.lights.push(Light::Area(shape::emitter(e, &mut host)?));
+            self.lights.push(Light::Area(light));
         }
         self.shapes.push(info);
         if prims.len() > MAX_TRIANGLES {

@@ -299,7 +299,8 @@ pub struct Host {
 pub const EMITTERS: &[KindDef<AreaLight, Host>] = &[KindDef {
     name: "area",
     params: &[
-        Param::new("radiance", Ty::Rgb(None), Required),
+        // a texture is built by the caller (`Shapes::add`), which has the texture files
+        Param::new("radiance", Ty::Tex(None), Required),
         Param::new("sampling", Ty::Name(&["area", "solid_angle"], "sampling"), Name("area")),
     ],
     build: area,

@@ -640,7 +640,15 @@ impl<'r> Mapper<'r> {
     /// named by a `<ref>`), mapped to an inline table.
     fn pass_tex(&mut self, p: &mut Props, name: &'static str, to: &str, out: &mut Object) -> Result<(), Error> {
         let Some(n) = p.get(name) else { return Ok(()) };
-        let value = match &n.prop {
+        let value = self.tex_value(p, n, name)?;
+        out.params.push(Param { name: to.to_string(), value, origin: p.origin(name, n.line) });
+        Ok(())
+    }
+
+    /// The value of the property `n` (called `name`): a value, or a texture (nested, or named
+    /// by a `<ref>`) as an inline table.
+    fn tex_value(&mut self, p: &Props, n: &Named, name: &str) -> Result<Value, Error> {
+        Ok(match &n.prop {
             Prop::Object(o) if o.tag == "texture" => self.texture(o, &format!("{}.{name}", p.field))?,
             Prop::Ref(id) => match self.ids.iter().find(|(k, _)| k == id).map(|(_, o)| o.clone()) {
                 Some(o) if o.tag == "texture" => self.texture(&o, &format!("texture.{id}"))?,
@@ -648,9 +656,7 @@ impl<'r> Mapper<'r> {
                 None => return Err(p.err(n.line, name, format!("no object has id `{id}`"))),
             },
             _ => p.value(n)?,
-        };
-        out.params.push(Param { name: to.to_string(), value, origin: p.origin(name, n.line) });
-        Ok(())
+        })
     }
 
     /// A `<texture>` as the inline table of mcrt's texture of the same kind.
@@ -873,7 +879,8 @@ impl<'r> Mapper<'r> {
         let mut p = Props::new(o, field);
         let mut entries = vec![("type".to_string(), Item { value: Value::Str("area".into()), line: o.line })];
         let Some(n) = p.get("radiance") else { return Err(p.err(o.line, "radiance", "an area emitter needs `radiance`")) };
-        entries.push(("radiance".into(), Item { value: p.value(n)?, line: n.line }));
+        let value = self.tex_value(&p, n, "radiance")?;
+        entries.push(("radiance".into(), Item { value, line: n.line }));
         p.finish(self)?;
         Ok(Some(Value::Table(entries)))
     }
