@@ -55,4 +55,10 @@ impl Primitive for Instance {
         let h = self.blas.intersect(&self.local_ray(r.o, r.d, t_min, t_max))?;
         Some(PrimHit { inner: h.prim, ..h.hit })
     }
+
+    /// Any hit in the group: the shared BVH's own any-hit traversal.
+    #[inline]
+    fn occluded(&self, r: &RayPre, t_min: f32, t_max: f32) -> bool {
+        self.blas.occluded(&self.local_ray(r.o, r.d, t_min, t_max))
+    }
 }

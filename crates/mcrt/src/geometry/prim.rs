@@ -95,6 +95,12 @@ pub trait Primitive: Send + Sync {
     fn bounds(&self) -> Aabb;
     /// Closest hit with `t` in `[t_min, t_max]`.
     fn intersect(&self, r: &RayPre, t_min: f32, t_max: f32) -> Option<PrimHit>;
+    /// Whether any hit has `t` in `[t_min, t_max]`: for shadow rays. A primitive made of
+    /// others (an instance) may stop at the first it finds.
+    #[inline(always)]
+    fn occluded(&self, r: &RayPre, t_min: f32, t_max: f32) -> bool {
+        self.intersect(r, t_min, t_max).is_some()
+    }
     /// The primitive as a triangle, if it is one: the BVH then tests it in a packet of four
     /// (with the same result as [`Primitive::intersect`], bit for bit).
     fn triangle(&self) -> Option<&Triangle> {

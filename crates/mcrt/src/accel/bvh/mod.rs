@@ -19,7 +19,7 @@ pub mod tri4;
 pub mod wide;
 
 use super::{Accel, Hit};
-use crate::geometry::{Primitive, RayPre, Triangle};
+use crate::geometry::{PrimHit, Primitive, RayPre, Triangle};
 use crate::math::{Aabb, Ray};
 use build::{build_tree, BuildRef};
 use glam::Vec4;
@@ -262,12 +262,13 @@ impl<P: Primitive> Bvh<P> {
                 // SAFETY: leaf ranges are built from the primitive array and always lie in it
                 let leaf = unsafe { self.prims.get_unchecked(first..first + count as usize) };
                 for (i, p) in leaf.iter().enumerate() {
-                    if let Some(h) = p.intersect(&r, t_min, t_max) {
+                    if ANY {
+                        if p.occluded(&r, t_min, t_max) {
+                            return Some(Hit { prim: (first + i) as u32, hit: PrimHit { t: t_max, u: 0.0, v: 0.0, inner: 0 } });
+                        }
+                    } else if let Some(h) = p.intersect(&r, t_min, t_max) {
                         t_max = h.t;
                         best = Some(Hit { prim: (first + i) as u32, hit: h });
-                        if ANY {
-                            return best;
-                        }
                     }
                 }
                 continue;

@@ -687,7 +687,15 @@ impl<'r> Mapper<'r> {
                     }
                 }
             }
-            k => return Err(self.unsupported(o, field, &format!("texture `{k}` is not supported yet; supported: bitmap, checkerboard"))),
+            k => {
+                let why = format!("texture `{k}` is not supported yet; supported: bitmap, checkerboard");
+                if !self.lenient {
+                    return Err(self.unsupported(o, field, &why));
+                }
+                // leniently: the parameter takes a middle grey
+                self.warnings.insert(format!("{}: {why}; rendered as 0.5", o.shown()));
+                return Ok(Value::Float(0.5));
+            }
         }
         if let Some(n) = p.get("to_uv") {
             put(&mut entries, "to_uv", p.value(n)?, n.line);
