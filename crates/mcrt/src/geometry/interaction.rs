@@ -12,7 +12,8 @@ pub struct SurfaceInteraction {
     /// Shading frame; `frame.n` is the shading normal, on the same side as `ng`.
     pub frame: Frame,
     /// Texture coordinates, as Mitsuba defines them for each shape (a mesh's own, or its
-    /// barycentrics where it has none).
+    /// barycentrics where it has none), for a shape whose material or emitter reads a
+    /// texture; elsewhere zero, or a triangle's barycentrics (no one reads them there).
     pub uv: Vec2,
     /// Distance along the ray (in units of the ray direction's length).
     pub t: f32,

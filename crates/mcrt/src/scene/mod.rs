@@ -35,12 +35,16 @@ pub struct ShapeInfo {
     pub material: u32,
     /// Index into [`Scene::lights`] when the shape emits.
     pub light: Option<u32>,
-    /// Index into [`Scene::meshes`] for meshes with shading normals or texture coordinates.
+    /// Index into [`Scene::meshes`] for meshes with shading normals, or with texture
+    /// coordinates that the shape reads.
     pub mesh: Option<u32>,
     /// For a sphere: the rotation from world to its local frame, where its texture
     /// coordinates are measured (Mitsuba's: the azimuth about local z over 2π, the polar
     /// angle over π).
     pub sphere_frame: glam::Mat3,
+    /// Whether the shape's material or emitter reads a texture: its hits then get their
+    /// texture coordinates (an arc tangent and more on curved shapes), which no one else reads.
+    pub uses_uv: bool,
     /// Spheres with `flip_normals`: the front side is the inside. (Planar shapes and meshes
     /// are flipped when they are built.)
     pub flip: bool,
@@ -197,18 +201,21 @@ impl Scene {
                 let d = (ray.at(h.hit.t) - s.center).normalize();
                 let info = &self.shapes[s.shape as usize];
                 let n = if info.flip { -d } else { d };
-                (s.center + d * s.radius, n, Frame::from_normal(n), sphere_uv(info.sphere_frame * d), s.shape)
+                let uv = if info.uses_uv { sphere_uv(info.sphere_frame * d) } else { Vec2::ZERO };
+                (s.center + d * s.radius, n, Frame::from_normal(n), uv, s.shape)
             }
             PrimRef::Other(Prim::Cylinder(c)) => {
                 let p = ray.at(h.hit.t);
                 let d = c.normal(p);
-                let n = if self.shapes[c.shape as usize].flip { -d } else { d };
-                (p, n, Frame::from_normal(n), c.uv(p), c.shape)
+                let info = &self.shapes[c.shape as usize];
+                let n = if info.flip { -d } else { d };
+                (p, n, Frame::from_normal(n), if info.uses_uv { c.uv(p) } else { Vec2::ZERO }, c.shape)
             }
             // a planar shape's frame is the same everywhere: built with the shape
             PrimRef::Other(Prim::Planar(q)) => {
                 let st = Vec2::new(h.hit.u, h.hit.v);
-                (q.point(st), q.n, q.frame, q.tex_uv(st), q.shape)
+                let uv = if self.shapes[q.shape as usize].uses_uv { q.tex_uv(st) } else { Vec2::ZERO };
+                (q.point(st), q.n, q.frame, uv, q.shape)
             }
         }
     }

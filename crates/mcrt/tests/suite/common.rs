@@ -86,3 +86,22 @@ pub fn block_means(film: &Film, blocks: usize, c: usize) -> Vec<(f64, f64)> {
 
 #[allow(unused_imports)]
 pub use testkit::z_sidak;
+
+/// The camera and film of the small scenes the builder's tests write: 8 x 8 pixels, looking
+/// down -z from (0, 0, 5).
+pub const SMALL_CAMERA: &str = r#"
+[camera]
+origin = [0, 0, 5]
+target = [0, 0, 0]
+up = [0, 1, 0]
+[film]
+width = 8
+height = 8
+"#;
+
+/// [`SMALL_CAMERA`] and then `body`, built as the file `t.toml` in `dir` (where its files are
+/// found); an error as its one line.
+pub fn build_small(dir: &std::path::Path, body: &str) -> Result<Scene, String> {
+    let text = format!("{SMALL_CAMERA}{body}\n");
+    build_scene(&Source { name: "t.toml".into(), text, dir: dir.to_path_buf() }).map_err(|e| e.to_string())
+}

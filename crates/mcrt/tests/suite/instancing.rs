@@ -4,30 +4,22 @@
 //! instances are refused with their place.
 
 use mcrt::math::{Ray, Vec3};
-use mcrt::scene::build::build_scene;
-use mcrt::scene::load::Source;
 use mcrt::Scene;
 use std::path::Path;
 
-const CAMERA: &str = r#"
-[camera]
-origin = [0, 0, 5]
-target = [0, 0, 0]
-up = [0, 1, 0]
-[film]
-width = 8
-height = 8
+/// Two materials: `a` reads a texture (so hits on its shapes carry texture coordinates to
+/// compare), `b` does not.
+const MATERIALS: &str = r#"
 [materials.a]
 type = "diffuse"
-reflectance = 0.3
+reflectance = { type = "checkerboard", color0 = 0.3, color1 = 0.35, to_uv = [{ scale = [7, 5, 1] }] }
 [materials.b]
 type = "diffuse"
 reflectance = 0.7
 "#;
 
 fn build(dir: &Path, body: &str) -> Result<Scene, String> {
-    let text = format!("{CAMERA}{body}\n");
-    build_scene(&Source { name: "t.toml".into(), text, dir: dir.to_path_buf() }).map_err(|e| e.to_string())
+    super::common::build_small(dir, &format!("{MATERIALS}{body}"))
 }
 
 /// Shapes as TOML tables (flat: `key = value` entries separated by `; `), the transforms
@@ -96,6 +88,8 @@ fn an_instance_shows_what_its_shapes_show_placed_directly() {
             assert_eq!(inst.bsdf(&a), flat.bsdf(&b));
             assert_eq!(inst.occluded(&ray), flat.occluded(&ray));
         }
+        // a guard that the rays reach the shapes at all (the seed is fixed: 889 of the 4000
+        // hit the affine set, more the other); each hit is compared in full above
         assert!(hits > 500, "only {hits} hits");
     }
 }
@@ -121,14 +115,16 @@ to_world = [{ translate = [0, 0, -1.2] }]
 "#;
     let s = build(dir.path(), body).unwrap();
     let si = s.intersect(&Ray::new(Vec3::new(0.0, 0.0, 5.0), -Vec3::Z)).unwrap();
-    assert!((si.t - 3.3).abs() < 1e-5 && s.bsdf(&si).reflectance() == mcrt::math::Rgb::splat(0.3), "{}", si.t);
+    // material `a` (of the instances' sphere) has colours 0.3 and 0.35, `b` (the plain one) 0.7
+    let is_a = |si: &mcrt::geometry::SurfaceInteraction| s.bsdf(si).reflectance().r < 0.5;
+    assert!((si.t - 3.3).abs() < 1e-5 && is_a(&si), "{}", si.t);
     // between the instance above and the plain sphere: the plain one, nearer
     let gap = s.intersect(&Ray::new(Vec3::new(0.0, 0.0, 0.6), -Vec3::Z)).unwrap();
     assert!((gap.t - 0.1).abs() < 1e-5, "the plain sphere at z = 0.5: {}", gap.t);
-    assert_eq!(s.bsdf(&gap).reflectance(), mcrt::math::Rgb::splat(0.7));
+    assert!(!is_a(&gap));
     // below the plain sphere: the instance below
     let beyond = s.intersect(&Ray::new(Vec3::new(0.0, 0.0, -0.6), -Vec3::Z)).unwrap();
-    assert!((beyond.t - 0.1).abs() < 1e-5 && s.bsdf(&beyond).reflectance() == mcrt::math::Rgb::splat(0.3));
+    assert!((beyond.t - 0.1).abs() < 1e-5 && is_a(&beyond));
     assert!(s.occluded(&Ray::segment(Vec3::new(0.0, 0.0, -5.0), Vec3::new(0.0, 0.0, 4.0), 1.0)), "the instance below, from z = -5 to -1");
     assert!(!s.occluded(&Ray::segment(Vec3::new(0.0, 3.0, -5.0), Vec3::new(0.0, 0.0, 10.0), 1.0)));
 }

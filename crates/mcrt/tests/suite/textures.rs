@@ -4,26 +4,12 @@
 //! textures refused with the file, the line and the field.
 
 use mcrt::math::{Ray, Rgb, Vec2, Vec3};
-use mcrt::scene::build::build_scene;
-use mcrt::scene::load::Source;
 use mcrt::texture::Texture;
-use mcrt::Scene;
-use std::path::Path;
 
-const CAMERA: &str = r#"
-[camera]
-origin = [0, 0, 5]
-target = [0, 0, 0]
-up = [0, 1, 0]
-[film]
-width = 8
-height = 8
-"#;
+use super::common::{build_small as build, SMALL_CAMERA as CAMERA};
 
-fn build(dir: &Path, body: &str) -> Result<Scene, String> {
-    let text = format!("{CAMERA}{body}\n");
-    build_scene(&Source { name: "t.toml".into(), text, dir: dir.to_path_buf() }).map_err(|e| e.to_string())
-}
+/// A material that reads a texture: shapes get their texture coordinates only when one does.
+const TEXTURED: &str = "[materials.t]\ntype = \"diffuse\"\nreflectance = { type = \"checkerboard\" }\n";
 
 /// `(origin, direction, Mitsuba's uv)` for rays at a shape of the kind `kind` with its
 /// default placement, measured with Mitsuba 3.9.1 (`scene.ray_intersect(ray).uv`).
@@ -58,7 +44,7 @@ fn mitsuba_uvs(kind: &str) -> Vec<([f32; 3], [f32; 3], [f32; 2])> {
 fn every_shape_has_mitsubas_texture_coordinates() {
     let dir = tempfile::tempdir().unwrap();
     for kind in ["sphere", "rectangle", "disk", "cube"] {
-        let scene = build(dir.path(), &format!("[[shapes]]\ntype = \"{kind}\"")).unwrap();
+        let scene = build(dir.path(), &format!("{TEXTURED}[[shapes]]\ntype = \"{kind}\"\nmaterial = \"t\"")).unwrap();
         for (o, d, uv) in mitsuba_uvs(kind) {
             let si = scene.intersect(&Ray::new(Vec3::from_array(o), Vec3::from_array(d))).unwrap_or_else(|| panic!("{kind}: no hit"));
             // Mitsuba's values are rounded to 4 decimals
@@ -71,7 +57,10 @@ fn every_shape_has_mitsubas_texture_coordinates() {
 fn a_turned_sphere_measures_its_coordinates_in_its_own_frame() {
     // turned 90° about x (y goes to z, z to -y): the local pole +z is at world -y
     let dir = tempfile::tempdir().unwrap();
-    let scene = build(dir.path(), "[[shapes]]\ntype = \"sphere\"\nto_world = [{ rotate = { axis = [1, 0, 0], angle = 90 } }]").unwrap();
+    let body = format!(
+        "{TEXTURED}[[shapes]]\ntype = \"sphere\"\nmaterial = \"t\"\nto_world = [{{ rotate = {{ axis = [1, 0, 0], angle = 90 }} }}]"
+    );
+    let scene = build(dir.path(), &body).unwrap();
     // the world point (0, 1, 0) is the local (0, 0, -1): the other pole, v = 1; world
     // (0, 0, -1) is local (0, -1, 0): u = 0.75 on the equator
     let top = scene.intersect(&Ray::new(Vec3::new(0.0, 5.0, 0.0), -Vec3::Y)).unwrap();

@@ -154,6 +154,7 @@ pub fn build(d: SceneDesc, src: &Source, opt: &LoadOptions) -> Result<Scene, Err
         },
         by_name: &by_name,
         default_material,
+        textured: materials.iter().map(|m| !m.textures.is_empty()).collect(),
         textures,
     };
     // instances wait for their groups: (group name, placement, the instance's arguments' place)
@@ -264,6 +265,8 @@ struct Shapes<'a> {
     geo: shape::Geo,
     by_name: &'a BTreeMap<&'a str, u32>,
     default_material: u32,
+    /// Whether material `k` reads a texture (so its shapes need texture coordinates).
+    textured: Vec<bool>,
     /// For textured emitters (the materials' textures are built before the shapes).
     textures: texture::TexCx,
 }
@@ -297,6 +300,7 @@ impl Shapes<'_> {
                 light: None,
                 mesh: None,
                 sphere_frame: glam::Mat3::IDENTITY,
+                uses_uv: false,
                 flip: false,
             });
             return Ok(Some((group, to_world, a.origin("group"))));
@@ -325,6 +329,7 @@ impl Shapes<'_> {
                 }
                 _ => glam::Mat3::IDENTITY,
             },
+            uses_uv: self.textured[material as usize],
             flip: g.flip_at_hit,
         };
         prims.extend(g.prims);
@@ -351,6 +356,7 @@ impl Shapes<'_> {
                         }
                         _ => None,
                     };
+                    info.uses_uv = true;
                     light.radiance = texture.max_rgb();
                     light.texture =
                         Some(Box::new(crate::light::RadianceTexture { texture, sphere_frame: info.sphere_frame, triangle_uvs }));
@@ -360,7 +366,7 @@ impl Shapes<'_> {
             None => None,
         };
         if let Some(m) = g.mesh {
-            if m.normals.is_some() || m.uvs.is_some() {
+            if m.normals.is_some() || (m.uvs.is_some() && info.uses_uv) {
                 info.mesh = Some(self.meshes.len() as u32);
             }
             self.meshes.push(m);
