@@ -140,20 +140,27 @@ fn bad_xml_is_refused_on_one_line_naming_file_and_line() {
     d.fails(&["convert", "bad.xml", "-o", "out.toml"], &["bad.xml:20", "linearcurve"]);
 }
 
+/// Copies the test scene `scene` and its `files` from the library's Mitsuba test data into
+/// `d`, converts it to TOML, renders both at 4 spp with one seed and asserts the two images
+/// are the same bytes; returns the TOML text.
+fn converts_bit_for_bit(d: &Dir, scene: &str, files: &[&str]) -> String {
+    let data = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../mcrt/tests/data/mitsuba");
+    for f in std::iter::once(&scene).chain(files) {
+        std::fs::copy(data.join(f), d.file(f)).unwrap();
+    }
+    d.ok_quiet(&["convert", scene, "-o", "t.toml"]);
+    for (s, out) in [(scene, "x.exr"), ("t.toml", "t.exr")] {
+        d.ok_quiet(&["render", s, "-o", out, "-q", "--spp", "4", "--seed", "5"]);
+    }
+    assert_eq!(std::fs::read(d.file("x.exr")).unwrap(), std::fs::read(d.file("t.exr")).unwrap(), "{scene}");
+    std::fs::read_to_string(d.file("t.toml")).unwrap()
+}
+
 #[test]
 fn a_textured_scene_converts_bit_for_bit_and_info_counts_its_textures() {
     let d = Dir::new();
-    let data = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../mcrt/tests/data/mitsuba");
-    for f in ["textures.xml", "tiles.png", "rough.png", "uvsphere.obj"] {
-        std::fs::copy(data.join(f), d.file(f)).unwrap();
-    }
-    d.ok_quiet(&["convert", "textures.xml", "-o", "t.toml"]);
-    let toml = std::fs::read_to_string(d.file("t.toml")).unwrap();
+    let toml = converts_bit_for_bit(&d, "textures.xml", &["tiles.png", "rough.png", "uvsphere.obj"]);
     assert!(toml.contains("type = \"bitmap\"") && toml.contains("file = \"tiles.png\""), "{toml}");
-    for (scene, out) in [("textures.xml", "x.exr"), ("t.toml", "t.exr")] {
-        d.ok_quiet(&["render", scene, "-o", out, "-q", "--spp", "4", "--seed", "5"]);
-    }
-    assert_eq!(std::fs::read(d.file("x.exr")).unwrap(), std::fs::read(d.file("t.exr")).unwrap());
     let info = d.ok_quiet(&["info", "textures.xml"]);
     assert!(info.contains("textures    6 (4 bitmap, 2 checkerboard), 2 images decoded"), "{info}");
 }
@@ -161,17 +168,19 @@ fn a_textured_scene_converts_bit_for_bit_and_info_counts_its_textures() {
 #[test]
 fn an_instanced_scene_converts_bit_for_bit_and_info_counts_its_instances() {
     let d = Dir::new();
-    let data = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../mcrt/tests/data/mitsuba");
-    for f in ["instances.xml", "tiles.png", "uvsphere.obj"] {
-        std::fs::copy(data.join(f), d.file(f)).unwrap();
-    }
-    d.ok_quiet(&["convert", "instances.xml", "-o", "t.toml"]);
-    let toml = std::fs::read_to_string(d.file("t.toml")).unwrap();
+    let toml = converts_bit_for_bit(&d, "instances.xml", &["tiles.png", "uvsphere.obj"]);
     assert!(toml.contains("[[groups.thing.shapes]]") && toml.contains("type = \"instance\""), "{toml}");
-    for (scene, out) in [("instances.xml", "x.exr"), ("t.toml", "t.exr")] {
-        d.ok_quiet(&["render", scene, "-o", out, "-q", "--spp", "4", "--seed", "5"]);
-    }
-    assert_eq!(std::fs::read(d.file("x.exr")).unwrap(), std::fs::read(d.file("t.exr")).unwrap());
     let info = d.ok_quiet(&["info", "instances.xml"]);
     assert!(info.contains("instances   5 of 1 groups"), "{info}");
+}
+
+#[test]
+fn cylinders_and_textured_emitters_convert_bit_for_bit() {
+    let d = Dir::new();
+    let toml = converts_bit_for_bit(&d, "cylinders.xml", &[]);
+    assert!(toml.contains("type = \"cylinder\""), "{toml}");
+    let d = Dir::new();
+    let toml = converts_bit_for_bit(&d, "emitters.xml", &["tiles.png", "uvsphere.obj"]);
+    // every emitter's radiance is a texture, written as a table of its own
+    assert_eq!(toml.matches("[shapes.emitter.radiance]").count(), 4, "{toml}");
 }

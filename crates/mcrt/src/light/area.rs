@@ -53,13 +53,21 @@ impl AreaShape {
     /// shapes out of line.)
     #[inline(always)]
     pub fn sample_area(&self, u: Vec2) -> (Vec3, Vec3) {
+        let (p, n, _) = self.sample_area_at(u);
+        (p, n)
+    }
+
+    /// [`Self::sample_area`], and where on the shape the point lies (what its texture
+    /// coordinates are found from).
+    #[inline(always)]
+    fn sample_area_at(&self, u: Vec2) -> (Vec3, Vec3, Local) {
         match self {
             AreaShape::Planar(p) => {
-                let uv = match p.kind {
+                let st = match p.kind {
                     PlanarKind::Rectangle => 2.0 * u - Vec2::ONE,
                     PlanarKind::Disk => warp::square_to_uniform_disk_concentric(u),
                 };
-                (p.point(uv), p.n)
+                (p.point(st), p.n, Local::Planar(st))
             }
             AreaShape::Sphere(s) => sample_sphere(s, u),
             AreaShape::Cylinder(c) => sample_cylinder(c, u),
@@ -67,40 +75,68 @@ impl AreaShape {
             AreaShape::Faces { faces, by_area } => sample_faces(faces, by_area, u),
         }
     }
+
+    /// The texture coordinates of the point `y` that [`Self::sample_area_at`] gave at `at`.
+    fn uv_at(&self, y: Vec3, at: Local, t: &RadianceTexture) -> Vec2 {
+        match (self, at) {
+            (AreaShape::Planar(p), Local::Planar(st)) => p.tex_uv(st),
+            (AreaShape::Sphere(s), _) => sphere_uv(t.sphere_frame * ((y - s.center) / s.radius)),
+            (AreaShape::Cylinder(c), _) => c.uv(y),
+            (AreaShape::Mesh { .. }, Local::Triangle(i, b)) => match &t.triangle_uvs {
+                Some(uvs) => uvs[i][0] * (1.0 - b.x - b.y) + uvs[i][1] * b.x + uvs[i][2] * b.y,
+                None => b,
+            },
+            (AreaShape::Faces { faces, .. }, Local::Face(i, st)) => faces[i].tex_uv(st),
+            _ => Vec2::ZERO,
+        }
+    }
+}
+
+/// Where a sampled point lies on its shape, beyond its position: a planar shape's local
+/// coordinates, a triangle (its index among the light's) and its barycentrics, a face and its
+/// local coordinates; `Surface` where the position says it all.
+#[derive(Clone, Copy, Debug)]
+enum Local {
+    Surface,
+    Planar(Vec2),
+    Triangle(usize, Vec2),
+    Face(usize, Vec2),
 }
 
 // The shapes other than planar ones are sampled out of line, keeping the planar path (the
 // common one: rectangles and disks) short where it is inlined.
 
 #[inline(never)]
-fn sample_sphere(s: &Sphere, u: Vec2) -> (Vec3, Vec3) {
+fn sample_sphere(s: &Sphere, u: Vec2) -> (Vec3, Vec3, Local) {
     let d = warp::square_to_uniform_sphere(u);
-    (s.center + d * s.radius, d)
+    (s.center + d * s.radius, d, Local::Surface)
 }
 
 /// Uniform in area: the height and the angle about the axis uniform.
 #[inline(never)]
-fn sample_cylinder(c: &Cylinder, u: Vec2) -> (Vec3, Vec3) {
-    c.point(2.0 * PI * u.y, c.length * u.x)
+fn sample_cylinder(c: &Cylinder, u: Vec2) -> (Vec3, Vec3, Local) {
+    let (p, n) = c.point(2.0 * PI * u.y, c.length * u.x);
+    (p, n, Local::Surface)
 }
 
 /// A triangle chosen by area, then a point uniform on it; an all-degenerate mesh (no
 /// distribution, zero area) gives the origin, which its zero area never lets contribute.
 #[inline(never)]
-fn sample_mesh(triangles: &[Triangle], by_area: Option<&Distribution1D>, u: Vec2) -> (Vec3, Vec3) {
-    let Some(by_area) = by_area else { return (Vec3::ZERO, Vec3::Z) };
+fn sample_mesh(triangles: &[Triangle], by_area: Option<&Distribution1D>, u: Vec2) -> (Vec3, Vec3, Local) {
+    let Some(by_area) = by_area else { return (Vec3::ZERO, Vec3::Z, Local::Surface) };
     let (i, _, ux) = by_area.sample(u.x);
     let t = &triangles[i];
     let b = warp::square_to_uniform_triangle(Vec2::new(ux, u.y));
     let p = t.point(b.x, b.y);
-    (p, t.normal_unnormalized().normalize())
+    (p, t.normal_unnormalized().normalize(), Local::Triangle(i, b))
 }
 
 #[inline(never)]
-fn sample_faces(faces: &[Planar], by_area: &Distribution1D, u: Vec2) -> (Vec3, Vec3) {
+fn sample_faces(faces: &[Planar], by_area: &Distribution1D, u: Vec2) -> (Vec3, Vec3, Local) {
     let (i, _, ux) = by_area.sample(u.x);
     let f = &faces[i];
-    (f.point(2.0 * Vec2::new(ux, u.y) - Vec2::ONE), f.n)
+    let st = 2.0 * Vec2::new(ux, u.y) - Vec2::ONE;
+    (f.point(st), f.n, Local::Face(i, st))
 }
 
 /// Radiance that varies over an emitter: a texture looked up at the texture coordinates of
@@ -113,34 +149,6 @@ pub struct RadianceTexture {
     pub sphere_frame: glam::Mat3,
     /// For a mesh with texture coordinates: those of each triangle's corners.
     pub triangle_uvs: Option<Vec<[Vec2; 3]>>,
-}
-
-impl AreaShape {
-    /// The texture coordinates of the point `sample_area(u)` gives (`y`), found from the same
-    /// numbers.
-    fn sample_uv(&self, u: Vec2, y: Vec3, t: &RadianceTexture) -> Vec2 {
-        match self {
-            AreaShape::Planar(p) => p.tex_uv(match p.kind {
-                PlanarKind::Rectangle => 2.0 * u - Vec2::ONE,
-                PlanarKind::Disk => warp::square_to_uniform_disk_concentric(u),
-            }),
-            AreaShape::Sphere(s) => sphere_uv(t.sphere_frame * ((y - s.center) / s.radius)),
-            AreaShape::Cylinder(c) => c.uv(y),
-            AreaShape::Mesh { by_area: Some(by_area), .. } => {
-                let (i, _, ux) = by_area.sample(u.x);
-                let b = warp::square_to_uniform_triangle(Vec2::new(ux, u.y));
-                match &t.triangle_uvs {
-                    Some(uvs) => uvs[i][0] * (1.0 - b.x - b.y) + uvs[i][1] * b.x + uvs[i][2] * b.y,
-                    None => b,
-                }
-            }
-            AreaShape::Mesh { by_area: None, .. } => Vec2::ZERO,
-            AreaShape::Faces { faces, by_area } => {
-                let (i, _, ux) = by_area.sample(u.x);
-                faces[i].tex_uv(2.0 * Vec2::new(ux, u.y) - Vec2::ONE)
-            }
-        }
-    }
 }
 
 /// How an area light picks its sample points.
@@ -233,11 +241,11 @@ impl AreaLight {
         if let Some((axis, dist_c, one_minus)) = self.cone(x) {
             return self.sample_cone(x, u, axis, dist_c, one_minus);
         }
-        let (y, n) = self.shape.sample_area(u);
+        let (y, n, at) = self.shape.sample_area_at(u);
         let n = if self.flip { -n } else { n };
         let li = match &self.texture {
             None => self.radiance,
-            Some(t) => t.texture.eval(self.shape.sample_uv(u, y, t)),
+            Some(t) => t.texture.eval(self.shape.uv_at(y, at, t)),
         };
         let d = y - x;
         let dist2 = d.length_squared();
