@@ -54,8 +54,7 @@ impl Cylinder {
     #[inline]
     pub fn uv(&self, p: Vec3) -> Vec2 {
         let q = p - self.base;
-        let u = q.dot(self.y).atan2(q.dot(self.x)) * (0.5 * std::f32::consts::FRAC_1_PI);
-        Vec2::new(if u < 0.0 { u + 1.0 } else { u }, q.dot(self.axis) / self.length)
+        Vec2::new(crate::math::turn_fraction(q.dot(self.y), q.dot(self.x)), q.dot(self.axis) / self.length)
     }
 
     /// The nearest hit in `[t_min, t_max]` of `|q(t) - (q(t)·a) a| = r`, where `q(t)` is

@@ -77,11 +77,7 @@ impl Planar {
                 let [a, b] = self.uv;
                 Vec2::new(a[0] * st.x + a[1] * st.y + a[2], b[0] * st.x + b[1] * st.y + b[2])
             }
-            PlanarKind::Disk => {
-                let phi = st.y.atan2(st.x);
-                let u = phi * std::f32::consts::FRAC_1_PI * 0.5;
-                Vec2::new(st.length(), if u < 0.0 { u + 1.0 } else { u })
-            }
+            PlanarKind::Disk => Vec2::new(st.length(), crate::math::turn_fraction(st.y, st.x)),
         }
     }
 

@@ -7,8 +7,7 @@ use crate::math::{Aabb, Vec3};
 /// azimuth `atan2(y, x)` over 2π in `[0, 1)`, and the polar angle `acos(z)` over π.
 #[inline]
 pub fn sphere_uv(d: Vec3) -> crate::math::Vec2 {
-    let u = d.y.atan2(d.x) * (0.5 * std::f32::consts::FRAC_1_PI);
-    crate::math::Vec2::new(if u < 0.0 { u + 1.0 } else { u }, d.z.clamp(-1.0, 1.0).acos() * std::f32::consts::FRAC_1_PI)
+    crate::math::Vec2::new(crate::math::turn_fraction(d.y, d.x), d.z.clamp(-1.0, 1.0).acos() * std::f32::consts::FRAC_1_PI)
 }
 
 #[derive(Clone, Copy, Debug, PartialEq)]

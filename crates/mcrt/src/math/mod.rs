@@ -38,3 +38,15 @@ pub fn offset_origin(p: Vec3, n: Vec3, w: Vec3) -> Vec3 {
         p - n * scale
     }
 }
+
+/// The angle of `(x, y)` from the x axis as a fraction of a turn, in `[0, 1)`: the `u`
+/// texture coordinate of Mitsuba's spheres, disks and cylinders.
+#[inline]
+pub fn turn_fraction(y: f32, x: f32) -> f32 {
+    let u = y.atan2(x) * (0.5 * std::f32::consts::FRAC_1_PI);
+    if u < 0.0 {
+        u + 1.0
+    } else {
+        u
+    }
+}
