@@ -47,6 +47,7 @@
 //! ext_ior = 1.0
 //! ```
 
+use super::fresnel::fresnel_dielectric;
 use super::{reflect, BsdfModel, BsdfSample, Lobe};
 use crate::math::{Rgb, Vec2, Vec3};
 
@@ -58,26 +59,6 @@ pub struct Dielectric {
     pub ext_ior: f32,
     pub specular_reflectance: Rgb,
     pub specular_transmittance: Rgb,
-}
-
-/// Unpolarised Fresnel reflectance of a smooth dielectric interface, for light arriving with
-/// `cos_i = cos θ_i ≥ 0` on the side of index `η_i`, where `eta = η_t / η_i` is the relative
-/// index of the other side. Returns `(F, cos θ_t)` with `cos θ_t ≥ 0`; under total internal
-/// reflection `(1, 0)`.
-#[inline]
-pub fn fresnel_dielectric(cos_i: f32, eta: f32) -> (f32, f32) {
-    let cos_i = cos_i.clamp(0.0, 1.0);
-    if eta == 1.0 {
-        return (0.0, cos_i);
-    }
-    let sin2_t = (1.0 - cos_i * cos_i) / (eta * eta);
-    if sin2_t >= 1.0 {
-        return (1.0, 0.0);
-    }
-    let cos_t = (1.0 - sin2_t).sqrt();
-    let r_s = (cos_i - eta * cos_t) / (cos_i + eta * cos_t);
-    let r_p = (eta * cos_i - cos_t) / (eta * cos_i + cos_t);
-    (0.5 * (r_s * r_s + r_p * r_p), cos_t)
 }
 
 impl Dielectric {
@@ -139,33 +120,5 @@ impl BsdfModel for Dielectric {
 
     fn is_delta(&self) -> bool {
         true
-    }
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn fresnel_limits() {
-        let (f, c) = fresnel_dielectric(1.0, 1.5);
-        assert!((f - 0.04).abs() < 1e-6 && (c - 1.0).abs() < 1e-6, "{f} {c}");
-        // from inside at normal incidence: the same reflectance
-        assert!((fresnel_dielectric(1.0, 1.0 / 1.5).0 - 0.04).abs() < 1e-6);
-        // total internal reflection beyond the critical angle (sin θ_c = 1/1.5)
-        assert_eq!(fresnel_dielectric(0.5, 1.0 / 1.5), (1.0, 0.0));
-        // grazing incidence reflects everything
-        assert!((fresnel_dielectric(0.0, 1.5).0 - 1.0).abs() < 1e-6);
-        assert_eq!(fresnel_dielectric(0.3, 1.0), (0.0, 0.3));
-    }
-
-    #[test]
-    fn brewster_angle_has_no_p_reflection() {
-        // at tan θ_B = η, r_p = 0 and F = r_s² / 2
-        let eta = 1.5f32;
-        let cos_b = 1.0 / (1.0 + eta * eta).sqrt();
-        let (f, cos_t) = fresnel_dielectric(cos_b, eta);
-        let r_s = (cos_b - eta * cos_t) / (cos_b + eta * cos_t);
-        assert!((f - 0.5 * r_s * r_s).abs() < 1e-6, "{f}");
     }
 }

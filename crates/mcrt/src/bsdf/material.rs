@@ -3,25 +3,31 @@
 //! coordinates and returns the plain [`Bsdf`] of that point (pbrt-v4's split of materials
 //! and BSDFs), so each model keeps its one contract and its tests.
 
-use super::Bsdf;
+use super::{Bsdf, RoughConductor, RoughDielectric};
 use crate::math::Vec2;
 use crate::texture::Texture;
 
 /// A parameter of a model that a texture may drive.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Slot {
-    /// `diffuse` and `mirror`: `reflectance`.
+    /// `diffuse`: `reflectance`.
     Reflectance,
     /// `phong`: `kd`.
     Kd,
     /// `phong`: `ks`.
     Ks,
-    /// `dielectric`, `roughconductor`: `specular_reflectance`.
+    /// `mirror` (its `reflectance`), the conductors and the dielectrics:
+    /// `specular_reflectance`.
     SpecularReflectance,
-    /// `dielectric`: `specular_transmittance`.
+    /// `dielectric`, `thindielectric`, `roughdielectric`: `specular_transmittance`.
     SpecularTransmittance,
-    /// `roughconductor`: `alpha`, a scalar (the texture's luminance).
+    /// `roughconductor`, `roughdielectric`: `alpha`, a scalar (the texture's luminance),
+    /// both roughnesses.
     Alpha,
+    /// `roughconductor`, `roughdielectric`: `alpha_u`.
+    AlphaU,
+    /// `roughconductor`, `roughdielectric`: `alpha_v`.
+    AlphaV,
 }
 
 impl Slot {
@@ -31,13 +37,25 @@ impl Slot {
     fn apply(self, b: &mut Bsdf, t: &Texture, uv: Vec2) {
         match (self, b) {
             (Slot::Reflectance, Bsdf::Diffuse(d)) => d.reflectance = t.eval(uv),
-            (Slot::Reflectance, Bsdf::Mirror(m)) => m.reflectance = t.eval(uv),
             (Slot::Kd, Bsdf::Phong(p)) => p.kd = t.eval(uv),
             (Slot::Ks, Bsdf::Phong(p)) => p.ks = t.eval(uv),
             (Slot::SpecularReflectance, Bsdf::Dielectric(d)) => d.specular_reflectance = t.eval(uv),
+            (Slot::SpecularReflectance, Bsdf::Conductor(c)) => c.specular_reflectance = t.eval(uv),
             (Slot::SpecularReflectance, Bsdf::RoughConductor(c)) => c.specular_reflectance = t.eval(uv),
             (Slot::SpecularTransmittance, Bsdf::Dielectric(d)) => d.specular_transmittance = t.eval(uv),
-            (Slot::Alpha, Bsdf::RoughConductor(c)) => c.alpha = t.eval_1(uv),
+            (Slot::SpecularReflectance, Bsdf::ThinDielectric(d)) => d.specular_reflectance = t.eval(uv),
+            (Slot::SpecularTransmittance, Bsdf::ThinDielectric(d)) => d.specular_transmittance = t.eval(uv),
+            (Slot::SpecularReflectance, Bsdf::RoughDielectric(d)) => d.specular_reflectance = t.eval(uv),
+            (Slot::SpecularTransmittance, Bsdf::RoughDielectric(d)) => d.specular_transmittance = t.eval(uv),
+            (Slot::Alpha | Slot::AlphaU | Slot::AlphaV, Bsdf::RoughConductor(RoughConductor { microfacet, .. }))
+            | (Slot::Alpha | Slot::AlphaU | Slot::AlphaV, Bsdf::RoughDielectric(RoughDielectric { microfacet, .. })) => {
+                let a = t.eval_1(uv);
+                match self {
+                    Slot::Alpha => (microfacet.alpha_u, microfacet.alpha_v) = (a, a),
+                    Slot::AlphaU => microfacet.alpha_u = a,
+                    _ => microfacet.alpha_v = a,
+                }
+            }
             _ => {}
         }
     }
@@ -71,7 +89,7 @@ impl Material {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::bsdf::{Diffuse, RoughConductor};
+    use crate::bsdf::{Diffuse, Distribution, Microfacet, RoughConductor};
     use crate::math::Rgb;
     use crate::texture::{Checkerboard, UvTransform};
 
@@ -82,11 +100,13 @@ mod tests {
         let m = Material { bsdf: Bsdf::Diffuse(Diffuse { reflectance: Rgb::BLACK }), textures: vec![(Slot::Reflectance, check.clone())] };
         assert_eq!(m.bsdf_at(Vec2::new(0.1, 0.1)), Bsdf::Diffuse(Diffuse { reflectance: Rgb::splat(0.8) }));
         assert_eq!(m.bsdf_at(Vec2::new(0.6, 0.1)), Bsdf::Diffuse(Diffuse { reflectance: Rgb::new(0.1, 0.2, 0.3) }));
-        let rough = RoughConductor { alpha: 0.3, specular_reflectance: Rgb::splat(0.9) };
+        let rough =
+            RoughConductor { microfacet: Microfacet::isotropic(Distribution::Ggx, 0.3), ior: None, specular_reflectance: Rgb::splat(0.9) };
         let m = Material { bsdf: Bsdf::RoughConductor(rough), textures: vec![(Slot::Alpha, check)] };
         let Bsdf::RoughConductor(r) = m.bsdf_at(Vec2::new(0.6, 0.1)) else { panic!() };
         assert_eq!(r.specular_reflectance, Rgb::splat(0.9));
-        assert!((r.alpha - Rgb::new(0.1, 0.2, 0.3).luminance()).abs() < 1e-7);
+        assert!((r.microfacet.alpha_u - Rgb::new(0.1, 0.2, 0.3).luminance()).abs() < 1e-7);
+        assert_eq!(r.microfacet.alpha_u, r.microfacet.alpha_v);
         assert_eq!(Material::constant(Bsdf::RoughConductor(rough)).bsdf_at(Vec2::ZERO), Bsdf::RoughConductor(rough));
     }
 }

@@ -17,9 +17,14 @@
 //! |---|---|---|---|---|
 //! | `diffuse` | [`Diffuse`]: Lambertian `ρ/π` | diffuse | one | exact |
 //! | `phong` | [`Phong`]: modified Phong, `k_d/π + k_s (n+2)/(2π) cos^n α` | diffuse + glossy | one | upper bound `k_d + k_s` |
-//! | `mirror` | [`Mirror`]: perfect specular reflection | delta | one | exact |
+//! | `mirror`, `conductor` | [`Conductor`]: specular reflection, `F = 1` (mirror) or a metal's Fresnel factor | delta | one | exact |
 //! | `dielectric` | [`Dielectric`]: smooth glass, Fresnel reflection + refraction | delta | two | exact (without the `1/η²` radiance scale) |
-//! | `roughconductor` | [`RoughConductor`]: GGX microfacets, `F = 1` | glossy | one | upper bound `R` |
+//! | `thindielectric` | [`ThinDielectric`]: a thin sheet, reflection `2F/(1+F)` and straight transmission | delta | two | exact |
+//! | `roughconductor` | [`RoughConductor`]: GGX or Beckmann microfacets, anisotropic, a metal's Fresnel factor or `F = 1` | glossy | one | upper bound `R` |
+//! | `roughdielectric` | [`RoughDielectric`]: microfacet reflection and refraction | glossy | two | upper bound `max(R, T)` |
+//!
+//! Shared pieces: [`fresnel`] (dielectric and conductor Fresnel factors, named indices of
+//! refraction) and [`microfacet`] (distributions of normals, masking, their samplers).
 //!
 //! The chi-square and consistency tests in `tests/suite/bsdfs.rs` and `tests/suite/bsdf_models.rs` check
 //! the models against this contract.
@@ -30,19 +35,27 @@
 //! reflectance = [0.8, 0.8, 0.8]
 //! ```
 
+mod conductor;
 mod dielectric;
 mod diffuse;
+pub mod fresnel;
 mod material;
-mod mirror;
+pub mod microfacet;
 mod phong;
 mod roughconductor;
+mod roughdielectric;
+mod thindielectric;
 
-pub use dielectric::{fresnel_dielectric, Dielectric};
+pub use conductor::Conductor;
+pub use dielectric::Dielectric;
 pub use diffuse::Diffuse;
+pub use fresnel::{fresnel_dielectric, ComplexIor};
 pub use material::{Material, Slot};
-pub use mirror::Mirror;
+pub use microfacet::{Distribution, Microfacet};
 pub use phong::Phong;
 pub use roughconductor::RoughConductor;
+pub use roughdielectric::RoughDielectric;
+pub use thindielectric::ThinDielectric;
 
 use crate::math::{Rgb, Vec2, Vec3};
 
@@ -97,13 +110,16 @@ pub trait BsdfModel {
 pub enum Bsdf {
     Diffuse(Diffuse),
     Phong(Phong),
-    Mirror(Mirror),
+    Conductor(Conductor),
     Dielectric(Dielectric),
     RoughConductor(RoughConductor),
+    ThinDielectric(ThinDielectric),
+    RoughDielectric(RoughDielectric),
 }
 
 impl Bsdf {
-    pub const NAMES: &'static [&'static str] = &["diffuse", "phong", "mirror", "dielectric", "roughconductor"];
+    pub const NAMES: &'static [&'static str] =
+        &["diffuse", "phong", "mirror", "conductor", "dielectric", "thindielectric", "roughconductor", "roughdielectric"];
 
     /// The material's reflectance colour, independent of direction: what the `albedo` AOV
     /// shows (and what a denoiser expects as albedo).
@@ -112,16 +128,18 @@ impl Bsdf {
     /// |---|---|
     /// | `diffuse` | `reflectance` |
     /// | `phong` | `k_d + k_s` (the bound its `albedo` uses) |
-    /// | `mirror` | `reflectance` (1 for a perfect mirror) |
-    /// | `dielectric` | `specular_transmittance` (1 for clear glass) |
-    /// | `roughconductor` | `specular_reflectance`, its `F0` (the model has `F = 1`) |
+    /// | `mirror`, `conductor` | `specular_reflectance` times `F` at normal incidence |
+    /// | `dielectric`, `thindielectric`, `roughdielectric` | `specular_transmittance` (1 for clear glass) |
+    /// | `roughconductor` | `specular_reflectance` times `F` at normal incidence |
     pub fn reflectance(&self) -> Rgb {
         match self {
             Bsdf::Diffuse(b) => b.reflectance,
             Bsdf::Phong(b) => b.kd + b.ks,
-            Bsdf::Mirror(b) => b.reflectance,
+            Bsdf::Conductor(b) => b.reflectance_at(1.0),
             Bsdf::Dielectric(b) => b.specular_transmittance,
-            Bsdf::RoughConductor(b) => b.specular_reflectance,
+            Bsdf::RoughConductor(b) => b.specular_reflectance * b.ior.map_or(Rgb::WHITE, |i| i.fresnel(1.0)),
+            Bsdf::ThinDielectric(b) => b.specular_transmittance,
+            Bsdf::RoughDielectric(b) => b.specular_transmittance,
         }
     }
 }
@@ -131,7 +149,7 @@ impl Bsdf {
     /// others ignore it, so the integrators need not draw it.
     #[inline]
     pub fn uses_lobe_number(&self) -> bool {
-        matches!(self, Bsdf::Phong(_) | Bsdf::Dielectric(_))
+        matches!(self, Bsdf::Phong(_) | Bsdf::Dielectric(_) | Bsdf::ThinDielectric(_) | Bsdf::RoughDielectric(_))
     }
 }
 
@@ -141,9 +159,11 @@ impl BsdfModel for Bsdf {
         match self {
             Bsdf::Diffuse(b) => b.eval(wo, wi),
             Bsdf::Phong(b) => b.eval(wo, wi),
-            Bsdf::Mirror(b) => b.eval(wo, wi),
+            Bsdf::Conductor(b) => b.eval(wo, wi),
             Bsdf::Dielectric(b) => b.eval(wo, wi),
             Bsdf::RoughConductor(b) => b.eval(wo, wi),
+            Bsdf::ThinDielectric(b) => b.eval(wo, wi),
+            Bsdf::RoughDielectric(b) => b.eval(wo, wi),
         }
     }
 
@@ -152,9 +172,11 @@ impl BsdfModel for Bsdf {
         match self {
             Bsdf::Diffuse(b) => b.sample(wo, u_lobe, u),
             Bsdf::Phong(b) => b.sample(wo, u_lobe, u),
-            Bsdf::Mirror(b) => b.sample(wo, u_lobe, u),
+            Bsdf::Conductor(b) => b.sample(wo, u_lobe, u),
             Bsdf::Dielectric(b) => b.sample(wo, u_lobe, u),
             Bsdf::RoughConductor(b) => b.sample(wo, u_lobe, u),
+            Bsdf::ThinDielectric(b) => b.sample(wo, u_lobe, u),
+            Bsdf::RoughDielectric(b) => b.sample(wo, u_lobe, u),
         }
     }
 
@@ -163,9 +185,11 @@ impl BsdfModel for Bsdf {
         match self {
             Bsdf::Diffuse(b) => b.pdf(wo, wi),
             Bsdf::Phong(b) => b.pdf(wo, wi),
-            Bsdf::Mirror(b) => b.pdf(wo, wi),
+            Bsdf::Conductor(b) => b.pdf(wo, wi),
             Bsdf::Dielectric(b) => b.pdf(wo, wi),
             Bsdf::RoughConductor(b) => b.pdf(wo, wi),
+            Bsdf::ThinDielectric(b) => b.pdf(wo, wi),
+            Bsdf::RoughDielectric(b) => b.pdf(wo, wi),
         }
     }
 
@@ -174,9 +198,11 @@ impl BsdfModel for Bsdf {
         match self {
             Bsdf::Diffuse(b) => b.albedo(wo),
             Bsdf::Phong(b) => b.albedo(wo),
-            Bsdf::Mirror(b) => b.albedo(wo),
+            Bsdf::Conductor(b) => b.albedo(wo),
             Bsdf::Dielectric(b) => b.albedo(wo),
             Bsdf::RoughConductor(b) => b.albedo(wo),
+            Bsdf::ThinDielectric(b) => b.albedo(wo),
+            Bsdf::RoughDielectric(b) => b.albedo(wo),
         }
     }
 
@@ -185,9 +211,11 @@ impl BsdfModel for Bsdf {
         match self {
             Bsdf::Diffuse(b) => b.is_delta(),
             Bsdf::Phong(b) => b.is_delta(),
-            Bsdf::Mirror(b) => b.is_delta(),
+            Bsdf::Conductor(b) => b.is_delta(),
             Bsdf::Dielectric(b) => b.is_delta(),
             Bsdf::RoughConductor(b) => b.is_delta(),
+            Bsdf::ThinDielectric(b) => b.is_delta(),
+            Bsdf::RoughDielectric(b) => b.is_delta(),
         }
     }
 }

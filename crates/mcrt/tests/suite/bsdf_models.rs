@@ -30,7 +30,10 @@
 //!   hold per sample up to `f32` rounding (relative `1e-5`, a few dozen ulps), and a wrong
 //!   formula is off by far more.
 
-use mcrt::bsdf::{fresnel_dielectric, reflect, Bsdf, BsdfModel, BsdfSample, Dielectric, Diffuse, Lobe, Mirror, Phong, RoughConductor};
+use mcrt::bsdf::{
+    fresnel_dielectric, reflect, Bsdf, BsdfModel, BsdfSample, ComplexIor, Conductor, Dielectric, Diffuse, Distribution, Lobe, Microfacet,
+    Phong, RoughConductor, RoughDielectric, ThinDielectric,
+};
 use mcrt::math::{Frame, Rgb, Vec2, Vec3};
 use mcrt::sampling::{warp, Pcg32};
 use mcrt::scene::build::build_scene;
@@ -40,10 +43,11 @@ use std::sync::atomic::{AtomicUsize, Ordering};
 use std::sync::Mutex;
 use testkit::{direction, integrate_2d, Chi2Result, MeanVar, Quadrature, SphereGrid};
 
-/// Family-wise significance of the chi-square tests, and their number: (10 phong + 3 GGX
-/// configurations) x 4 directions `wo` x 2 grids.
+/// Family-wise significance of the chi-square tests, and their number: (10 phong + 8
+/// microfacet configurations) x 4 directions `wo` x 2 grids, and 5 rough dielectrics x 6
+/// directions (4 outside, 2 inside) x 2 grids.
 const ALPHA: f64 = 0.01;
-const N_CHI2: usize = (10 + 3) * 4 * 2;
+const N_CHI2: usize = (10 + 8) * 4 * 2 + 5 * 6 * 2;
 const CHI2_SAMPLES: u64 = 1_000_000;
 /// Two-sided z-test threshold: `P(|Z| > 5) = 5.7e-7`.
 const Z_MAX: f64 = 5.0;
@@ -80,11 +84,34 @@ fn phong_cases() -> Vec<(String, Phong)> {
     v
 }
 
-fn ggx_cases() -> Vec<(String, RoughConductor)> {
-    [0.05, 0.2, 0.7]
+fn rough(distribution: Distribution, alpha_u: f32, alpha_v: f32, sample_visible: bool, metal: Option<&str>) -> RoughConductor {
+    RoughConductor {
+        microfacet: Microfacet { distribution, alpha_u, alpha_v, sample_visible },
+        ior: metal.map(|m| ComplexIor::named(m).unwrap()),
+        specular_reflectance: Rgb::new(1.0, 0.8, 0.6),
+    }
+}
+
+/// Isotropic GGX at three roughnesses (`F = 1`), and anisotropic GGX, isotropic and
+/// anisotropic Beckmann, both sampled by visible normals and by all normals, with metals'
+/// Fresnel factors.
+fn microfacet_cases() -> Vec<(String, RoughConductor)> {
+    use Distribution::{Beckmann, Ggx};
+    let mut v: Vec<(String, RoughConductor)> = [0.05, 0.2, 0.7]
         .into_iter()
-        .map(|alpha| (format!("roughconductor alpha = {alpha}"), RoughConductor { alpha, specular_reflectance: Rgb::new(1.0, 0.8, 0.6) }))
-        .collect()
+        .map(|alpha| (format!("roughconductor ggx alpha = {alpha}"), rough(Ggx, alpha, alpha, true, None)))
+        .collect();
+    v.push(("roughconductor ggx alpha = (0.05, 0.4), Au".into(), rough(Ggx, 0.05, 0.4, true, Some("Au"))));
+    v.push(("roughconductor beckmann alpha = 0.2, Cu".into(), rough(Beckmann, 0.2, 0.2, true, Some("Cu"))));
+    v.push(("roughconductor beckmann alpha = (0.4, 0.1), Al".into(), rough(Beckmann, 0.4, 0.1, true, Some("Al"))));
+    v.push(("roughconductor ggx alpha = 0.3, all normals".into(), rough(Ggx, 0.3, 0.3, false, None)));
+    v.push(("roughconductor beckmann alpha = (0.3, 0.15), all normals, Cr".into(), rough(Beckmann, 0.3, 0.15, false, Some("Cr"))));
+    v
+}
+
+/// The isotropic GGX cases (F = 1, visible normals), whose pdf and weights have closed forms.
+fn ggx_cases() -> Vec<(String, RoughConductor)> {
+    microfacet_cases().into_iter().take(3).collect()
 }
 
 /// The non-delta models under test, with the cosine of the cap (around the mirror direction)
@@ -94,8 +121,9 @@ fn ggx_cases() -> Vec<(String, RoughConductor)> {
 fn glossy_cases() -> Vec<(String, Bsdf, f64)> {
     let mut v: Vec<(String, Bsdf, f64)> =
         phong_cases().into_iter().map(|(n, p)| (n, Bsdf::Phong(p), 0.05f64.powf(1.0 / (p.exponent as f64 + 1.0)))).collect();
-    for (n, g) in ggx_cases() {
-        let cap = (2.0 * (3.0 * g.alpha as f64).atan()).min(PI - 0.1).cos();
+    for (n, g) in microfacet_cases() {
+        let alpha = g.microfacet.alpha_u.max(g.microfacet.alpha_v) as f64;
+        let cap = (2.0 * (3.0 * alpha).atan()).min(PI - 0.1).cos();
         v.push((n, Bsdf::RoughConductor(g), cap));
     }
     v
@@ -207,7 +235,7 @@ fn chi2_sample_matches_pdf() {
             jobs.push((name.clone(), bsdf, cap, wo));
         }
     }
-    assert_eq!(2 * jobs.len(), N_CHI2, "N_CHI2 must count every chi-square test of this file");
+    assert_eq!(2 * jobs.len() + 2 * rough_dielectric_jobs().len(), N_CHI2, "N_CHI2 must count every chi-square test of this file");
     let results: Vec<[Chi2Result; 2]> = par_map(&jobs, |k, (name, bsdf, cap, wo)| {
         let wo = *wo;
         let seed = 1000 + k as u64;
@@ -270,7 +298,7 @@ fn one_sided() {
     let mut rng = Pcg32::new(11, 2);
     let below = [-Vec3::Z, Vec3::new(0.6, 0.0, -0.8), Vec3::new(0.0, 1.0, 0.0)];
     let mut models: Vec<(String, Bsdf)> = glossy_cases().into_iter().map(|(n, b, _)| (n, b)).collect();
-    models.push(("mirror".into(), Bsdf::Mirror(Mirror { reflectance: Rgb::WHITE })));
+    models.push(("mirror".into(), Bsdf::Conductor(Conductor::mirror(Rgb::WHITE))));
     for (name, bsdf) in models {
         for wo in below {
             assert!(bsdf.albedo(wo).is_black(), "{name}: albedo below the surface, wo = {wo}");
@@ -317,18 +345,27 @@ fn energy_is_conserved() {
     for alpha in [0.05, 0.7] {
         models.push((
             format!("white roughconductor alpha = {alpha}"),
-            Bsdf::RoughConductor(RoughConductor { alpha, specular_reflectance: Rgb::WHITE }),
+            Bsdf::RoughConductor(RoughConductor { specular_reflectance: Rgb::WHITE, ..rough(Distribution::Ggx, alpha, alpha, true, None) }),
             false,
         ));
     }
-    models.push(("mirror".into(), Bsdf::Mirror(Mirror { reflectance: Rgb::new(1.0, 0.9, 0.5) }), true));
+    models.push(("mirror".into(), Bsdf::Conductor(Conductor::mirror(Rgb::new(1.0, 0.9, 0.5))), true));
     let glass =
         |int_ior, ext_ior, r, t| Bsdf::Dielectric(Dielectric { int_ior, ext_ior, specular_reflectance: r, specular_transmittance: t });
     models.push(("glass".into(), glass(1.5, 1.0, Rgb::WHITE, Rgb::WHITE), true));
     models.push(("tinted glass in water".into(), glass(1.5, 1.33, Rgb::new(0.9, 1.0, 0.3), Rgb::new(1.0, 0.5, 0.7)), true));
+    for (name, eta) in [("thin glass", 1.5), ("thin diamond", 2.419)] {
+        let sheet = ThinDielectric {
+            int_ior: eta,
+            ext_ior: 1.0,
+            specular_reflectance: Rgb::new(0.9, 1.0, 0.5),
+            specular_transmittance: Rgb::WHITE,
+        };
+        models.push((name.into(), Bsdf::ThinDielectric(sheet), true));
+    }
     let mut jobs = Vec::new();
     for (name, bsdf, exact) in models {
-        let two_sided = matches!(bsdf, Bsdf::Dielectric(_));
+        let two_sided = matches!(bsdf, Bsdf::Dielectric(_) | Bsdf::ThinDielectric(_));
         for wo in wos() {
             jobs.push((name.clone(), bsdf, exact, wo));
             if two_sided {
@@ -411,14 +448,15 @@ fn phong_diffuse_sampling_is_ideal() {
 // roughconductor: the microfacet distribution
 
 /// `∫ D cos θ_h dω_h = 1`, `∫ D_wo dω_h = 1`, and `∫ pdf dω_i = 1 - P(rejection)`, with
-/// `P(rejection)` the same density `G1(wo) D(h) / (4 cos θ_o)` (`h = (wo + wi)/|wo + wi|`)
+/// `P(rejection)` the same density `p_m(h) / (4 wo·h)` (`h = (wo + wi)/|wo + wi|`)
 /// integrated over the directions `wi` below the surface (it vanishes below
 /// `cos θ_i = -cos θ_o`, where `h` leaves the upper hemisphere: that jump and the horizon are
-/// edges of the bands integrated over). At normal incidence `P(rejection) = α² / (1 + α²)`.
+/// edges of the bands integrated over). At normal incidence with isotropic GGX
+/// `P(rejection) = α² / (1 + α²)`.
 #[test]
-fn ggx_normalisation() {
+fn microfacet_normalisation() {
     let mut jobs = Vec::new();
-    for (name, g) in ggx_cases() {
+    for (name, g) in microfacet_cases() {
         for wo in wos() {
             jobs.push((name.clone(), g, wo));
         }
@@ -426,19 +464,38 @@ fn ggx_normalisation() {
     par_map(&jobs, |_, (name, g, wo)| {
         let wo = *wo;
         let ctx = format!("{name}, wo = {wo}");
-        let d = hemisphere_integral(&|h| g.distribution(to_vec3(h)) as f64 * h[2]);
+        let m = g.microfacet;
+        let d = hemisphere_integral(&|h| m.d(to_vec3(h)) as f64 * h[2]);
         assert!((d - 1.0).abs() < 2e-5, "{ctx}: ∫ D cos = {d}");
-        let v = hemisphere_integral(&|h| g.visible_normal_pdf(wo, to_vec3(h)) as f64);
-        assert!((v - 1.0).abs() < 2e-5, "{ctx}: ∫ D_wo = {v}");
+        let v = hemisphere_integral(&|h| m.pdf(wo, to_vec3(h)) as f64);
+        assert!((v - 1.0).abs() < 2e-5, "{ctx}: ∫ p_m = {v}");
         let p = hemisphere_integral(&|wi| g.pdf(wo, to_vec3(wi)) as f64);
         let unclamped = |wi: [f64; 3]| {
             let h = (wo + to_vec3(wi)).normalize_or_zero();
-            (g.smith_g1(wo) * g.distribution(h) / (4.0 * wo.z)) as f64
+            let wo_h = wo.dot(h);
+            if wo_h <= 0.0 {
+                0.0
+            } else {
+                (m.pdf(wo, h) / (4.0 * wo_h)) as f64
+            }
         };
         let lost = band_integral(&unclamped, -wo.z as f64, 0.0);
-        assert!((p + lost - 1.0).abs() < 2e-5, "{ctx}: ∫ pdf = {p}, P(rejection) = {lost}");
-        if wo == Vec3::Z {
-            let a2 = (g.alpha as f64).powi(2);
+        // sampling all normals also draws some that face away from wo, which are rejected:
+        // p_m integrated over the hemisphere around wo (none are lost for visible normals); in
+        // a frame around wo, where that hemisphere's edge is a band edge and p_m = D cos θ_m
+        // falls continuously to 0 at the shading horizon
+        let facing = if m.sample_visible {
+            1.0
+        } else {
+            let around = Frame::from_normal(wo);
+            hemisphere_integral(&|w| m.pdf(wo, around.to_world(to_vec3(w)).normalize()) as f64)
+        };
+        // (for all normals the density of wi has an integrable singularity at wi = -wo, where
+        // wo·h -> 0, which the quadrature resolves only to about 1e-3 at grazing wo)
+        let tol = if m.sample_visible { 2e-5 } else { 1e-3 };
+        assert!((p + lost - facing).abs() < tol, "{ctx}: ∫ pdf = {p}, P(rejection) = {lost}, P(m faces wo) = {facing}");
+        if wo == Vec3::Z && m.distribution == Distribution::Ggx && m.alpha_u == m.alpha_v && m.sample_visible {
+            let a2 = (m.alpha_u as f64).powi(2);
             assert!((lost - a2 / (1.0 + a2)).abs() < 1e-4, "{ctx}: P(rejection) = {lost}, expected α²/(1 + α²) = {}", a2 / (1.0 + a2));
         }
     });
@@ -452,10 +509,155 @@ fn ggx_weight_is_masking() {
         for wo in wos() {
             for _ in 0..5000 {
                 let Some(s) = draw(&g, wo, &mut rng) else { continue };
-                let want = g.specular_reflectance * g.smith_g1(s.wi);
+                let h = (wo + s.wi).normalize();
+                let want = g.specular_reflectance * g.microfacet.g1(s.wi, h);
                 assert!(rgb_close(s.weight, want, REL), "{name}, wo = {wo}: weight {:?} != R G1(wi) = {want:?}", s.weight);
                 assert_eq!(s.lobe, Lobe::Glossy);
             }
+        }
+    }
+}
+
+// ---------------------------------------------------------------------------------------
+// roughdielectric: reflection and refraction through microfacets
+
+/// GGX and Beckmann, isotropic and anisotropic, by visible normals and by all normals (with
+/// the widened roughness), into glass and into water.
+fn rough_dielectric_cases() -> Vec<(String, RoughDielectric)> {
+    use Distribution::{Beckmann, Ggx};
+    let case = |distribution, alpha_u, alpha_v, sample_visible, int_ior| RoughDielectric {
+        microfacet: Microfacet { distribution, alpha_u, alpha_v, sample_visible },
+        int_ior,
+        ext_ior: 1.0,
+        specular_reflectance: Rgb::new(1.0, 0.9, 0.8),
+        specular_transmittance: Rgb::new(0.7, 0.8, 1.0),
+    };
+    vec![
+        ("roughdielectric ggx alpha = 0.2, glass".into(), case(Ggx, 0.2, 0.2, true, 1.5)),
+        ("roughdielectric beckmann alpha = 0.3, water".into(), case(Beckmann, 0.3, 0.3, true, 1.33)),
+        ("roughdielectric ggx alpha = (0.1, 0.4), glass".into(), case(Ggx, 0.1, 0.4, true, 1.5)),
+        ("roughdielectric ggx alpha = 0.3, all normals".into(), case(Ggx, 0.3, 0.3, false, 1.5)),
+        ("roughdielectric beckmann alpha = 0.25, all normals".into(), case(Beckmann, 0.25, 0.25, false, 1.5)),
+    ]
+}
+
+/// Every case from the directions of [`wos`] outside and two of them from inside.
+fn rough_dielectric_jobs() -> Vec<(String, RoughDielectric, Vec3)> {
+    let mut jobs = Vec::new();
+    for (name, b) in rough_dielectric_cases() {
+        let w = wos();
+        for wo in w.into_iter().chain([-w[1], -w[2]]) {
+            jobs.push((name.clone(), b, wo));
+        }
+    }
+    jobs
+}
+
+/// The direction of the smooth interface's refraction of `wo` (its mirror direction under
+/// total internal reflection): the centre of the transmitted lobe.
+fn refracted(b: &RoughDielectric, wo: Vec3) -> Vec3 {
+    let eta = if wo.z > 0.0 { b.int_ior / b.ext_ior } else { b.ext_ior / b.int_ior };
+    let (f, cos_t) = fresnel_dielectric(wo.z.abs(), eta);
+    if f >= 1.0 {
+        return reflect(wo);
+    }
+    Vec3::new(-wo.x / eta, -wo.y / eta, -cos_t.copysign(wo.z)).normalize()
+}
+
+/// Chi-square of `sample` against `pdf` over the whole sphere (both lobes), and over a cap
+/// around the refracted direction holding most of the transmitted lobe.
+#[test]
+fn rough_dielectric_chi2() {
+    let jobs = rough_dielectric_jobs();
+    let results: Vec<[Chi2Result; 2]> = par_map(&jobs, |k, (name, b, wo)| {
+        let (b, wo) = (Bsdf::RoughDielectric(*b), *wo);
+        let seed = 5000 + k as u64;
+        let mut rng = Pcg32::new(seed, 0);
+        let sphere = SphereGrid { quad: QUAD, ..SphereGrid::sphere().with_resolution(25, 51) }.chi2(
+            &format!("{name}, wo = {wo}, shading frame"),
+            CHI2_SAMPLES,
+            || draw(&b, wo, &mut rng).map(|s| to_f64(s.wi)),
+            |wi| b.pdf(wo, to_vec3(wi)) as f64,
+        );
+        let Bsdf::RoughDielectric(rd) = b else { unreachable!() };
+        let frame = Frame::from_normal(refracted(&rd, wo));
+        let mut rng = Pcg32::new(seed, 1);
+        let cap = SphereGrid { quad: QUAD, ..SphereGrid::cap(0.7).with_resolution(21, 41) }.chi2(
+            &format!("{name}, wo = {wo}, cap around the refracted direction"),
+            CHI2_SAMPLES,
+            || draw(&b, wo, &mut rng).map(|s| to_f64(frame.to_local(s.wi))),
+            |w| b.pdf(wo, frame.to_world(to_vec3(w)).normalize()) as f64,
+        );
+        [sphere, cap]
+    });
+    let failed: Vec<String> = results.iter().flatten().filter(|r| !r.passes(ALPHA, N_CHI2)).map(|r| r.to_string()).collect();
+    assert!(failed.is_empty(), "{} of {} chi-square tests failed:\n{}", failed.len(), 2 * jobs.len(), failed.join("\n"));
+}
+
+/// Each sample against `eval`, `pdf`, `f |cos θ_i| / pdf`, its side (a reflection stays, a
+/// refraction crosses), its `eta`, and Snell's law through the half vector; the pdf
+/// integrates to at most 1 over the sphere; and the mean weight with the radiance scale
+/// undone stays within `max(R, T)` (the documented albedo bound).
+#[test]
+fn rough_dielectric_samples_are_consistent() {
+    let mut rng = Pcg32::new(21, 2);
+    for (name, b, wo) in rough_dielectric_jobs() {
+        let bsdf = Bsdf::RoughDielectric(b);
+        let (mut reflected, mut refracted) = (0, 0);
+        for _ in 0..20_000 {
+            let Some(s) = draw(&bsdf, wo, &mut rng) else { continue };
+            let ctx = || format!("{name}, wo = {wo}, wi = {}", s.wi);
+            assert!((s.wi.length() - 1.0).abs() < 1e-5 && s.lobe == Lobe::Glossy, "{}: {s:?}", ctx());
+            assert!(rgb_close(s.f, bsdf.eval(wo, s.wi), REL), "{}: f = {:?}, eval = {:?}", ctx(), s.f, bsdf.eval(wo, s.wi));
+            assert!(rel_close(s.pdf, bsdf.pdf(wo, s.wi), REL), "{}: pdf {} against {}", ctx(), s.pdf, bsdf.pdf(wo, s.wi));
+            assert!(rgb_close(s.weight, s.f * (s.wi.z.abs() / s.pdf), REL), "{}: weight {:?}", ctx(), s.weight);
+            if s.wi.z * wo.z > 0.0 {
+                reflected += 1;
+                assert_eq!(s.eta, 1.0, "{}", ctx());
+            } else {
+                refracted += 1;
+                let eta = if wo.z > 0.0 { b.int_ior / b.ext_ior } else { b.ext_ior / b.int_ior };
+                assert!(rel_close(s.eta, eta, 1e-6), "{}: eta {} against {eta}", ctx(), s.eta);
+                // Snell through the generalised half vector m ∝ wo + η wi: the tangential
+                // parts of wo and η wi about m cancel, i.e. |wo × m| = η |wi × m|
+                let m = (wo + s.wi * eta).normalize();
+                let (a, c) = (wo.cross(m).length(), eta * s.wi.cross(m).length());
+                assert!((a - c).abs() < 1e-4, "{}: Snell's law {a} against {c}", ctx());
+            }
+        }
+        assert!(reflected > 0 && (refracted > 0 || wo.z < 0.0), "{name}, wo = {wo}: {reflected} reflected, {refracted} refracted");
+        let total = band_integral(&|wi| bsdf.pdf(wo, to_vec3(wi)) as f64, -1.0, 1.0);
+        assert!(total <= 1.0 + 1e-3, "{name}, wo = {wo}: ∫ pdf = {total}");
+        let m = mean_weight(&bsdf, wo, 100_000, 700, true);
+        let albedo = bsdf.albedo(wo);
+        for (c, mc) in m.iter().enumerate() {
+            assert!(
+                mc.mean() <= albedo[c] as f64 + Z_ENERGY * mc.std_error() + 1e-6,
+                "{name}, wo = {wo}: mean weight {} above {}",
+                mc.mean(),
+                albedo[c]
+            );
+        }
+    }
+}
+
+/// Reciprocity of the rough dielectric with the radiance scale undone: `f(ωo, ωi) / η_o² =
+/// f(ωi, ωo) / η_i²` (Veach's generalised reciprocity of a refracting BSDF, radiance mode),
+/// i.e. equality for reflection and `f(ωo, ωi) = f(ωi, ωo) (η_o / η_i)²` across.
+#[test]
+fn rough_dielectric_reciprocity() {
+    let mut rng = Pcg32::new(22, 2);
+    for (name, b) in rough_dielectric_cases() {
+        let bsdf = Bsdf::RoughDielectric(b);
+        for _ in 0..20_000 {
+            let wo = warp::square_to_uniform_sphere(Vec2::new(rng.next_f32(), rng.next_f32()));
+            let wi = warp::square_to_uniform_sphere(Vec2::new(rng.next_f32(), rng.next_f32()));
+            let ior = |w: Vec3| if w.z > 0.0 { b.ext_ior } else { b.int_ior };
+            let (a, c) = (bsdf.eval(wo, wi) / (ior(wo) * ior(wo)), bsdf.eval(wi, wo) / (ior(wi) * ior(wi)));
+            // (1e-3 relative and 1e-5 absolute, against peaks of 1 to 10: the half vector of a
+            // refraction cancels in f32 near grazing and critical angles)
+            let ok = (0..3).all(|k| (a[k] - c[k]).abs() <= 1e-3 * a[k].abs().max(c[k].abs()) + 1e-5);
+            assert!(ok, "{name}: wo = {wo}, wi = {wi}: {a:?} against {c:?}");
         }
     }
 }
@@ -466,7 +668,7 @@ fn ggx_weight_is_masking() {
 #[test]
 fn mirror_reflects() {
     let r = Rgb::new(0.9, 0.6, 0.3);
-    let m = Bsdf::Mirror(Mirror { reflectance: r });
+    let m = Bsdf::Conductor(Conductor::mirror(r));
     assert!(m.is_delta());
     let mut rng = Pcg32::new(15, 2);
     for _ in 0..10_000 {
@@ -675,15 +877,26 @@ fn scene_materials_and_defaults() {
         first("type = \"phong\"\nkd = [0.7, 0.2, 0.1]\nks = 0.3\nexponent = 8"),
         Bsdf::Phong(Phong { kd: Rgb::new(0.7, 0.2, 0.1), ks: Rgb::splat(0.3), exponent: 8.0 })
     );
-    assert_eq!(first("type = \"mirror\""), Bsdf::Mirror(Mirror { reflectance: Rgb::WHITE }));
+    assert_eq!(first("type = \"mirror\""), Bsdf::Conductor(Conductor::mirror(Rgb::WHITE)));
     assert_eq!(
         first("type = \"dielectric\""),
         Bsdf::Dielectric(Dielectric { int_ior: 1.5, ext_ior: 1.0, specular_reflectance: Rgb::WHITE, specular_transmittance: Rgb::WHITE })
     );
-    assert_eq!(first("type = \"roughconductor\""), Bsdf::RoughConductor(RoughConductor { alpha: 0.1, specular_reflectance: Rgb::WHITE }));
+    assert_eq!(
+        first("type = \"roughconductor\""),
+        Bsdf::RoughConductor(RoughConductor {
+            microfacet: Microfacet::isotropic(Distribution::Ggx, 0.1),
+            ior: None,
+            specular_reflectance: Rgb::WHITE
+        })
+    );
     assert_eq!(
         first("type = \"roughconductor\"\nalpha = 1\nspecular_reflectance = [0.9, 0.6, 0.5]"),
-        Bsdf::RoughConductor(RoughConductor { alpha: 1.0, specular_reflectance: Rgb::new(0.9, 0.6, 0.5) })
+        Bsdf::RoughConductor(RoughConductor {
+            microfacet: Microfacet::isotropic(Distribution::Ggx, 1.0),
+            ior: None,
+            specular_reflectance: Rgb::new(0.9, 0.6, 0.5)
+        })
     );
 }
 
@@ -708,7 +921,10 @@ fn scene_material_errors() {
             "type = \"dielectric\"\nreflectance = 0.5",
             "not a parameter of `dielectric`; allowed: int_ior, ext_ior, specular_reflectance, specular_transmittance",
         ),
-        ("type = \"glass\"", "materials.m.type: unknown material `glass`; allowed: diffuse, phong, mirror, dielectric, roughconductor"),
+        (
+            "type = \"glass\"",
+            "materials.m.type: unknown material `glass`; allowed: diffuse, phong, mirror, conductor, dielectric, thindielectric, roughconductor, roughdielectric",
+        ),
         ("type = \"phong\"\nshininess = 3", "unknown field `shininess`"),
     ];
     for (m, want) in cases {

@@ -19,6 +19,7 @@ mod mesh_ply;
 mod mesh_serialized;
 mod mesh_shapes;
 mod mis_one_vs_multi;
+mod mitsuba_bsdfs;
 mod mitsuba_reference;
 mod mitsuba_scenes;
 mod render_determinism;

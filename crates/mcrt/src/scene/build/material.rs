@@ -7,14 +7,19 @@
 //! [materials.gold]
 //! type = "roughconductor"
 //! alpha = 0.2
-//! specular_reflectance = [1.0, 0.78, 0.34]
+//! material = "Au"
 //! ```
 
-use super::param::{build_one, Args, Default::Num, KindDef, Param, Rule, Ty, POSITIVE};
+use super::param::{build_one, Args, Default::Absent, Default::Bool, Default::Name, Default::Num, KindDef, Param, Rule, Ty, POSITIVE};
 use super::texture::{texture, TexCx};
-use crate::bsdf::{Bsdf, Dielectric, Diffuse, Material, Mirror, Phong, RoughConductor, Slot};
+use crate::bsdf::fresnel::CONDUCTORS;
+use crate::bsdf::{
+    Bsdf, ComplexIor, Conductor, Dielectric, Diffuse, Distribution, Material, Microfacet, Phong, RoughConductor, RoughDielectric, Slot,
+    ThinDielectric,
+};
 use crate::error::Error;
 use crate::math::Rgb;
+use crate::names::Named;
 use crate::scene::desc::Object;
 use crate::texture::Texture;
 
@@ -47,8 +52,23 @@ pub const MATERIALS: &[KindDef<Material, TexCx>] = &[
         params: &[Param::new("reflectance", REFLECTANCE, Num(1.0))],
         build: |a, cx| {
             let mut t = Textured::new(a, cx);
-            let reflectance = t.colour("reflectance", Slot::Reflectance)?;
-            Ok(t.done(Bsdf::Mirror(Mirror { reflectance })))
+            let reflectance = t.colour("reflectance", Slot::SpecularReflectance)?;
+            Ok(t.done(Bsdf::Conductor(Conductor::mirror(reflectance))))
+        },
+    },
+    KindDef {
+        name: "conductor",
+        params: &[
+            Param::new("material", Ty::Str, Absent),
+            Param::new("eta", Ty::Rgb(None), Absent),
+            Param::new("k", Ty::Rgb(None), Absent),
+            Param::new("specular_reflectance", REFLECTANCE, Num(1.0)),
+        ],
+        build: |a, cx| {
+            let ior = complex_ior(a)?;
+            let mut t = Textured::new(a, cx);
+            let specular_reflectance = t.colour("specular_reflectance", Slot::SpecularReflectance)?;
+            Ok(t.done(Bsdf::Conductor(Conductor { ior, specular_reflectance })))
         },
     },
     KindDef {
@@ -72,13 +92,75 @@ pub const MATERIALS: &[KindDef<Material, TexCx>] = &[
         },
     },
     KindDef {
-        name: "roughconductor",
-        params: &[Param::new("alpha", Ty::FloatTex(ALPHA), Num(0.1)), Param::new("specular_reflectance", REFLECTANCE, Num(1.0))],
+        name: "thindielectric",
+        params: &[
+            Param::new("int_ior", Ty::Float(POSITIVE), Num(1.5)),
+            Param::new("ext_ior", Ty::Float(POSITIVE), Num(1.0)),
+            Param::new("specular_reflectance", REFLECTANCE, Num(1.0)),
+            Param::new("specular_transmittance", REFLECTANCE, Num(1.0)),
+        ],
         build: |a, cx| {
             let mut t = Textured::new(a, cx);
-            let alpha = t.scalar("alpha", Slot::Alpha, ALPHA)?;
             let specular_reflectance = t.colour("specular_reflectance", Slot::SpecularReflectance)?;
-            Ok(t.done(Bsdf::RoughConductor(RoughConductor { alpha, specular_reflectance })))
+            let specular_transmittance = t.colour("specular_transmittance", Slot::SpecularTransmittance)?;
+            Ok(t.done(Bsdf::ThinDielectric(ThinDielectric {
+                int_ior: a.float("int_ior"),
+                ext_ior: a.float("ext_ior"),
+                specular_reflectance,
+                specular_transmittance,
+            })))
+        },
+    },
+    KindDef {
+        name: "roughconductor",
+        params: &[
+            Param::new("distribution", Ty::Name(Distribution::NAMES, "distribution"), Name("ggx")),
+            Param::new("alpha", Ty::FloatTex(ALPHA), Num(0.1)),
+            Param::new("alpha_u", Ty::FloatTex(ALPHA), Absent),
+            Param::new("alpha_v", Ty::FloatTex(ALPHA), Absent),
+            Param::new("sample_visible", Ty::Bool, Bool(true)),
+            Param::new("material", Ty::Str, Absent),
+            Param::new("eta", Ty::Rgb(None), Absent),
+            Param::new("k", Ty::Rgb(None), Absent),
+            Param::new("specular_reflectance", REFLECTANCE, Num(1.0)),
+        ],
+        build: |a, cx| {
+            let ior = complex_ior(a)?;
+            let mut t = Textured::new(a, cx);
+            let microfacet = t.microfacet()?;
+            let specular_reflectance = t.colour("specular_reflectance", Slot::SpecularReflectance)?;
+            Ok(t.done(Bsdf::RoughConductor(RoughConductor { microfacet, ior, specular_reflectance })))
+        },
+    },
+    KindDef {
+        name: "roughdielectric",
+        params: &[
+            Param::new("distribution", Ty::Name(Distribution::NAMES, "distribution"), Name("ggx")),
+            Param::new("alpha", Ty::FloatTex(ALPHA), Num(0.1)),
+            Param::new("alpha_u", Ty::FloatTex(ALPHA), Absent),
+            Param::new("alpha_v", Ty::FloatTex(ALPHA), Absent),
+            Param::new("sample_visible", Ty::Bool, Bool(true)),
+            Param::new("int_ior", Ty::Float(POSITIVE), Num(1.5)),
+            Param::new("ext_ior", Ty::Float(POSITIVE), Num(1.0)),
+            Param::new("specular_reflectance", REFLECTANCE, Num(1.0)),
+            Param::new("specular_transmittance", REFLECTANCE, Num(1.0)),
+        ],
+        build: |a, cx| {
+            let (int_ior, ext_ior) = (a.float("int_ior"), a.float("ext_ior"));
+            if int_ior == ext_ior {
+                return a.err("int_ior", "int_ior and ext_ior must differ (an interface that does not refract has no half vector)");
+            }
+            let mut t = Textured::new(a, cx);
+            let microfacet = t.microfacet()?;
+            let specular_reflectance = t.colour("specular_reflectance", Slot::SpecularReflectance)?;
+            let specular_transmittance = t.colour("specular_transmittance", Slot::SpecularTransmittance)?;
+            Ok(t.done(Bsdf::RoughDielectric(RoughDielectric {
+                microfacet,
+                int_ior,
+                ext_ior,
+                specular_reflectance,
+                specular_transmittance,
+            })))
         },
     },
 ];
@@ -125,8 +207,57 @@ impl<'a, 'b> Textured<'a, 'b> {
         Ok(hi)
     }
 
+    /// The distribution of normals: `distribution`, `sample_visible`, and `alpha` or both of
+    /// `alpha_u` and `alpha_v`.
+    fn microfacet(&mut self) -> Result<Microfacet, Error> {
+        let distribution = Distribution::from_name(self.a.name("distribution")).unwrap_or(Distribution::Ggx);
+        let sample_visible = self.a.flag("sample_visible");
+        let (alpha_u, alpha_v) = match (self.a.given("alpha_u").is_some(), self.a.given("alpha_v").is_some()) {
+            (false, false) => {
+                let a = self.scalar("alpha", Slot::Alpha, ALPHA)?;
+                (a, a)
+            }
+            (true, true) if self.a.given("alpha").is_some() => {
+                return self.a.err("alpha", "give `alpha` or `alpha_u` and `alpha_v`, not both")
+            }
+            (true, true) => (self.scalar("alpha_u", Slot::AlphaU, ALPHA)?, self.scalar("alpha_v", Slot::AlphaV, ALPHA)?),
+            (u, _) => {
+                let (given, missing) = if u { ("alpha_u", "alpha_v") } else { ("alpha_v", "alpha_u") };
+                return self.a.err(given, format!("anisotropic roughness needs `{missing}` too"));
+            }
+        };
+        Ok(Microfacet { distribution, alpha_u, alpha_v, sample_visible })
+    }
+
     fn done(self, bsdf: Bsdf) -> Material {
         Material { bsdf, textures: self.textures }
+    }
+}
+
+/// A conductor's complex index: the named `material` (`none`, the default, is `F = 1`), or
+/// `eta` and `k`.
+fn complex_ior(a: &Args) -> Result<Option<ComplexIor>, Error> {
+    let (eta, k) = (a.given("eta").is_some(), a.given("k").is_some());
+    if let Some(name) = a.str("material") {
+        if eta || k {
+            return a.err(if eta { "eta" } else { "k" }, "give `material` or `eta` and `k`, not both");
+        }
+        if name == "none" {
+            return Ok(None);
+        }
+        return match ComplexIor::named(name) {
+            Some(ior) => Ok(Some(ior)),
+            None => {
+                let names: Vec<&str> = CONDUCTORS.iter().map(|c| c.0).collect();
+                a.err("material", format!("unknown conductor `{name}`; known: none, {}", names.join(", ")))
+            }
+        };
+    }
+    match (eta, k) {
+        (false, false) => Ok(None),
+        (true, true) => Ok(Some(ComplexIor { eta: a.rgb("eta"), k: a.rgb("k") })),
+        (true, false) => a.err("eta", "a complex index needs `k` too"),
+        (false, true) => a.err("k", "a complex index needs `eta` too"),
     }
 }
 

@@ -13,9 +13,9 @@
 //! | `sampler` `independent` / `stratified` | the same |
 //! | `sampler` `ldsampler` / `multijitter`, `orthogonal` | `sobol` / `pmj`, at the count Mitsuba rounds to |
 //! | `bsdf` `diffuse` | `diffuse` |
-//! | `bsdf` `conductor` (`material` `none`) | `mirror` |
-//! | `bsdf` `roughconductor` (`material` `none`, `distribution` `ggx`) | `roughconductor` |
-//! | `bsdf` `dielectric` | `dielectric` |
+//! | `bsdf` `conductor` | `conductor` |
+//! | `bsdf` `roughconductor` (`distribution` written out: Mitsuba's default is `beckmann`) | `roughconductor` |
+//! | `bsdf` `dielectric`, `thindielectric`, `roughdielectric` | the same (indices by name or number) |
 //! | `shape` `obj`, `ply`, `serialized`, `sphere`, `rectangle`, `disk`, `cube`, `cylinder` | the same |
 //! | `emitter` `area` (on a shape), `point`, `constant`, `envmap` | area, `point`, the background |
 //!
@@ -25,6 +25,7 @@
 
 use super::props::{Mat4, Named, Obj, Prop};
 use super::tree::{Element, Reader};
+use crate::bsdf::fresnel::{dielectric_ior, DIELECTRICS};
 use crate::error::Error;
 use crate::scene::desc::{Item, Kind, Object, Origin, Param, SceneDesc, Value};
 use std::collections::BTreeSet;
@@ -40,33 +41,6 @@ pub struct Mapper<'r> {
     ids: Vec<(String, Obj)>,
     desc: SceneDesc,
 }
-
-/// The named indices of refraction of Mitsuba's dielectrics.
-pub const IORS: &[(&str, f64)] = &[
-    ("vacuum", 1.0),
-    ("helium", 1.000036),
-    ("hydrogen", 1.000132),
-    ("air", 1.000277),
-    ("carbon dioxide", 1.00045),
-    ("water", 1.3330),
-    ("acetone", 1.36),
-    ("ethanol", 1.361),
-    ("carbon tetrachloride", 1.461),
-    ("glycerol", 1.4729),
-    ("benzene", 1.501),
-    ("silicone oil", 1.52045),
-    ("bromine", 1.661),
-    ("water ice", 1.31),
-    ("fused quartz", 1.458),
-    ("pyrex", 1.470),
-    ("acrylic glass", 1.49),
-    ("polypropylene", 1.49),
-    ("bk7", 1.5046),
-    ("sodium chloride", 1.544),
-    ("amber", 1.55),
-    ("pet", 1.5750),
-    ("diamond", 2.419),
-];
 
 /// The properties of one object, read by name, with a check that all were read.
 struct Props<'a> {
@@ -566,53 +540,28 @@ impl<'r> Mapper<'r> {
         match o.kind.as_str() {
             "diffuse" => self.pass_tex(&mut p, "reflectance", "reflectance", &mut out)?,
             "conductor" | "roughconductor" => {
-                if let Some((m, line)) = p.string("material")? {
-                    if m != "none" {
-                        return self.lenient_bsdf(
-                            o,
-                            field,
-                            &format!("conductor `material` `{m}` (a Fresnel term) is not supported yet; `none` is"),
-                            line,
-                        );
-                    }
-                }
-                if let Some(n) = p.get("eta").or_else(|| p.get("k")) {
-                    let line = n.line;
-                    return self.lenient_bsdf(o, field, "conductors with `eta` / `k` are not supported yet", line);
-                }
-                if o.kind == "conductor" {
-                    out.kind.as_mut().unwrap().name = "mirror".into();
-                    self.pass_tex(&mut p, "specular_reflectance", "reflectance", &mut out)?;
-                } else {
-                    let dist = p.string("distribution")?;
-                    if dist.as_ref().is_none_or(|(d, _)| d != "ggx") {
-                        let line = dist.as_ref().map_or(o.line, |d| d.1);
-                        let d = dist.map_or("beckmann (Mitsuba's default)".to_string(), |d| d.0);
-                        return self.lenient_bsdf(o, field, &format!("microfacet distribution {d} is not supported yet; ggx is"), line);
-                    }
-                    match (p.number("alpha_u")?, p.number("alpha_v")?) {
-                        (Some((u, lu)), Some((v, _))) => {
-                            if u != v {
-                                return self.lenient_bsdf(o, field, "anisotropic roughness (alpha_u ≠ alpha_v) is not supported yet", lu);
-                            }
-                            out.params.push(Param { name: "alpha".into(), value: Value::Float(u), origin: p.origin("alpha_u", lu) });
+                for name in ["material", "eta", "k"] {
+                    if let Some(n) = p.get(name) {
+                        if matches!(n.prop, Prop::Object(_) | Prop::Ref(_)) {
+                            return self.lenient_bsdf(o, field, &format!("a textured `{name}` is not supported yet"), n.line);
                         }
-                        (None, None) => self.pass_tex(&mut p, "alpha", "alpha", &mut out)?,
-                        _ => return Err(p.err(o.line, "alpha_u", "give both alpha_u and alpha_v")),
+                        let v = p.value(n)?;
+                        out.params.push(Param { name: name.into(), value: v, origin: p.origin(name, n.line) });
                     }
-                    // visible-normal sampling changes the noise, not the mean
-                    p.ignore("sample_visible");
-                    self.pass_tex(&mut p, "specular_reflectance", "specular_reflectance", &mut out)?;
                 }
+                if o.kind == "roughconductor" {
+                    self.microfacet(&mut p, o, &mut out)?;
+                }
+                self.pass_tex(&mut p, "specular_reflectance", "specular_reflectance", &mut out)?;
             }
-            "dielectric" => {
+            "dielectric" | "thindielectric" | "roughdielectric" => {
                 for (name, default) in [("int_ior", "bk7"), ("ext_ior", "air")] {
                     let (v, line) = match p.get(name) {
-                        None => (ior(default).unwrap_or(1.0), o.line),
-                        Some(Named { prop: Prop::Str(s), line, .. }) => match ior(s) {
+                        None => (dielectric_ior(default).unwrap_or(1.0), o.line),
+                        Some(Named { prop: Prop::Str(s), line, .. }) => match dielectric_ior(s) {
                             Some(v) => (v, *line),
                             None => {
-                                let names: Vec<&str> = IORS.iter().map(|x| x.0).collect();
+                                let names: Vec<&str> = DIELECTRICS.iter().map(|x| x.0).collect();
                                 return Err(p.err(*line, name, format!("unknown material `{s}`; known: {}", names.join(", "))));
                             }
                         },
@@ -624,16 +573,33 @@ impl<'r> Mapper<'r> {
                     };
                     out.params.push(Param { name: name.into(), value: Value::Float(v), origin: p.origin(name, line) });
                 }
+                if o.kind == "roughdielectric" {
+                    self.microfacet(&mut p, o, &mut out)?;
+                }
                 self.pass_tex(&mut p, "specular_reflectance", "specular_reflectance", &mut out)?;
                 self.pass_tex(&mut p, "specular_transmittance", "specular_transmittance", &mut out)?;
             }
             k => {
-                let supported = "diffuse, conductor, roughconductor, dielectric";
+                let supported = "diffuse, conductor, roughconductor, dielectric, thindielectric, roughdielectric";
                 return self.lenient_bsdf(o, field, &format!("BSDF `{k}` is not supported yet; supported: {supported}"), o.line);
             }
         }
         p.finish(self)?;
         Ok(out)
+    }
+
+    /// The distribution of normals of a rough model: `distribution` (written out, since
+    /// Mitsuba's default is beckmann and mcrt's ggx), the roughness and `sample_visible`.
+    fn microfacet(&mut self, p: &mut Props, o: &Obj, out: &mut Object) -> Result<(), Error> {
+        let (d, line) = p.string("distribution")?.unwrap_or(("beckmann".into(), o.line));
+        out.params.push(Param { name: "distribution".into(), value: Value::Str(d), origin: p.origin("distribution", line) });
+        for name in ["alpha", "alpha_u", "alpha_v"] {
+            self.pass_tex(p, name, name, out)?;
+        }
+        if let Some(n) = p.get("sample_visible") {
+            out.params.push(Param { name: "sample_visible".into(), value: p.value(n)?, origin: p.origin("sample_visible", n.line) });
+        }
+        Ok(())
     }
 
     /// The property `name` as the parameter `to` of `out`: a value, or a texture (nested, or
@@ -970,10 +936,6 @@ impl<'r> Mapper<'r> {
         }
         Ok(())
     }
-}
-
-fn ior(name: &str) -> Option<f64> {
-    IORS.iter().find(|(n, _)| *n == name).map(|(_, v)| *v)
 }
 
 /// The sample count Mitsuba 3's sampler `kind` renders when asked for `n`: `stratified` the
