@@ -49,4 +49,7 @@ rs cornell-background background-implicit --spp 32 -i path:lighting=implicit
 rs cornell-background background-nee --spp 32 -i path:lighting=nee
 rs cornell-small-light small-light-implicit --spp 32 -i path:lighting=implicit
 rs cornell-small-light small-light-nee --spp 32 -i path:lighting=nee
+for l in implicit nee mis; do
+    rs materials materials-$l --spp 32 -i path:lighting=$l
+done
 fi

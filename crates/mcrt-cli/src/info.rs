@@ -113,6 +113,8 @@ pub fn run(a: InfoArgs) -> Result<()> {
         let k = match l {
             Light::Area(_) => "area",
             Light::Point(_) => "point",
+            Light::Spot(_) => "spot",
+            Light::Directional(_) => "directional",
             Light::Background(_) => "constant background",
             Light::EnvMap(_) => "envmap",
         };

@@ -144,7 +144,7 @@ fn unknown_material_type() {
         &text,
         line_of(&text, "velvet"),
         "materials.cloth.type",
-        &["`velvet`", "allowed: diffuse, phong, mirror, conductor, dielectric, thindielectric, roughconductor, roughdielectric"],
+        &["`velvet`", "allowed: diffuse, phong, mirror, conductor, dielectric, thindielectric, roughconductor, roughdielectric, plastic, roughplastic, twosided"],
     );
 }
 
@@ -160,8 +160,8 @@ fn unknown_emitter_and_light_types() {
     let d = Dir::new();
     let text = with("\n[[shapes]]\ntype = \"sphere\"\nemitter = { type = \"spot\", radiance = 1 }\n");
     d.scene_fails(&text, line_of(&text, "spot"), "shapes[0].emitter.type", &["`spot`", "area"]);
-    let text = with("\n[[lights]]\ntype = \"spot\"\n");
-    d.scene_fails(&text, line_of(&text, "spot"), "lights[0].type", &["`spot`", "point"]);
+    let text = with("\n[[lights]]\ntype = \"projector\"\n");
+    d.scene_fails(&text, line_of(&text, "projector"), "lights[0].type", &["`projector`", "point, spot, directional"]);
 }
 
 // ---------------------------------------------------------------- values

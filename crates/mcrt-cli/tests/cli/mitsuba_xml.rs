@@ -73,17 +73,17 @@ fn info_says_what_the_scene_holds() {
 #[test]
 fn lenient_renders_what_it_can_and_warns_once_per_plugin() {
     let d = Dir::new();
-    let more = r#"<bsdf type="plastic" id="p"/>
-    <bsdf type="plastic" id="q"/>
-    <emitter type="spot"/>
+    let more = r#"<bsdf type="measured" id="p"/>
+    <bsdf type="measured" id="q"/>
+    <emitter type="projector"/>
     <bsdf type="diffuse" id="v"><texture type="mesh_attribute" name="reflectance"><string name="name" value="vertex_color"/></texture></bsdf>
 "#;
     d.write("s.xml", scene(more));
-    d.fails(&["render", "s.xml", "-o", "a.exr"], &["s.xml:20", "plastic", "not supported", "diffuse, conductor"]);
+    d.fails(&["render", "s.xml", "-o", "a.exr"], &["s.xml:20", "measured", "not supported", "diffuse, conductor"]);
     let r = d.run(&["render", "s.xml", "--lenient", "-o", "a.exr", "-q"]);
     assert_eq!(r.code, Some(0), "{}", r.stderr);
     let warnings: Vec<&str> = r.stderr.lines().filter(|l| l.starts_with("warning: ")).collect();
-    assert_eq!(warnings.len(), 4, "one per plugin (two plastics are two objects): {}", r.stderr);
+    assert_eq!(warnings.len(), 4, "one per plugin (two measured BSDFs are two objects): {}", r.stderr);
     assert!(r.stderr.contains("grey diffuse") && r.stderr.contains("left out") && r.stderr.contains("rendered as 0.5"), "{}", r.stderr);
     assert!(d.file("a.exr").is_file());
 }

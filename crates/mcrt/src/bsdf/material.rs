@@ -12,11 +12,13 @@ use crate::texture::Texture;
 pub enum Slot {
     /// `diffuse`: `reflectance`.
     Reflectance,
+    /// `plastic`, `roughplastic`: `diffuse_reflectance`.
+    DiffuseReflectance,
     /// `phong`: `kd`.
     Kd,
     /// `phong`: `ks`.
     Ks,
-    /// `mirror` (its `reflectance`), the conductors and the dielectrics:
+    /// `mirror` (its `reflectance`), the conductors, the dielectrics and the plastics:
     /// `specular_reflectance`.
     SpecularReflectance,
     /// `dielectric`, `thindielectric`, `roughdielectric`: `specular_transmittance`.
@@ -43,6 +45,10 @@ impl Slot {
             (Slot::SpecularReflectance, Bsdf::Conductor(c)) => c.specular_reflectance = t.eval(uv),
             (Slot::SpecularReflectance, Bsdf::RoughConductor(c)) => c.specular_reflectance = t.eval(uv),
             (Slot::SpecularTransmittance, Bsdf::Dielectric(d)) => d.specular_transmittance = t.eval(uv),
+            (Slot::DiffuseReflectance, Bsdf::Plastic(d)) => d.diffuse_reflectance = t.eval(uv),
+            (Slot::DiffuseReflectance, Bsdf::RoughPlastic(d)) => d.diffuse_reflectance = t.eval(uv),
+            (Slot::SpecularReflectance, Bsdf::Plastic(d)) => d.specular_reflectance = t.eval(uv),
+            (Slot::SpecularReflectance, Bsdf::RoughPlastic(d)) => d.specular_reflectance = t.eval(uv),
             (Slot::SpecularReflectance, Bsdf::ThinDielectric(d)) => d.specular_reflectance = t.eval(uv),
             (Slot::SpecularTransmittance, Bsdf::ThinDielectric(d)) => d.specular_transmittance = t.eval(uv),
             (Slot::SpecularReflectance, Bsdf::RoughDielectric(d)) => d.specular_reflectance = t.eval(uv),
@@ -61,18 +67,43 @@ impl Slot {
     }
 }
 
+/// Which sides of a surface scatter.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Sides {
+    /// The front only: the model's own convention (one-sided models are black behind).
+    One,
+    /// Both, alike: seen from behind, the model is evaluated with the surface turned over
+    /// (Mitsuba's `twosided` with one BSDF).
+    Both,
+    /// Both, the back with its own material (`twosided` with two BSDFs).
+    Back(Box<Material>),
+}
+
 /// A BSDF and the textures that drive some of its parameters.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Material {
     /// The BSDF with every untextured parameter set (a textured one holds a placeholder).
     pub bsdf: Bsdf,
     pub textures: Vec<(Slot, Texture)>,
+    pub sides: Sides,
 }
 
 impl Material {
     /// A material without textures.
     pub fn constant(bsdf: Bsdf) -> Material {
-        Material { bsdf, textures: Vec::new() }
+        Material { bsdf, textures: Vec::new(), sides: Sides::One }
+    }
+
+    /// The BSDF at `uv` for a viewer on the side `wo_z` gives (the local `z` of the direction
+    /// to the viewer), and whether the surface must be turned over for it (two-sided
+    /// materials seen from behind).
+    #[inline]
+    pub fn bsdf_facing(&self, uv: Vec2, wo_z: f32) -> (Bsdf, bool) {
+        match &self.sides {
+            Sides::Both if wo_z < 0.0 => (self.bsdf_at(uv), true),
+            Sides::Back(back) if wo_z < 0.0 => (back.bsdf_at(uv), true),
+            _ => (self.bsdf_at(uv), false),
+        }
     }
 
     /// The BSDF at a point with texture coordinates `uv`.
@@ -97,12 +128,16 @@ mod tests {
     fn a_textured_parameter_takes_the_texture_value_and_the_rest_stay() {
         let check =
             Texture::Checkerboard(Checkerboard { color0: Rgb::splat(0.8), color1: Rgb::new(0.1, 0.2, 0.3), to_uv: UvTransform::IDENTITY });
-        let m = Material { bsdf: Bsdf::Diffuse(Diffuse { reflectance: Rgb::BLACK }), textures: vec![(Slot::Reflectance, check.clone())] };
+        let m = Material {
+            bsdf: Bsdf::Diffuse(Diffuse { reflectance: Rgb::BLACK }),
+            textures: vec![(Slot::Reflectance, check.clone())],
+            sides: Sides::One,
+        };
         assert_eq!(m.bsdf_at(Vec2::new(0.1, 0.1)), Bsdf::Diffuse(Diffuse { reflectance: Rgb::splat(0.8) }));
         assert_eq!(m.bsdf_at(Vec2::new(0.6, 0.1)), Bsdf::Diffuse(Diffuse { reflectance: Rgb::new(0.1, 0.2, 0.3) }));
         let rough =
             RoughConductor { microfacet: Microfacet::isotropic(Distribution::Ggx, 0.3), ior: None, specular_reflectance: Rgb::splat(0.9) };
-        let m = Material { bsdf: Bsdf::RoughConductor(rough), textures: vec![(Slot::Alpha, check)] };
+        let m = Material { bsdf: Bsdf::RoughConductor(rough), textures: vec![(Slot::Alpha, check)], sides: Sides::One };
         let Bsdf::RoughConductor(r) = m.bsdf_at(Vec2::new(0.6, 0.1)) else { panic!() };
         assert_eq!(r.specular_reflectance, Rgb::splat(0.9));
         assert!((r.microfacet.alpha_u - Rgb::new(0.1, 0.2, 0.3).luminance()).abs() < 1e-7);

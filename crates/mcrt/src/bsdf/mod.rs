@@ -22,6 +22,8 @@
 //! | `thindielectric` | [`ThinDielectric`]: a thin sheet, reflection `2F/(1+F)` and straight transmission | delta | two | exact |
 //! | `roughconductor` | [`RoughConductor`]: GGX or Beckmann microfacets, anisotropic, a metal's Fresnel factor or `F = 1` | glossy | one | upper bound `R` |
 //! | `roughdielectric` | [`RoughDielectric`]: microfacet reflection and refraction | glossy | two | upper bound `max(R, T)` |
+//! | `plastic` | [`Plastic`]: a Lambertian base under a smooth coating | delta + diffuse | one | upper bound within 1% |
+//! | `roughplastic` | [`RoughPlastic`]: a Lambertian base under a rough coating | glossy + diffuse | one | upper bound `R_s + ρ''` |
 //!
 //! Shared pieces: [`fresnel`] (dielectric and conductor Fresnel factors, named indices of
 //! refraction) and [`microfacet`] (distributions of normals, masking, their samplers).
@@ -42,19 +44,23 @@ pub mod fresnel;
 mod material;
 pub mod microfacet;
 mod phong;
+pub mod plastic;
 mod roughconductor;
 mod roughdielectric;
+mod roughplastic;
 mod thindielectric;
 
 pub use conductor::Conductor;
 pub use dielectric::Dielectric;
 pub use diffuse::Diffuse;
 pub use fresnel::{fresnel_dielectric, ComplexIor};
-pub use material::{Material, Slot};
+pub use material::{Material, Sides, Slot};
 pub use microfacet::{Distribution, Microfacet};
 pub use phong::Phong;
+pub use plastic::Plastic;
 pub use roughconductor::RoughConductor;
 pub use roughdielectric::RoughDielectric;
+pub use roughplastic::{CoatingTable, RoughPlastic};
 pub use thindielectric::ThinDielectric;
 
 use crate::math::{Rgb, Vec2, Vec3};
@@ -115,11 +121,25 @@ pub enum Bsdf {
     RoughConductor(RoughConductor),
     ThinDielectric(ThinDielectric),
     RoughDielectric(RoughDielectric),
+    Plastic(Plastic),
+    RoughPlastic(RoughPlastic),
 }
 
 impl Bsdf {
-    pub const NAMES: &'static [&'static str] =
-        &["diffuse", "phong", "mirror", "conductor", "dielectric", "thindielectric", "roughconductor", "roughdielectric"];
+    /// The `type` names of the scene file's materials (every model, and `twosided`).
+    pub const NAMES: &'static [&'static str] = &[
+        "diffuse",
+        "phong",
+        "mirror",
+        "conductor",
+        "dielectric",
+        "thindielectric",
+        "roughconductor",
+        "roughdielectric",
+        "plastic",
+        "roughplastic",
+        "twosided",
+    ];
 
     /// The material's reflectance colour, independent of direction: what the `albedo` AOV
     /// shows (and what a denoiser expects as albedo).
@@ -130,6 +150,7 @@ impl Bsdf {
     /// | `phong` | `k_d + k_s` (the bound its `albedo` uses) |
     /// | `mirror`, `conductor` | `specular_reflectance` times `F` at normal incidence |
     /// | `dielectric`, `thindielectric`, `roughdielectric` | `specular_transmittance` (1 for clear glass) |
+    /// | `plastic`, `roughplastic` | `diffuse_reflectance` (the base's colour) |
     /// | `roughconductor` | `specular_reflectance` times `F` at normal incidence |
     pub fn reflectance(&self) -> Rgb {
         match self {
@@ -140,6 +161,8 @@ impl Bsdf {
             Bsdf::RoughConductor(b) => b.specular_reflectance * b.ior.map_or(Rgb::WHITE, |i| i.fresnel(1.0)),
             Bsdf::ThinDielectric(b) => b.specular_transmittance,
             Bsdf::RoughDielectric(b) => b.specular_transmittance,
+            Bsdf::Plastic(b) => b.diffuse_reflectance,
+            Bsdf::RoughPlastic(b) => b.diffuse_reflectance,
         }
     }
 }
@@ -149,7 +172,15 @@ impl Bsdf {
     /// others ignore it, so the integrators need not draw it.
     #[inline]
     pub fn uses_lobe_number(&self) -> bool {
-        matches!(self, Bsdf::Phong(_) | Bsdf::Dielectric(_) | Bsdf::ThinDielectric(_) | Bsdf::RoughDielectric(_))
+        matches!(
+            self,
+            Bsdf::Phong(_)
+                | Bsdf::Dielectric(_)
+                | Bsdf::ThinDielectric(_)
+                | Bsdf::RoughDielectric(_)
+                | Bsdf::Plastic(_)
+                | Bsdf::RoughPlastic(_)
+        )
     }
 }
 
@@ -164,6 +195,8 @@ impl BsdfModel for Bsdf {
             Bsdf::RoughConductor(b) => b.eval(wo, wi),
             Bsdf::ThinDielectric(b) => b.eval(wo, wi),
             Bsdf::RoughDielectric(b) => b.eval(wo, wi),
+            Bsdf::Plastic(b) => b.eval(wo, wi),
+            Bsdf::RoughPlastic(b) => b.eval(wo, wi),
         }
     }
 
@@ -177,6 +210,8 @@ impl BsdfModel for Bsdf {
             Bsdf::RoughConductor(b) => b.sample(wo, u_lobe, u),
             Bsdf::ThinDielectric(b) => b.sample(wo, u_lobe, u),
             Bsdf::RoughDielectric(b) => b.sample(wo, u_lobe, u),
+            Bsdf::Plastic(b) => b.sample(wo, u_lobe, u),
+            Bsdf::RoughPlastic(b) => b.sample(wo, u_lobe, u),
         }
     }
 
@@ -190,6 +225,8 @@ impl BsdfModel for Bsdf {
             Bsdf::RoughConductor(b) => b.pdf(wo, wi),
             Bsdf::ThinDielectric(b) => b.pdf(wo, wi),
             Bsdf::RoughDielectric(b) => b.pdf(wo, wi),
+            Bsdf::Plastic(b) => b.pdf(wo, wi),
+            Bsdf::RoughPlastic(b) => b.pdf(wo, wi),
         }
     }
 
@@ -203,6 +240,8 @@ impl BsdfModel for Bsdf {
             Bsdf::RoughConductor(b) => b.albedo(wo),
             Bsdf::ThinDielectric(b) => b.albedo(wo),
             Bsdf::RoughDielectric(b) => b.albedo(wo),
+            Bsdf::Plastic(b) => b.albedo(wo),
+            Bsdf::RoughPlastic(b) => b.albedo(wo),
         }
     }
 
@@ -216,6 +255,8 @@ impl BsdfModel for Bsdf {
             Bsdf::RoughConductor(b) => b.is_delta(),
             Bsdf::ThinDielectric(b) => b.is_delta(),
             Bsdf::RoughDielectric(b) => b.is_delta(),
+            Bsdf::Plastic(b) => b.is_delta(),
+            Bsdf::RoughPlastic(b) => b.is_delta(),
         }
     }
 }

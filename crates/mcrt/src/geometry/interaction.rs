@@ -9,7 +9,8 @@ pub struct SurfaceInteraction {
     pub p: Vec3,
     /// Unit geometric normal on the primitive's front side (not flipped towards the ray).
     pub ng: Vec3,
-    /// Shading frame; `frame.n` is the shading normal, on the same side as `ng`.
+    /// Shading frame; `frame.n` is the shading normal, on the same side as `ng` (until
+    /// `Scene::scattering` turns it over for a two-sided material seen from behind).
     pub frame: Frame,
     /// Texture coordinates, as Mitsuba defines them for each shape (a mesh's own, or its
     /// barycentrics where it has none), for a shape whose material or emitter reads a

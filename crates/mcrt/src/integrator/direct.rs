@@ -347,9 +347,9 @@ impl DirectIntegrator {
             Some(e) if !o.hide_emitters => P::emitted(e.le),
             _ => P::ZERO,
         };
-        let Some(si) = hit else { return l };
-        let bsdf = &scene.bsdf(&si);
-        let wo = si.frame.to_local(-ray.d);
+        let Some(mut si) = hit else { return l };
+        let (bsdf, wo) = scene.scattering(&mut si, -ray.d);
+        let bsdf = &bsdf;
         let (n, m) = (o.light_samples, o.bsdf_samples);
         match o.strategy {
             DirectStrategy::Light => {

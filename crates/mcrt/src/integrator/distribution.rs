@@ -108,12 +108,12 @@ impl DistributionIntegrator {
             Some(e) if count_emission => e.le,
             _ => Rgb::BLACK,
         };
-        let Some(si) = hit else { return l };
+        let Some(mut si) = hit else { return l };
         if depth >= self.opt.max_depth {
             return l;
         }
-        let bsdf = &scene.bsdf(&si);
-        let wo = si.frame.to_local(-ray.d);
+        let (bsdf, wo) = scene.scattering(&mut si, -ray.d);
+        let bsdf = &bsdf;
         let delta = bsdf.is_delta();
         let vertex = depth as u32;
         if !delta {

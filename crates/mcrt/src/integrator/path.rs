@@ -218,7 +218,7 @@ impl PathIntegrator {
                 l += beta * e.le * w;
                 obs.emission(&e, w, beta);
             }
-            let Some(si) = hit else {
+            let Some(mut si) = hit else {
                 obs.end("the ray leaves the scene");
                 break;
             };
@@ -230,8 +230,8 @@ impl PathIntegrator {
                 obs.end("max_depth reached");
                 break;
             }
-            let bsdf = &scene.bsdf(&si);
-            let wo = si.frame.to_local(wo_world);
+            let (bsdf, wo) = scene.scattering(&mut si, wo_world);
+            let bsdf = &bsdf;
             // The continuation is sampled before the light: the two are independent, and the
             // sampling arithmetic then overlaps with the shadow ray's traversal.
             let (u_lobe, u) = lighting::bsdf_numbers(bsdf, sampler);

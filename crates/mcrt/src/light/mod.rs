@@ -15,7 +15,7 @@
 //! emitter = { radiance = [17, 12, 4] }
 //!
 //! [[lights]]
-//! type = "point"
+//! type = "point"                   # also "spot" (a cone) and "directional" (a sun)
 //! position = [0, 1.9, 0]
 //! intensity = [10, 10, 10]
 //!
@@ -25,15 +25,19 @@
 
 mod area;
 mod background;
+mod directional;
 mod envmap;
 mod point;
 mod select;
+mod spot;
 
 pub use area::{AreaLight, AreaShape, EmitterSampling, RadianceTexture};
 pub use background::ConstantBackground;
+pub use directional::DirectionalLight;
 pub use envmap::EnvMap;
 pub use point::PointLight;
 pub use select::{LightSelection, LightSelector};
+pub use spot::SpotLight;
 
 use crate::math::{Rgb, Vec2, Vec3};
 
@@ -59,6 +63,8 @@ pub struct LightSample {
 pub enum Light {
     Area(AreaLight),
     Point(PointLight),
+    Spot(SpotLight),
+    Directional(DirectionalLight),
     Background(ConstantBackground),
     EnvMap(EnvMap),
 }
@@ -70,6 +76,8 @@ impl Light {
         match self {
             Light::Area(l) => l.sample_li(p, u),
             Light::Point(l) => l.sample_li(p),
+            Light::Spot(l) => l.sample_li(p),
+            Light::Directional(l) => l.sample_li(p),
             Light::Background(l) => l.sample_li(u),
             Light::EnvMap(l) => l.sample_li(u),
         }
@@ -81,14 +89,14 @@ impl Light {
     pub fn pdf_li(&self, p: Vec3, wi: Vec3, y: Vec3, n_y: Vec3) -> f32 {
         match self {
             Light::Area(l) => l.pdf_li(p, y, n_y),
-            Light::Point(_) => 0.0,
+            Light::Point(_) | Light::Spot(_) | Light::Directional(_) => 0.0,
             Light::Background(l) => l.pdf_li(wi),
             Light::EnvMap(l) => l.pdf_li(wi),
         }
     }
 
     pub fn is_delta(&self) -> bool {
-        matches!(self, Light::Point(_))
+        matches!(self, Light::Point(_) | Light::Spot(_) | Light::Directional(_))
     }
 
     /// Total emitted power (flux), used by the power light selector. For the background it is
@@ -97,6 +105,8 @@ impl Light {
         match self {
             Light::Area(l) => l.power(),
             Light::Point(l) => l.power(),
+            Light::Spot(l) => l.power(),
+            Light::Directional(l) => l.power(),
             Light::Background(l) => l.power(scene_radius),
             Light::EnvMap(l) => l.power(scene_radius),
         }

@@ -28,6 +28,10 @@ pub const BUILTINS: &[Builtin] = &[
     builtin!("cornell-spheres", "cornell with a mirror sphere and a glass sphere instead of the boxes: specular paths, a caustic"),
     builtin!("cornell-glossy", "cornell with a glossy floor and back wall under the large light: light sampling is noisy in the highlight"),
     builtin!("veach-mis", "Veach's MIS scene: four glossy plates, four sphere lights of equal power, direct lighting with MIS"),
+    builtin!(
+        "materials",
+        "one sphere per BSDF: diffuse, phong, mirror, metals smooth and rough, glass smooth and frosted, plastics, a thin film"
+    ),
 ];
 
 pub fn find(name: &str) -> Option<&'static Builtin> {

@@ -106,6 +106,23 @@ impl Scene {
         self.materials[self.shapes[si.shape as usize].material as usize].bsdf_at(si.uv)
     }
 
+    /// The BSDF at a hit for a viewer in the direction `wo_world`, and that direction in the
+    /// hit's shading frame. A two-sided material seen from behind turns the frame over
+    /// (`si.frame.n` negated, the tangents kept, as Mitsuba's `twosided` mirrors both
+    /// directions' `z`), so that its BSDF sees the viewer in front; every direction the
+    /// integrator takes to or from this frame afterwards follows.
+    #[inline]
+    pub fn scattering(&self, si: &mut SurfaceInteraction, wo_world: Vec3) -> (Bsdf, Vec3) {
+        let material = &self.materials[self.shapes[si.shape as usize].material as usize];
+        let mut wo = si.frame.to_local(wo_world);
+        let (bsdf, flip) = material.bsdf_facing(si.uv, wo.z);
+        if flip {
+            si.frame.n = -si.frame.n;
+            wo.z = -wo.z;
+        }
+        (bsdf, wo)
+    }
+
     /// The radiance of area light `light` at a point with texture coordinates `uv`.
     #[inline]
     pub fn area_radiance(&self, light: u32, uv: Vec2) -> Rgb {

@@ -31,8 +31,8 @@
 //!   formula is off by far more.
 
 use mcrt::bsdf::{
-    fresnel_dielectric, reflect, Bsdf, BsdfModel, BsdfSample, ComplexIor, Conductor, Dielectric, Diffuse, Distribution, Lobe, Microfacet,
-    Phong, RoughConductor, RoughDielectric, ThinDielectric,
+    fresnel_dielectric, reflect, Bsdf, BsdfModel, BsdfSample, CoatingTable, ComplexIor, Conductor, Dielectric, Diffuse, Distribution, Lobe,
+    Microfacet, Phong, Plastic, RoughConductor, RoughDielectric, RoughPlastic, ThinDielectric,
 };
 use mcrt::math::{Frame, Rgb, Vec2, Vec3};
 use mcrt::sampling::{warp, Pcg32};
@@ -44,10 +44,10 @@ use std::sync::Mutex;
 use testkit::{direction, integrate_2d, Chi2Result, MeanVar, Quadrature, SphereGrid};
 
 /// Family-wise significance of the chi-square tests, and their number: (10 phong + 8
-/// microfacet configurations) x 4 directions `wo` x 2 grids, and 5 rough dielectrics x 6
-/// directions (4 outside, 2 inside) x 2 grids.
+/// microfacet + 4 plastic configurations) x 4 directions `wo` x 2 grids, and 5 rough
+/// dielectrics x 6 directions (4 outside, 2 inside) x 2 grids.
 const ALPHA: f64 = 0.01;
-const N_CHI2: usize = (10 + 8) * 4 * 2 + 5 * 6 * 2;
+const N_CHI2: usize = (10 + 8 + 4) * 4 * 2 + 5 * 6 * 2;
 const CHI2_SAMPLES: u64 = 1_000_000;
 /// Two-sided z-test threshold: `P(|Z| > 5) = 5.7e-7`.
 const Z_MAX: f64 = 5.0;
@@ -126,7 +126,33 @@ fn glossy_cases() -> Vec<(String, Bsdf, f64)> {
         let cap = (2.0 * (3.0 * alpha).atan()).min(PI - 0.1).cos();
         v.push((n, Bsdf::RoughConductor(g), cap));
     }
+    // the plastics' diffuse (and glossy) parts; their specular samples are counted as
+    // rejected by the chi-square tests, which then expect `1 - ∫ pdf` of them
+    for (n, b) in plastic_cases() {
+        v.push((n, b, 0.0));
+    }
     v
+}
+
+/// Smooth plastics (a delta lobe over a diffuse one) and rough ones (a glossy lobe over it).
+fn plastic_cases() -> Vec<(String, Bsdf)> {
+    let rough = |distribution, alpha: f32, eta: f32, d: Rgb, nonlinear| {
+        Bsdf::RoughPlastic(RoughPlastic {
+            microfacet: Microfacet::isotropic(distribution, alpha),
+            diffuse_reflectance: d,
+            specular_reflectance: Rgb::WHITE,
+            eta,
+            nonlinear,
+            specular_sampling_weight: 1.0 / (1.0 + d.mean()),
+            table: CoatingTable::of(distribution, alpha, eta),
+        })
+    };
+    vec![
+        ("plastic default".into(), Bsdf::Plastic(Plastic::new(Rgb::splat(0.5), Rgb::WHITE, 1.49, false))),
+        ("plastic red, nonlinear, eta 1.8".into(), Bsdf::Plastic(Plastic::new(Rgb::new(0.8, 0.1, 0.1), Rgb::splat(0.6), 1.8, true))),
+        ("roughplastic ggx alpha = 0.2".into(), rough(Distribution::Ggx, 0.2, 1.49, Rgb::new(0.1, 0.3, 0.7), false)),
+        ("roughplastic beckmann alpha = 0.4, nonlinear".into(), rough(Distribution::Beckmann, 0.4, 1.6, Rgb::splat(0.6), true)),
+    ]
 }
 
 // ---------------------------------------------------------------------------------------
@@ -243,7 +269,7 @@ fn chi2_sample_matches_pdf() {
         let local = SphereGrid { quad: QUAD, ..SphereGrid::sphere().with_resolution(25, 51) }.chi2(
             &format!("{name}, wo = {wo}, shading frame"),
             CHI2_SAMPLES,
-            || draw(bsdf, wo, &mut rng).map(|s| to_f64(s.wi)),
+            || draw(bsdf, wo, &mut rng).filter(|s| !s.is_delta()).map(|s| to_f64(s.wi)),
             |wi| bsdf.pdf(wo, to_vec3(wi)) as f64,
         );
         let frame = Frame::from_normal(reflect(wo));
@@ -251,7 +277,7 @@ fn chi2_sample_matches_pdf() {
         let lobe = SphereGrid { quad: QUAD, ..SphereGrid::cap(*cap).with_resolution(21, 41) }.chi2(
             &format!("{name}, wo = {wo}, cap cos >= {cap:.4} around the mirror direction"),
             CHI2_SAMPLES,
-            || draw(bsdf, wo, &mut rng).map(|s| to_f64(frame.to_local(s.wi))),
+            || draw(bsdf, wo, &mut rng).filter(|s| !s.is_delta()).map(|s| to_f64(frame.to_local(s.wi))),
             |w| bsdf.pdf(wo, frame.to_world(to_vec3(w)).normalize()) as f64,
         );
         [local, lobe]
@@ -272,6 +298,12 @@ fn sample_agrees_with_eval_and_pdf() {
                 let Some(s) = draw(&bsdf, wo, &mut rng) else { continue };
                 accepted += 1;
                 let ctx = || format!("{name}, wo = {wo}, wi = {}", s.wi);
+                if let (true, Bsdf::Plastic(p)) = (s.is_delta(), bsdf) {
+                    // the coating's mirror reflection: weight R_s F / P(specular)
+                    let f = fresnel_dielectric(wo.z, p.eta).0;
+                    assert!(s.wi == reflect(wo) && rgb_close(s.weight * s.pdf, p.specular_reflectance * f, REL), "{}: {s:?}", ctx());
+                    continue;
+                }
                 assert!((s.wi.length() - 1.0).abs() < 1e-5, "{}: wi is not a unit vector", ctx());
                 assert!(s.wi.z > 0.0, "{}: a reflection below the surface", ctx());
                 assert!(matches!(s.lobe, Lobe::Diffuse | Lobe::Glossy) && !s.is_delta() && s.eta == 1.0, "{}: {s:?}", ctx());
@@ -320,7 +352,9 @@ fn reciprocity() {
             let wo = warp::square_to_uniform_hemisphere(Vec2::new(rng.next_f32(), rng.next_f32()));
             let wi = warp::square_to_uniform_hemisphere(Vec2::new(rng.next_f32(), rng.next_f32()));
             let (a, b) = (bsdf.eval(wo, wi), bsdf.eval(wi, wo));
-            assert!(rgb_close(a, b, REL), "{name}: f(wo = {wo}, wi = {wi}) = {a:?} but f(wi, wo) = {b:?}");
+            // (3e-5: the Fresnel factors at the half vector, F(wo·m) and F(wi·m), round apart
+            // at grazing angles)
+            assert!(rgb_close(a, b, 3e-5), "{name}: f(wo = {wo}, wi = {wi}) = {a:?} but f(wi, wo) = {b:?}");
         }
     }
 }
@@ -402,7 +436,14 @@ fn albedo_matches_quadrature() {
     }
     jobs.push(("phong kd + ks = 1".into(), Bsdf::Phong(Phong { kd: Rgb::splat(0.4), ks: Rgb::splat(0.6), exponent: 5.0 }), wos()[2]));
     par_map(&jobs, |k, (name, bsdf, wo)| {
-        let quad = albedo_by_quadrature(bsdf, *wo);
+        let mut quad = albedo_by_quadrature(bsdf, *wo);
+        // a smooth plastic's mirror reflection, R_s F, is not in eval
+        if let Bsdf::Plastic(p) = bsdf {
+            let f = fresnel_dielectric(wo.z, p.eta).0;
+            for (c, q) in quad.iter_mut().enumerate() {
+                *q += (p.specular_reflectance[c] * f) as f64;
+            }
+        }
         let m = mean_weight(bsdf, *wo, 1_000_000, 700 + k as u64, false);
         let albedo = bsdf.albedo(*wo);
         for c in 0..3 {
@@ -412,6 +453,10 @@ fn albedo_matches_quadrature() {
             // variance, as with ideal sampling
             assert!((t.mean - t.expected).abs() < Z_MAX * t.se + 2e-6, "{ctx}: {t}");
             assert!(albedo[c] as f64 >= quad[c] - 1e-5, "{ctx}: albedo {} below ρ = {}", albedo[c], quad[c]);
+            // the smooth plastic's albedo is a bound within 1% of the exact value
+            if matches!(bsdf, Bsdf::Plastic(_)) {
+                assert!(albedo[c] as f64 <= 1.01 * quad[c] + 1e-5, "{ctx}: albedo {} more than 1% above ρ = {}", albedo[c], quad[c]);
+            }
             if matches!(bsdf, Bsdf::Phong(_)) && *wo == Vec3::Z {
                 assert!((albedo[c] as f64 - quad[c]).abs() < 1e-4, "{ctx}: albedo {} != ρ = {} at normal incidence", albedo[c], quad[c]);
             }
@@ -923,7 +968,7 @@ fn scene_material_errors() {
         ),
         (
             "type = \"glass\"",
-            "materials.m.type: unknown material `glass`; allowed: diffuse, phong, mirror, conductor, dielectric, thindielectric, roughconductor, roughdielectric",
+            "materials.m.type: unknown material `glass`; allowed: diffuse, phong, mirror, conductor, dielectric, thindielectric, roughconductor, roughdielectric, plastic, roughplastic, twosided",
         ),
         ("type = \"phong\"\nshininess = 3", "unknown field `shininess`"),
     ];

@@ -45,7 +45,7 @@ fn scene_toml_line_breaks_in_quoted_values() {
         ("[[shapes]]\ntype = \"tor\\nus\"\n", "shapes[0].type"),
         ("[[shapes]]\ntype = \"sphere\"\nmaterial = \"a\\r\\nb\"\n", "shapes[0].material"),
         ("[[shapes]]\ntype = \"obj\"\nfile = \"no\\nsuch.obj\"\n", "shapes[0].file"),
-        ("[materials.\"x\\ny\"]\ntype = \"plastic\"\n", "materials.x\\ny.type"),
+        ("[materials.\"x\\ny\"]\ntype = \"velvet\"\n", "materials.x\\ny.type"),
     ] {
         let text = format!("{base}{extra}");
         let e = scene_toml(text.as_bytes()).err().expect("invalid scene");

@@ -15,7 +15,7 @@
 //!   where `cot θ_o / α ≥ 1.6`), so the pdfs may differ by up to 0.32%; `eval`, which is the
 //!   model itself, agrees to 1e-4 (it uses the fit, as Mitsuba does).
 
-use mcrt::bsdf::{Bsdf, BsdfModel};
+use mcrt::bsdf::{Bsdf, BsdfModel, Material};
 use mcrt::math::{Vec2, Vec3};
 use mcrt::scene::build::build_scene;
 use mcrt::scene::load::Source;
@@ -46,10 +46,6 @@ const CHECKED: &[&str] = &[
     "roughdielectric_ggx_inv",
     "roughdielectric_ggx_aniso",
     "roughdielectric_ggx_novis",
-];
-
-/// Tables of models mcrt does not have yet.
-const NOT_YET: &[&str] = &[
     "plastic_default",
     "plastic_red",
     "plastic_nonlinear",
@@ -60,6 +56,10 @@ const NOT_YET: &[&str] = &[
     "roughplastic_ggx_rough",
     "twosided_diffuse",
     "twosided_roughconductor",
+];
+
+/// Tables of models mcrt does not have yet.
+const NOT_YET: &[&str] = &[
     "blend_diffuse_conductor",
     "mask_diffuse",
     "null",
@@ -106,12 +106,20 @@ fn rows(file: &str, columns: usize) -> Vec<Vec<f32>> {
     values.chunks(columns).map(|r| r.to_vec()).collect()
 }
 
-/// The BSDF of the `<bsdf>` element `xml`, at [`UV`], through mcrt's XML reader.
-fn load(xml: &str) -> Bsdf {
+/// The material of the `<bsdf>` element `xml`, through mcrt's XML reader.
+fn load(xml: &str) -> Material {
     let text = format!("<scene version=\"3.0.0\"><sensor type=\"perspective\"/><shape type=\"sphere\">{xml}</shape></scene>");
     let src = Source { name: "bsdf.xml".into(), text, dir: ".".into() };
     let scene = build_scene(&src).unwrap_or_else(|e| panic!("{xml}: {e}"));
-    scene.materials[0].bsdf_at(UV)
+    scene.materials[0].clone()
+}
+
+/// The BSDF the material shows a viewer in the local direction `wo`, and `wo` and `wi` in
+/// its frame (a two-sided material seen from behind turns the surface over).
+fn facing(m: &Material, wo: Vec3, wi: Vec3) -> (Bsdf, Vec3, Vec3) {
+    let (b, flip) = m.bsdf_facing(UV, wo.z);
+    let turn = |w: Vec3| if flip { Vec3::new(w.x, w.y, -w.z) } else { w };
+    (b, turn(wo), turn(wi))
 }
 
 fn v3(r: &[f32]) -> Vec3 {
@@ -128,6 +136,7 @@ fn beckmann_visible(b: &Bsdf) -> bool {
     let m = match b {
         Bsdf::RoughConductor(c) => c.microfacet,
         Bsdf::RoughDielectric(c) => c.microfacet,
+        Bsdf::RoughPlastic(c) => c.microfacet,
         _ => return false,
     };
     m.distribution == mcrt::bsdf::Distribution::Beckmann && m.sample_visible
@@ -149,7 +158,7 @@ fn eval_and_pdf_match_mitsuba() {
     let mut failures = Vec::new();
     let mut report = Vec::new();
     for c in configs().into_iter().filter(|c| CHECKED.contains(&c.name.as_str())) {
-        let bsdf = load(&c.xml);
+        let material = load(&c.xml);
         let table = rows(&format!("{}.bin", c.name), 11);
         let scale_f = table.iter().flat_map(|r| r[6..9].to_vec()).fold(0.0f32, f32::max);
         let scale_p = table.iter().map(|r| r[9]).fold(0.0f32, f32::max);
@@ -157,6 +166,7 @@ fn eval_and_pdf_match_mitsuba() {
         for r in &table {
             // Mitsuba's wi (towards the viewer) is mcrt's wo, its wo mcrt's wi
             let (wo, wi) = (v3(&r[0..3]), v3(&r[3..6]));
+            let (bsdf, wo, wi) = facing(&material, wo, wi);
             let f = bsdf.eval(wo, wi) * wi.z.abs();
             for ch in 0..3 {
                 let (a, b) = (f[ch], r[6 + ch]);
@@ -184,7 +194,7 @@ fn eval_and_pdf_match_mitsuba() {
 fn delta_samples_match_mitsuba() {
     let mut failures = Vec::new();
     for c in configs().into_iter().filter(|c| CHECKED.contains(&c.name.as_str())) {
-        let bsdf = load(&c.xml);
+        let bsdf = load(&c.xml).bsdf;
         if !bsdf.is_delta() {
             continue;
         }

@@ -141,3 +141,13 @@ fn instances_of_a_shapegroup_match_mitsuba() {
 fn area_lights_with_textured_radiance_on_every_kind_of_shape_match_mitsuba() {
     check("emitters");
 }
+
+#[test]
+fn conductors_by_name_and_by_eta_k_beckmann_rough_glass_plastics_a_thin_pane_and_a_two_sided_card_match_mitsuba() {
+    check("materials");
+}
+
+#[test]
+fn a_spot_light_by_lookat_and_a_directional_sun_match_mitsuba() {
+    check("lights");
+}

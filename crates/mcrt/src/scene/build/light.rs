@@ -14,16 +14,54 @@
 use super::param::{build_one, Args, Default::*, KindDef, Param, Ty, NON_NEGATIVE};
 use super::MAX_RESOLUTION;
 use crate::error::Error;
-use crate::light::{ConstantBackground, EnvMap, Light, PointLight};
+use crate::light::{ConstantBackground, DirectionalLight, EnvMap, Light, PointLight, SpotLight};
 use crate::scene::desc::Object;
 use std::path::PathBuf;
 
 /// Every kind of `[[lights]]` entry.
-pub const LIGHTS: &[KindDef<Light>] = &[KindDef {
-    name: "point",
-    params: &[Param::new("position", Ty::Vec3, Required), Param::new("intensity", Ty::Rgb(None), Required)],
-    build: |a, _| Ok(Light::Point(PointLight { position: a.vec3("position"), intensity: a.rgb("intensity") })),
-}];
+pub const LIGHTS: &[KindDef<Light>] = &[
+    KindDef {
+        name: "point",
+        params: &[Param::new("position", Ty::Vec3, Required), Param::new("intensity", Ty::Rgb(None), Required)],
+        build: |a, _| Ok(Light::Point(PointLight { position: a.vec3("position"), intensity: a.rgb("intensity") })),
+    },
+    KindDef {
+        name: "spot",
+        params: &[
+            Param::new("position", Ty::Vec3, Required),
+            Param::new("direction", Ty::Vec3, Required),
+            Param::new("intensity", Ty::Rgb(None), Required),
+            Param::new("cutoff_angle", Ty::Float(ANGLE), Num(20.0)),
+            Param::new("beam_width", Ty::Float(ANGLE), Absent),
+        ],
+        build: |a, _| {
+            let direction = a.vec3("direction");
+            if direction.length_squared() == 0.0 {
+                return a.err("direction", "must not be the zero vector");
+            }
+            let cutoff = a.float("cutoff_angle");
+            let beam = if a.given("beam_width").is_some() { a.float("beam_width") } else { 0.75 * cutoff };
+            if beam > cutoff {
+                return a.err("beam_width", format!("must be at most cutoff_angle ({cutoff}), got {beam}"));
+            }
+            Ok(Light::Spot(SpotLight::new(a.vec3("position"), direction, a.rgb("intensity"), cutoff, beam)))
+        },
+    },
+    KindDef {
+        name: "directional",
+        params: &[Param::new("direction", Ty::Vec3, Required), Param::new("irradiance", Ty::Rgb(None), Required)],
+        build: |a, _| {
+            let direction = a.vec3("direction");
+            if direction.length_squared() == 0.0 {
+                return a.err("direction", "must not be the zero vector");
+            }
+            Ok(Light::Directional(DirectionalLight::new(direction, a.rgb("irradiance"))))
+        },
+    },
+];
+
+/// A spot light's angles, in degrees.
+const ANGLE: super::param::Rule = super::param::Rule { ok: |x| x > 0.0 && x < 180.0, rule: "must be an angle in (0, 180) degrees" };
 
 /// The light `obj` describes.
 pub fn light(obj: &Object) -> Result<Light, Error> {

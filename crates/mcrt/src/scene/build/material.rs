@@ -10,12 +10,15 @@
 //! material = "Au"
 //! ```
 
-use super::param::{build_one, Args, Default::Absent, Default::Bool, Default::Name, Default::Num, KindDef, Param, Rule, Ty, POSITIVE};
+use super::param::{
+    build_one, Args, Default::Absent, Default::Bool, Default::Name, Default::Num, Default::Required, KindDef, Param, Rule, Ty, POSITIVE,
+};
 use super::texture::{texture, TexCx};
 use crate::bsdf::fresnel::CONDUCTORS;
+use crate::bsdf::plastic::specular_sampling_weight;
 use crate::bsdf::{
-    Bsdf, ComplexIor, Conductor, Dielectric, Diffuse, Distribution, Material, Microfacet, Phong, RoughConductor, RoughDielectric, Slot,
-    ThinDielectric,
+    Bsdf, CoatingTable, ComplexIor, Conductor, Dielectric, Diffuse, Distribution, Material, Microfacet, Phong, Plastic, RoughConductor,
+    RoughDielectric, RoughPlastic, Sides, Slot, ThinDielectric,
 };
 use crate::error::Error;
 use crate::math::Rgb;
@@ -163,6 +166,76 @@ pub const MATERIALS: &[KindDef<Material, TexCx>] = &[
             })))
         },
     },
+    KindDef {
+        name: "plastic",
+        params: &[
+            Param::new("diffuse_reflectance", REFLECTANCE, Num(0.5)),
+            Param::new("specular_reflectance", REFLECTANCE, Num(1.0)),
+            Param::new("int_ior", Ty::Float(POSITIVE), Num(1.49)),
+            Param::new("ext_ior", Ty::Float(POSITIVE), Num(1.0)),
+            Param::new("nonlinear", Ty::Bool, Bool(false)),
+        ],
+        build: |a, cx| {
+            let mut t = Textured::new(a, cx);
+            let (diffuse_reflectance, d_mean) = t.colour_and_mean("diffuse_reflectance", Slot::DiffuseReflectance)?;
+            let (specular_reflectance, s_mean) = t.colour_and_mean("specular_reflectance", Slot::SpecularReflectance)?;
+            let eta = a.float("int_ior") / a.float("ext_ior");
+            let specular_sampling_weight = specular_sampling_weight(d_mean, s_mean);
+            let nonlinear = a.flag("nonlinear");
+            Ok(t.done(Bsdf::Plastic(Plastic { diffuse_reflectance, specular_reflectance, eta, nonlinear, specular_sampling_weight })))
+        },
+    },
+    KindDef {
+        name: "roughplastic",
+        params: &[
+            Param::new("distribution", Ty::Name(Distribution::NAMES, "distribution"), Name("ggx")),
+            Param::new("alpha", Ty::Float(ALPHA), Num(0.1)),
+            Param::new("sample_visible", Ty::Bool, Bool(true)),
+            Param::new("diffuse_reflectance", REFLECTANCE, Num(0.5)),
+            Param::new("specular_reflectance", REFLECTANCE, Num(1.0)),
+            Param::new("int_ior", Ty::Float(POSITIVE), Num(1.49)),
+            Param::new("ext_ior", Ty::Float(POSITIVE), Num(1.0)),
+            Param::new("nonlinear", Ty::Bool, Bool(false)),
+        ],
+        build: |a, cx| {
+            let mut t = Textured::new(a, cx);
+            let (diffuse_reflectance, d_mean) = t.colour_and_mean("diffuse_reflectance", Slot::DiffuseReflectance)?;
+            let (specular_reflectance, s_mean) = t.colour_and_mean("specular_reflectance", Slot::SpecularReflectance)?;
+            let eta = a.float("int_ior") / a.float("ext_ior");
+            let distribution = Distribution::from_name(a.name("distribution")).unwrap_or(Distribution::Ggx);
+            let alpha = a.float("alpha");
+            let microfacet = Microfacet { distribution, alpha_u: alpha, alpha_v: alpha, sample_visible: a.flag("sample_visible") };
+            Ok(t.done(Bsdf::RoughPlastic(RoughPlastic {
+                microfacet,
+                diffuse_reflectance,
+                specular_reflectance,
+                eta,
+                nonlinear: a.flag("nonlinear"),
+                specular_sampling_weight: specular_sampling_weight(d_mean, s_mean),
+                table: CoatingTable::of(distribution, alpha, eta),
+            })))
+        },
+    },
+    KindDef {
+        name: "twosided",
+        params: &[Param::new("bsdf", Ty::Object, Required), Param::new("back", Ty::Object, Absent)],
+        build: |a, cx| {
+            let side = |name: &str, cx: &mut TexCx| -> Result<Option<Material>, Error> {
+                let Some(o) = a.object(name) else { return Ok(None) };
+                let m = material(o, cx)?;
+                if m.sides != Sides::One {
+                    return a.err(name, "a two-sided material cannot hold another");
+                }
+                Ok(Some(m))
+            };
+            let mut front = side("bsdf", cx)?.expect("a required parameter");
+            front.sides = match side("back", cx)? {
+                Some(back) => Sides::Back(Box::new(back)),
+                None => Sides::Both,
+            };
+            Ok(front)
+        },
+    },
 ];
 
 /// The textures of one material as its parameters are read.
@@ -193,6 +266,17 @@ impl<'a, 'b> Textured<'a, 'b> {
         let max = t.max_rgb();
         self.textures.push((slot, t));
         Ok(max)
+    }
+
+    /// A colour parameter as [`colour`](Self::colour), and the mean of its channels (over the
+    /// image, for a texture).
+    fn colour_and_mean(&mut self, name: &str, slot: Slot) -> Result<(Rgb, f32), Error> {
+        let c = self.colour(name, slot)?;
+        let mean = match self.textures.last() {
+            Some((s, t)) if *s == slot => t.mean().mean(),
+            _ => c.mean(),
+        };
+        Ok((c, mean))
     }
 
     /// A scalar parameter that obeys `rule`: its value, or a texture's greatest luminance
@@ -230,7 +314,7 @@ impl<'a, 'b> Textured<'a, 'b> {
     }
 
     fn done(self, bsdf: Bsdf) -> Material {
-        Material { bsdf, textures: self.textures }
+        Material { bsdf, textures: self.textures, sides: Sides::One }
     }
 }
 

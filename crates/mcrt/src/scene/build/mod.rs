@@ -220,6 +220,13 @@ pub fn build(d: SceneDesc, src: &Source, opt: &LoadOptions) -> Result<Scene, Err
         bounds = bounds.union(&i.bounds);
     }
     let radius = if bounds.is_empty() { 1.0 } else { 0.5 * bounds.extent().length() };
+    // a directional light aims its shadow rays beyond the scene's bounding sphere
+    let center = if bounds.is_empty() { crate::math::Vec3::ZERO } else { bounds.center() };
+    for l in &mut lights {
+        if let Light::Directional(d) = l {
+            (d.center, d.radius) = (center, radius.max(1e-4) * (1.0 + 1e-4));
+        }
+    }
     let selectors =
         [LightSelector::new(&lights, LightSelection::Uniform, radius), LightSelector::new(&lights, LightSelection::Power, radius)];
     let accel = Bvh::build(prims);

@@ -13,11 +13,12 @@
 //! | `sampler` `independent` / `stratified` | the same |
 //! | `sampler` `ldsampler` / `multijitter`, `orthogonal` | `sobol` / `pmj`, at the count Mitsuba rounds to |
 //! | `bsdf` `diffuse` | `diffuse` |
+//! | `bsdf` `twosided` (one or two nested BSDFs) | `twosided` (`bsdf`, `back`) |
 //! | `bsdf` `conductor` | `conductor` |
 //! | `bsdf` `roughconductor` (`distribution` written out: Mitsuba's default is `beckmann`) | `roughconductor` |
 //! | `bsdf` `dielectric`, `thindielectric`, `roughdielectric` | the same (indices by name or number) |
 //! | `shape` `obj`, `ply`, `serialized`, `sphere`, `rectangle`, `disk`, `cube`, `cylinder` | the same |
-//! | `emitter` `area` (on a shape), `point`, `constant`, `envmap` | area, `point`, the background |
+//! | `emitter` `area` (on a shape), `point`, `spot`, `directional`, `constant`, `envmap` | area, `point`, `spot`, `directional`, the background |
 //!
 //! With `lenient`, a BSDF mcrt does not have becomes grey diffuse, an emitter it does not
 //! have is left out, and a property it does not read is ignored, each with one warning per
@@ -555,32 +556,52 @@ impl<'r> Mapper<'r> {
                 self.pass_tex(&mut p, "specular_reflectance", "specular_reflectance", &mut out)?;
             }
             "dielectric" | "thindielectric" | "roughdielectric" => {
-                for (name, default) in [("int_ior", "bk7"), ("ext_ior", "air")] {
-                    let (v, line) = match p.get(name) {
-                        None => (dielectric_ior(default).unwrap_or(1.0), o.line),
-                        Some(Named { prop: Prop::Str(s), line, .. }) => match dielectric_ior(s) {
-                            Some(v) => (v, *line),
-                            None => {
-                                let names: Vec<&str> = DIELECTRICS.iter().map(|x| x.0).collect();
-                                return Err(p.err(*line, name, format!("unknown material `{s}`; known: {}", names.join(", "))));
-                            }
-                        },
-                        Some(Named { prop: Prop::Float(x) | Prop::Constant(x), line, .. }) => (*x, *line),
-                        Some(Named { prop: Prop::Int(i), line, .. }) => (*i as f64, *line),
-                        Some(n) => {
-                            return Err(p.err(n.line, name, format!("expected a <float> or a material name, got <{}>", n.prop.kind())))
-                        }
-                    };
-                    out.params.push(Param { name: name.into(), value: Value::Float(v), origin: p.origin(name, line) });
-                }
+                indices(&mut p, o, &mut out, "bk7")?;
                 if o.kind == "roughdielectric" {
                     self.microfacet(&mut p, o, &mut out)?;
                 }
                 self.pass_tex(&mut p, "specular_reflectance", "specular_reflectance", &mut out)?;
                 self.pass_tex(&mut p, "specular_transmittance", "specular_transmittance", &mut out)?;
             }
+            "plastic" | "roughplastic" => {
+                indices(&mut p, o, &mut out, "polypropylene")?;
+                if o.kind == "roughplastic" {
+                    if p.get("alpha_u").is_some() || p.get("alpha_v").is_some() {
+                        let line = p.get("alpha_u").or_else(|| p.get("alpha_v")).map_or(o.line, |n| n.line);
+                        return Err(p.err(line, "alpha_u", "roughplastic is isotropic: give `alpha` (as Mitsuba requires)"));
+                    }
+                    self.microfacet(&mut p, o, &mut out)?;
+                }
+                self.pass_tex(&mut p, "diffuse_reflectance", "diffuse_reflectance", &mut out)?;
+                self.pass_tex(&mut p, "specular_reflectance", "specular_reflectance", &mut out)?;
+                if let Some(n) = p.get("nonlinear") {
+                    out.params.push(Param { name: "nonlinear".into(), value: p.value(n)?, origin: p.origin("nonlinear", n.line) });
+                }
+            }
+            "twosided" => {
+                let mut sides = Vec::new();
+                for n in p.children() {
+                    let child = match &n.prop {
+                        Prop::Object(c) if c.tag == "bsdf" => (**c).clone(),
+                        Prop::Ref(id) => match self.ids.iter().find(|(k, _)| k == id).map(|(_, o)| o.clone()) {
+                            Some(c) if c.tag == "bsdf" => c,
+                            Some(c) => return Err(p.err(n.line, "bsdf", format!("`{id}` is {}, not a bsdf", c.shown()))),
+                            None => return Err(p.err(n.line, "bsdf", format!("no object has id `{id}`"))),
+                        },
+                        _ => return Err(p.err(n.line, "bsdf", format!("{} holds only <bsdf> elements", o.shown()))),
+                    };
+                    sides.push((self.bsdf(&child, &format!("{field}.bsdf"))?, n.line));
+                }
+                if sides.is_empty() || sides.len() > 2 {
+                    return Err(p.err(o.line, "bsdf", format!("{} needs one or two nested <bsdf> (it has {})", o.shown(), sides.len())));
+                }
+                for ((m, line), name) in sides.into_iter().zip(["bsdf", "back"]) {
+                    out.params.push(Param { name: name.into(), value: as_table(m), origin: p.origin(name, line) });
+                }
+            }
             k => {
-                let supported = "diffuse, conductor, roughconductor, dielectric, thindielectric, roughdielectric";
+                let supported =
+                    "diffuse, conductor, roughconductor, dielectric, thindielectric, roughdielectric, plastic, roughplastic, twosided";
                 return self.lenient_bsdf(o, field, &format!("BSDF `{k}` is not supported yet; supported: {supported}"), o.line);
             }
         }
@@ -892,6 +913,58 @@ impl<'r> Mapper<'r> {
                 p.finish(self)?;
                 self.desc.lights.push(out);
             }
+            "spot" => {
+                let mut out = object("spot", p.here());
+                // the light sits at the origin of its to_world, shining along its +z
+                let (m, line) = p.transform("to_world")?.unwrap_or((super::props::IDENTITY, o.line));
+                out.params.push(Param {
+                    name: "position".into(),
+                    value: vec3(apply(&m, [0.0; 3], 1.0), line),
+                    origin: p.origin("to_world", line),
+                });
+                out.params.push(Param {
+                    name: "direction".into(),
+                    value: vec3(apply(&m, [0.0, 0.0, 1.0], 0.0), line),
+                    origin: p.origin("to_world", line),
+                });
+                match p.get("intensity") {
+                    Some(n) => {
+                        let v = p.value(n)?;
+                        out.params.push(Param { name: "intensity".into(), value: v, origin: p.origin("intensity", n.line) });
+                    }
+                    None => param(&mut out, "intensity", Value::Float(1.0)),
+                }
+                if let Some(n) = p.get("texture") {
+                    let line = n.line;
+                    return self.lenient_emitter(o, field, &format!("a textured spot light (line {line}) is not supported yet"));
+                }
+                p.pass("cutoff_angle", "cutoff_angle", &mut out)?;
+                p.pass("beam_width", "beam_width", &mut out)?;
+                p.finish(self)?;
+                self.desc.lights.push(out);
+            }
+            "directional" => {
+                let mut out = object("directional", p.here());
+                let dir = p.get("direction");
+                let tw = p.transform("to_world")?;
+                let (v, line) = match (dir, tw) {
+                    (Some(_), Some((_, line))) => return Err(p.err(line, "to_world", "give `direction` or `to_world`, not both")),
+                    (Some(Named { prop: Prop::Vec3(v), line, .. }), None) => (*v, *line),
+                    (Some(n), None) => return Err(p.err(n.line, "direction", format!("expected a <vector>, got <{}>", n.prop.kind()))),
+                    (None, Some((m, line))) => (apply(&m, [0.0, 0.0, 1.0], 0.0), line),
+                    (None, None) => ([0.0, 0.0, 1.0], o.line),
+                };
+                out.params.push(Param { name: "direction".into(), value: vec3(v, line), origin: p.origin("direction", line) });
+                match p.get("irradiance") {
+                    Some(n) => {
+                        let v = p.value(n)?;
+                        out.params.push(Param { name: "irradiance".into(), value: v, origin: p.origin("irradiance", n.line) });
+                    }
+                    None => param(&mut out, "irradiance", Value::Float(1.0)),
+                }
+                p.finish(self)?;
+                self.desc.lights.push(out);
+            }
             "constant" | "envmap" => {
                 if self.desc.background.is_some() {
                     return Err(p.err(o.line, field, "mcrt takes one environment emitter (constant or envmap); the scene has several"));
@@ -931,7 +1004,7 @@ impl<'r> Mapper<'r> {
             k => self.lenient_emitter(
                 o,
                 field,
-                &format!("emitter `{k}` is not supported yet; supported: point, constant, envmap, and area on shapes"),
+                &format!("emitter `{k}` is not supported yet; supported: point, spot, directional, constant, envmap, and area on shapes"),
             )?,
         }
         Ok(())
@@ -976,6 +1049,38 @@ pub fn mitsuba_sample_count(kind: &str, n: i64) -> i64 {
         }
         _ => n,
     }
+}
+
+/// An object as the inline table of a parameter (`type` first, then its parameters).
+fn as_table(o: Object) -> Value {
+    let mut entries = Vec::with_capacity(o.params.len() + 1);
+    if let Some(k) = o.kind {
+        entries.push(("type".to_string(), Item { value: Value::Str(k.name), line: k.origin.line }));
+    }
+    entries.extend(o.params.into_iter().map(|p| (p.name, Item { value: p.value, line: p.origin.line })));
+    Value::Table(entries)
+}
+
+/// A dielectric interface's `int_ior` (default the named `int_default`) and `ext_ior`
+/// (default `air`), each a number or one of Mitsuba's names, written out as numbers.
+fn indices(p: &mut Props, o: &Obj, out: &mut Object, int_default: &str) -> Result<(), Error> {
+    for (name, default) in [("int_ior", int_default), ("ext_ior", "air")] {
+        let (v, line) = match p.get(name) {
+            None => (dielectric_ior(default).unwrap_or(1.0), o.line),
+            Some(Named { prop: Prop::Str(s), line, .. }) => match dielectric_ior(s) {
+                Some(v) => (v, *line),
+                None => {
+                    let names: Vec<&str> = DIELECTRICS.iter().map(|x| x.0).collect();
+                    return Err(p.err(*line, name, format!("unknown material `{s}`; known: {}", names.join(", "))));
+                }
+            },
+            Some(Named { prop: Prop::Float(x) | Prop::Constant(x), line, .. }) => (*x, *line),
+            Some(Named { prop: Prop::Int(i), line, .. }) => (*i as f64, *line),
+            Some(n) => return Err(p.err(n.line, name, format!("expected a <float> or a material name, got <{}>", n.prop.kind()))),
+        };
+        out.params.push(Param { name: name.into(), value: Value::Float(v), origin: p.origin(name, line) });
+    }
+    Ok(())
 }
 
 #[cfg(test)]

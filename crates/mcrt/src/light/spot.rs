@@ -1,0 +1,121 @@
+//! Spot lights: a point light whose intensity `I` (W/sr on the axis) falls off away from its
+//! axis, as Mitsuba's `spot`: full within the angle `beam_width` of the axis, none beyond
+//! `cutoff_angle`, and linear in the angle between,
+//!
+//! ```text
+//! I(θ) = I                                       θ ≤ beam
+//!      = I (cutoff - θ) / (cutoff - beam)        beam < θ < cutoff
+//!      = 0                                       θ ≥ cutoff
+//! ```
+//!
+//! so the radiance arriving at `x` is a delta of `I(θ) / r²`.
+//!
+//! ```toml
+//! [[lights]]
+//! type = "spot"
+//! position = [0, 3, 0]
+//! direction = [0, -1, 0]
+//! intensity = 20
+//! cutoff_angle = 25      # degrees; beam_width defaults to 3/4 of it
+//! ```
+
+use super::LightSample;
+use crate::math::{Frame, Rgb, Vec3};
+
+#[derive(Clone, Debug)]
+pub struct SpotLight {
+    pub position: Vec3,
+    /// The beam's frame: `n` is its axis.
+    pub frame: Frame,
+    pub intensity: Rgb,
+    /// The cutoff and beam angles in radians (`beam ≤ cutoff`).
+    pub cutoff: f32,
+    pub beam: f32,
+}
+
+impl SpotLight {
+    pub fn new(position: Vec3, direction: Vec3, intensity: Rgb, cutoff_deg: f32, beam_deg: f32) -> SpotLight {
+        SpotLight {
+            position,
+            frame: Frame::from_normal(direction.normalize()),
+            intensity,
+            cutoff: cutoff_deg.to_radians(),
+            beam: beam_deg.to_radians(),
+        }
+    }
+
+    /// The fraction of the axis intensity sent along the unit direction `d` (world).
+    #[inline]
+    pub fn falloff(&self, d: Vec3) -> f32 {
+        let cos = d.dot(self.frame.n);
+        if cos >= self.beam.cos() {
+            1.0
+        } else if cos <= self.cutoff.cos() {
+            0.0
+        } else {
+            ((self.cutoff - cos.clamp(-1.0, 1.0).acos()) / (self.cutoff - self.beam)).clamp(0.0, 1.0)
+        }
+    }
+
+    #[inline]
+    pub fn sample_li(&self, x: Vec3) -> Option<LightSample> {
+        let d = self.position - x;
+        let dist2 = d.length_squared();
+        if dist2 <= 0.0 {
+            return None;
+        }
+        let dist = dist2.sqrt();
+        let wi = d / dist;
+        let falloff = self.falloff(-wi);
+        if falloff <= 0.0 {
+            return None;
+        }
+        Some(LightSample { wi, dist, p: self.position, n: Vec3::ZERO, li: self.intensity * (falloff / dist2), pdf: 1.0, is_delta: true })
+    }
+
+    /// Flux `∫ I(θ) dω = 2π I (1 - cos beam + ∫_beam^cutoff ramp(θ) sin θ dθ)`.
+    pub fn power(&self) -> f32 {
+        2.0 * std::f32::consts::PI * self.intensity.mean() * ((1.0 - self.beam.cos()) + ramp_part(self.beam, self.cutoff))
+    }
+}
+
+/// `∫_b^c (c - θ)/(c - b) sin θ dθ = cos b - (sin c - sin b)/(c - b)`, by parts.
+fn ramp_part(b: f32, c: f32) -> f32 {
+    if c <= b {
+        return 0.0;
+    }
+    // ∫ (c - θ) sin θ dθ = [-(c - θ) cos θ - sin θ]; from b to c: (c - b) cos b + sin b - sin c
+    ((c - b) * b.cos() + b.sin() - c.sin()) / (c - b)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Mitsuba 3.9.1's default spot (intensity 1, cutoff 20°, beam 15°) seen from 2 units
+    /// away at angle θ off its axis: 0.25 within the beam, then linear in θ to 0 at 20°.
+    #[test]
+    fn falloff_matches_mitsuba() {
+        let s = SpotLight::new(Vec3::ZERO, Vec3::Z, Rgb::WHITE, 20.0, 15.0);
+        for (deg, want) in [(0.0f32, 0.25f32), (14.0, 0.25), (16.0, 0.2), (17.5, 0.125), (19.9, 0.005), (20.5, 0.0), (90.0, 0.0)] {
+            let t = deg.to_radians();
+            let x = Vec3::new(t.sin(), 0.0, t.cos()) * 2.0;
+            let li = s.sample_li(x).map_or(0.0, |ls| ls.li.r);
+            assert!((li - want).abs() < 2e-4, "{deg}°: {li} against {want}");
+        }
+    }
+
+    #[test]
+    fn power_is_the_integral_of_the_intensity() {
+        let s = SpotLight::new(Vec3::ZERO, Vec3::new(0.3, -1.0, 0.2), Rgb::splat(2.0), 35.0, 10.0);
+        let n = 200_000;
+        let sum: f64 = (0..n)
+            .map(|i| {
+                let t = (i as f64 + 0.5) / n as f64 * std::f64::consts::PI;
+                let d = s.frame.to_world(Vec3::new(t.sin() as f32, 0.0, t.cos() as f32));
+                2.0 * std::f64::consts::PI * 2.0 * s.falloff(d) as f64 * t.sin() * std::f64::consts::PI / n as f64
+            })
+            .sum();
+        assert!((s.power() as f64 - sum).abs() < 1e-4 * sum, "{} against {sum}", s.power());
+    }
+}
