@@ -106,6 +106,18 @@ impl Material {
         }
     }
 
+    /// Whether the material's roughness differs along the surface's two tangents (a texture
+    /// of `alpha_u` or `alpha_v`, or unequal values), on either side.
+    pub fn is_anisotropic(&self) -> bool {
+        let own = self.textures.iter().any(|(s, _)| matches!(s, Slot::AlphaU | Slot::AlphaV))
+            || match &self.bsdf {
+                Bsdf::RoughConductor(c) => c.microfacet.alpha_u != c.microfacet.alpha_v,
+                Bsdf::RoughDielectric(c) => c.microfacet.alpha_u != c.microfacet.alpha_v,
+                _ => false,
+            };
+        own || matches!(&self.sides, Sides::Back(b) if b.is_anisotropic())
+    }
+
     /// The BSDF at a point with texture coordinates `uv`.
     #[inline]
     pub fn bsdf_at(&self, uv: Vec2) -> Bsdf {

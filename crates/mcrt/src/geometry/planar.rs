@@ -81,6 +81,30 @@ impl Planar {
         }
     }
 
+    /// The shading frame oriented as Mitsuba orients it, its first tangent along the
+    /// direction in which the texture coordinate `u` grows at the local point `st` (for a
+    /// rectangle or a cube's face, the same everywhere; for a disk, radial). Only
+    /// anisotropic materials see the difference from [`Planar::frame`].
+    pub fn tangent_frame(&self, st: Vec2) -> Frame {
+        let dp_du = match self.kind {
+            PlanarKind::Rectangle => {
+                // uv = M (s, t) + c, p = center + a s + b t: dp/du = (a m11 - b m10) / det M
+                let [[m00, m01, _], [m10, m11, _]] = self.uv;
+                let det = m00 * m11 - m01 * m10;
+                (self.a * m11 - self.b * m10) / det
+            }
+            PlanarKind::Disk => {
+                let r = st.length();
+                if r > 0.0 {
+                    (self.a * st.x + self.b * st.y) / r
+                } else {
+                    self.a
+                }
+            }
+        };
+        Frame::from_normal_tangent(self.n, dp_du)
+    }
+
     /// The point with local coordinates `(u, v)`.
     #[inline]
     pub fn point(&self, uv: Vec2) -> Vec3 {
@@ -134,6 +158,23 @@ impl Planar {
 mod tests {
     use super::*;
     use crate::math::Ray;
+
+    /// The first tangent of the Mitsuba frame runs along increasing `u`: a rectangle's local
+    /// x axis (its default map), a cube face's own direction of `u`, a disk's radius.
+    #[test]
+    fn tangent_frames_follow_u() {
+        let a = Vec3::new(0.0, 0.0, -2.0);
+        let b = Vec3::new(0.0, 1.0, 0.0);
+        let mut q = Planar::from_axes(PlanarKind::Rectangle, Vec3::ZERO, a, b, 0).unwrap();
+        let f = q.tangent_frame(Vec2::ZERO);
+        assert!((f.s - Vec3::new(0.0, 0.0, -1.0)).length() < 1e-6 && (f.n - q.n).length() < 1e-6);
+        // u grows along -t (a face whose map is turned): dp/du along -b
+        q.uv = [[0.0, -0.5, 0.5], [0.5, 0.0, 0.5]];
+        assert!((q.tangent_frame(Vec2::ZERO).s - Vec3::new(0.0, -1.0, 0.0)).length() < 1e-6);
+        let d = Planar::from_axes(PlanarKind::Disk, Vec3::ZERO, Vec3::X, Vec3::Y, 0).unwrap();
+        let st = Vec2::new(-0.3, 0.4);
+        assert!((d.tangent_frame(st).s - Vec3::new(-0.6, 0.8, 0.0)).length() < 1e-6);
+    }
 
     #[test]
     fn rectangle_matches_mitsuba_corners() {

@@ -23,6 +23,20 @@ impl Frame {
         Frame { s, t, n }
     }
 
+    /// The frame about the unit normal `n` whose first tangent `s` is `dp_du` made
+    /// orthogonal to `n` (Gram–Schmidt), `t = n × s`: Mitsuba's shading frame, which orients
+    /// anisotropic roughness along a surface's `u` direction. Falls back to
+    /// [`Frame::from_normal`] where `dp_du` is (nearly) parallel to `n` or zero.
+    pub fn from_normal_tangent(n: Vec3, dp_du: Vec3) -> Self {
+        let s = dp_du - n * n.dot(dp_du);
+        let len = s.length();
+        if len.is_nan() || len <= 1e-6 * dp_du.length() || !len.is_finite() {
+            return Frame::from_normal(n);
+        }
+        let s = s / len;
+        Frame { s, t: n.cross(s), n }
+    }
+
     #[inline]
     pub fn to_local(&self, v: Vec3) -> Vec3 {
         Vec3::new(v.dot(self.s), v.dot(self.t), v.dot(self.n))
@@ -37,6 +51,19 @@ impl Frame {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn a_tangent_frame_follows_dp_du() {
+        let n = Vec3::new(0.3, -0.5, 0.8).normalize();
+        let f = Frame::from_normal_tangent(n, Vec3::new(1.0, 2.0, 0.5));
+        assert!((f.s.length() - 1.0).abs() < 1e-6 && f.s.dot(n).abs() < 1e-6 && (f.t - n.cross(f.s)).length() < 1e-6);
+        // s is dp_du's part along the surface, in its direction
+        let along = Vec3::new(1.0, 2.0, 0.5) - n * n.dot(Vec3::new(1.0, 2.0, 0.5));
+        assert!((f.s - along.normalize()).length() < 1e-6);
+        // degenerate tangents fall back to the normal's own basis
+        assert_eq!(Frame::from_normal_tangent(n, n * 2.0), Frame::from_normal(n));
+        assert_eq!(Frame::from_normal_tangent(n, Vec3::ZERO), Frame::from_normal(n));
+    }
 
     #[test]
     fn frames_are_orthonormal_and_invertible() {

@@ -48,6 +48,10 @@ pub struct ShapeInfo {
     /// Spheres with `flip_normals`: the front side is the inside. (Planar shapes and meshes
     /// are flipped when they are built.)
     pub flip: bool,
+    /// Whether the shape's material is anisotropic: its hits on spheres and planar shapes
+    /// then get Mitsuba's shading frame (the first tangent along `dp/du`), which orients the
+    /// roughness; for every other material any frame about the normal gives the same values.
+    pub anisotropic: bool,
 }
 
 /// A scene ready to render.
@@ -219,7 +223,15 @@ impl Scene {
                 let info = &self.shapes[s.shape as usize];
                 let n = if info.flip { -d } else { d };
                 let uv = if info.uses_uv { sphere_uv(info.sphere_frame * d) } else { Vec2::ZERO };
-                (s.center + d * s.radius, n, Frame::from_normal(n), uv, s.shape)
+                let frame = if info.anisotropic {
+                    // dp/du is the azimuthal tangent about the sphere's local z
+                    let l = info.sphere_frame * glam::Vec3::from(d);
+                    let dp_du = info.sphere_frame.transpose() * glam::Vec3::new(-l.y, l.x, 0.0);
+                    Frame::from_normal_tangent(n, Vec3::from(dp_du))
+                } else {
+                    Frame::from_normal(n)
+                };
+                (s.center + d * s.radius, n, frame, uv, s.shape)
             }
             PrimRef::Other(Prim::Cylinder(c)) => {
                 let p = ray.at(h.hit.t);
@@ -231,8 +243,10 @@ impl Scene {
             // a planar shape's frame is the same everywhere: built with the shape
             PrimRef::Other(Prim::Planar(q)) => {
                 let st = Vec2::new(h.hit.u, h.hit.v);
-                let uv = if self.shapes[q.shape as usize].uses_uv { q.tex_uv(st) } else { Vec2::ZERO };
-                (q.point(st), q.n, q.frame, uv, q.shape)
+                let info = &self.shapes[q.shape as usize];
+                let uv = if info.uses_uv { q.tex_uv(st) } else { Vec2::ZERO };
+                let frame = if info.anisotropic { q.tangent_frame(st) } else { q.frame };
+                (q.point(st), q.n, frame, uv, q.shape)
             }
         }
     }

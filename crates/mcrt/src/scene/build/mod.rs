@@ -154,7 +154,11 @@ pub fn build(d: SceneDesc, src: &Source, opt: &LoadOptions) -> Result<Scene, Err
         },
         by_name: &by_name,
         default_material,
-        textured: materials.iter().map(|m| !m.textures.is_empty()).collect(),
+        textured: materials
+            .iter()
+            .map(|m| !m.textures.is_empty() || matches!(&m.sides, crate::bsdf::Sides::Back(b) if !b.textures.is_empty()))
+            .collect(),
+        anisotropic: materials.iter().map(|m| m.is_anisotropic()).collect(),
         textures,
     };
     // instances wait for their groups: (group name, placement, the instance's arguments' place)
@@ -274,6 +278,8 @@ struct Shapes<'a> {
     default_material: u32,
     /// Whether material `k` reads a texture (so its shapes need texture coordinates).
     textured: Vec<bool>,
+    /// By material: anisotropic roughness (its shapes' hits get Mitsuba's tangent frames).
+    anisotropic: Vec<bool>,
     /// For textured emitters (the materials' textures are built before the shapes).
     textures: texture::TexCx,
 }
@@ -309,6 +315,7 @@ impl Shapes<'_> {
                 sphere_frame: glam::Mat3::IDENTITY,
                 uses_uv: false,
                 flip: false,
+                anisotropic: false,
             });
             return Ok(Some((group, to_world, a.origin("group"))));
         }
@@ -338,6 +345,7 @@ impl Shapes<'_> {
             },
             uses_uv: self.textured[material as usize],
             flip: g.flip_at_hit,
+            anisotropic: self.anisotropic[material as usize],
         };
         prims.extend(g.prims);
         let emitter = match a.object("emitter") {

@@ -1,9 +1,9 @@
 <?xml version="1.0"?>
 <!-- The BSDFs of the materials work, side by side under an area light and a constant sky:
-     a gold conductor by name, a Beckmann copper, frosted GGX glass, a smooth
+     a gold conductor by name, an anisotropic Beckmann copper (its roughness along the
+     sphere's dp/du, as Mitsuba orients it), frosted GGX glass, a smooth
      red plastic, a nonlinear blue rough plastic (Beckmann by default), a thin dielectric
-     pane and eta / k given as spectra. (Anisotropic roughness is left out: the tangent
-     frames of curved shapes are not yet Mitsuba's.) A two-sided card shows its back. -->
+     pane and eta / k given as spectra. A two-sided card shows its back. -->
 <scene version="3.0.0">
     <integrator type="path">
         <integer name="max_depth" value="8"/>
@@ -40,7 +40,8 @@
         <bsdf type="roughconductor">
             <string name="material" value="Cu"/>
             <string name="distribution" value="beckmann"/>
-            <float name="alpha" value="0.2"/>
+            <float name="alpha_u" value="0.05"/>
+            <float name="alpha_v" value="0.35"/>
         </bsdf>
     </shape>
     <shape type="sphere">
