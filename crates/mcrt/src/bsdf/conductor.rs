@@ -45,10 +45,7 @@ impl Conductor {
     /// `R F(cos θ)`, the fraction of light reflected at `cos θ ≥ 0`.
     #[inline]
     pub fn reflectance_at(&self, cos_t: f32) -> Rgb {
-        match &self.ior {
-            None => self.specular_reflectance,
-            Some(ior) => self.specular_reflectance * ior.fresnel(cos_t),
-        }
+        ComplexIor::tinted(&self.ior, self.specular_reflectance, cos_t)
     }
 }
 

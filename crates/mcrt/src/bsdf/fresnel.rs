@@ -67,6 +67,15 @@ impl ComplexIor {
         )
     }
 
+    /// `tint F(cos θ)` for a conductor of index `ior`, or `tint` without one (`F = 1`).
+    #[inline]
+    pub fn tinted(ior: &Option<ComplexIor>, tint: Rgb, cos_i: f32) -> Rgb {
+        match ior {
+            None => tint,
+            Some(ior) => tint * ior.fresnel(cos_i),
+        }
+    }
+
     /// The named metal of [`CONDUCTORS`] (`None` for an unknown name).
     pub fn named(name: &str) -> Option<ComplexIor> {
         CONDUCTORS

@@ -66,13 +66,7 @@ impl Plastic {
     /// `ρ'`, the base's reflectance with the internal bounces under the coating.
     #[inline]
     fn base(&self) -> Rgb {
-        let fdr = fresnel_diffuse_reflectance(1.0 / self.eta);
-        let d = self.diffuse_reflectance;
-        if self.nonlinear {
-            Rgb::new(d.r / (1.0 - d.r * fdr), d.g / (1.0 - d.g * fdr), d.b / (1.0 - d.b * fdr))
-        } else {
-            d / (1.0 - fdr)
-        }
+        coated_base(self.diffuse_reflectance, fresnel_diffuse_reflectance(1.0 / self.eta), self.nonlinear)
     }
 
     #[inline]
@@ -90,6 +84,18 @@ impl Plastic {
         } else {
             0.0
         }
+    }
+}
+
+/// A base of reflectance `d` under a coating that reflects the fraction `r` of diffuse
+/// light back from inside: `d / (1 - r)` (Mitsuba's linear form) or, `nonlinear`, the sum of
+/// the bounces `d / (1 - d r)` per channel.
+#[inline]
+pub fn coated_base(d: Rgb, r: f32, nonlinear: bool) -> Rgb {
+    if nonlinear {
+        Rgb::new(d.r / (1.0 - d.r * r), d.g / (1.0 - d.g * r), d.b / (1.0 - d.b * r))
+    } else {
+        d / (1.0 - r)
     }
 }
 

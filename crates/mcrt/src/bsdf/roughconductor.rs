@@ -54,10 +54,7 @@ impl RoughConductor {
     /// `R F` at `cos θ = ωo·m`.
     #[inline]
     fn tint(&self, cos_t: f32) -> Rgb {
-        match &self.ior {
-            None => self.specular_reflectance,
-            Some(ior) => self.specular_reflectance * ior.fresnel(cos_t),
-        }
+        ComplexIor::tinted(&self.ior, self.specular_reflectance, cos_t)
     }
 }
 

@@ -186,13 +186,7 @@ impl RoughPlastic {
     /// `ρ''`, the base's reflectance with the internal bounces under the coating.
     #[inline]
     fn base(&self) -> Rgb {
-        let r = self.table.internal_reflectance;
-        let d = self.diffuse_reflectance;
-        if self.nonlinear {
-            Rgb::new(d.r / (1.0 - d.r * r), d.g / (1.0 - d.g * r), d.b / (1.0 - d.b * r))
-        } else {
-            d / (1.0 - r)
-        }
+        super::plastic::coated_base(self.diffuse_reflectance, self.table.internal_reflectance, self.nonlinear)
     }
 
     #[inline]

@@ -76,42 +76,18 @@ pub const MATERIALS: &[KindDef<Material, TexCx>] = &[
     },
     KindDef {
         name: "dielectric",
-        params: &[
-            Param::new("int_ior", Ty::Float(POSITIVE), Num(1.5)),
-            Param::new("ext_ior", Ty::Float(POSITIVE), Num(1.0)),
-            Param::new("specular_reflectance", REFLECTANCE, Num(1.0)),
-            Param::new("specular_transmittance", REFLECTANCE, Num(1.0)),
-        ],
+        params: DIELECTRIC,
         build: |a, cx| {
-            let mut t = Textured::new(a, cx);
-            let specular_reflectance = t.colour("specular_reflectance", Slot::SpecularReflectance)?;
-            let specular_transmittance = t.colour("specular_transmittance", Slot::SpecularTransmittance)?;
-            Ok(t.done(Bsdf::Dielectric(Dielectric {
-                int_ior: a.float("int_ior"),
-                ext_ior: a.float("ext_ior"),
-                specular_reflectance,
-                specular_transmittance,
-            })))
+            let (t, int_ior, ext_ior, specular_reflectance, specular_transmittance) = interface(a, cx)?;
+            Ok(t.done(Bsdf::Dielectric(Dielectric { int_ior, ext_ior, specular_reflectance, specular_transmittance })))
         },
     },
     KindDef {
         name: "thindielectric",
-        params: &[
-            Param::new("int_ior", Ty::Float(POSITIVE), Num(1.5)),
-            Param::new("ext_ior", Ty::Float(POSITIVE), Num(1.0)),
-            Param::new("specular_reflectance", REFLECTANCE, Num(1.0)),
-            Param::new("specular_transmittance", REFLECTANCE, Num(1.0)),
-        ],
+        params: DIELECTRIC,
         build: |a, cx| {
-            let mut t = Textured::new(a, cx);
-            let specular_reflectance = t.colour("specular_reflectance", Slot::SpecularReflectance)?;
-            let specular_transmittance = t.colour("specular_transmittance", Slot::SpecularTransmittance)?;
-            Ok(t.done(Bsdf::ThinDielectric(ThinDielectric {
-                int_ior: a.float("int_ior"),
-                ext_ior: a.float("ext_ior"),
-                specular_reflectance,
-                specular_transmittance,
-            })))
+            let (t, int_ior, ext_ior, specular_reflectance, specular_transmittance) = interface(a, cx)?;
+            Ok(t.done(Bsdf::ThinDielectric(ThinDielectric { int_ior, ext_ior, specular_reflectance, specular_transmittance })))
         },
     },
     KindDef {
@@ -176,12 +152,8 @@ pub const MATERIALS: &[KindDef<Material, TexCx>] = &[
             Param::new("nonlinear", Ty::Bool, Bool(false)),
         ],
         build: |a, cx| {
-            let mut t = Textured::new(a, cx);
-            let (diffuse_reflectance, d_mean) = t.colour_and_mean("diffuse_reflectance", Slot::DiffuseReflectance)?;
-            let (specular_reflectance, s_mean) = t.colour_and_mean("specular_reflectance", Slot::SpecularReflectance)?;
-            let eta = a.float("int_ior") / a.float("ext_ior");
-            let specular_sampling_weight = specular_sampling_weight(d_mean, s_mean);
-            let nonlinear = a.flag("nonlinear");
+            let (t, c) = coating(a, cx)?;
+            let (diffuse_reflectance, specular_reflectance, eta, nonlinear, specular_sampling_weight) = c;
             Ok(t.done(Bsdf::Plastic(Plastic { diffuse_reflectance, specular_reflectance, eta, nonlinear, specular_sampling_weight })))
         },
     },
@@ -198,21 +170,20 @@ pub const MATERIALS: &[KindDef<Material, TexCx>] = &[
             Param::new("nonlinear", Ty::Bool, Bool(false)),
         ],
         build: |a, cx| {
-            let mut t = Textured::new(a, cx);
-            let (diffuse_reflectance, d_mean) = t.colour_and_mean("diffuse_reflectance", Slot::DiffuseReflectance)?;
-            let (specular_reflectance, s_mean) = t.colour_and_mean("specular_reflectance", Slot::SpecularReflectance)?;
-            let eta = a.float("int_ior") / a.float("ext_ior");
+            let (t, c) = coating(a, cx)?;
+            let (diffuse_reflectance, specular_reflectance, eta, nonlinear, specular_sampling_weight) = c;
             let distribution = Distribution::from_name(a.name("distribution")).unwrap_or(Distribution::Ggx);
             let alpha = a.float("alpha");
             let microfacet = Microfacet { distribution, alpha_u: alpha, alpha_v: alpha, sample_visible: a.flag("sample_visible") };
+            let table = CoatingTable::of(distribution, alpha, eta);
             Ok(t.done(Bsdf::RoughPlastic(RoughPlastic {
                 microfacet,
                 diffuse_reflectance,
                 specular_reflectance,
                 eta,
-                nonlinear: a.flag("nonlinear"),
-                specular_sampling_weight: specular_sampling_weight(d_mean, s_mean),
-                table: CoatingTable::of(distribution, alpha, eta),
+                nonlinear,
+                specular_sampling_weight,
+                table,
             })))
         },
     },
@@ -316,6 +287,35 @@ impl<'a, 'b> Textured<'a, 'b> {
     fn done(self, bsdf: Bsdf) -> Material {
         Material { bsdf, textures: self.textures, sides: Sides::One }
     }
+}
+
+/// The parameters of a smooth dielectric interface.
+const DIELECTRIC: &[Param] = &[
+    Param::new("int_ior", Ty::Float(POSITIVE), Num(1.5)),
+    Param::new("ext_ior", Ty::Float(POSITIVE), Num(1.0)),
+    Param::new("specular_reflectance", REFLECTANCE, Num(1.0)),
+    Param::new("specular_transmittance", REFLECTANCE, Num(1.0)),
+];
+
+/// A dielectric interface's indices and tints (the textures read so far, then `int_ior`,
+/// `ext_ior`, `specular_reflectance`, `specular_transmittance`).
+fn interface<'a, 'b>(a: &'a Args<'b>, cx: &'a mut TexCx) -> Result<(Textured<'a, 'b>, f32, f32, Rgb, Rgb), Error> {
+    let mut t = Textured::new(a, cx);
+    let r = t.colour("specular_reflectance", Slot::SpecularReflectance)?;
+    let tr = t.colour("specular_transmittance", Slot::SpecularTransmittance)?;
+    Ok((t, a.float("int_ior"), a.float("ext_ior"), r, tr))
+}
+
+/// A plastic's base and coating: the diffuse and specular reflectances, `η`, `nonlinear`
+/// and the specular sampling weight (from the reflectances' means, a texture's over its
+/// image).
+#[allow(clippy::type_complexity)]
+fn coating<'a, 'b>(a: &'a Args<'b>, cx: &'a mut TexCx) -> Result<(Textured<'a, 'b>, (Rgb, Rgb, f32, bool, f32)), Error> {
+    let mut t = Textured::new(a, cx);
+    let (diffuse, d_mean) = t.colour_and_mean("diffuse_reflectance", Slot::DiffuseReflectance)?;
+    let (specular, s_mean) = t.colour_and_mean("specular_reflectance", Slot::SpecularReflectance)?;
+    let eta = a.float("int_ior") / a.float("ext_ior");
+    Ok((t, (diffuse, specular, eta, a.flag("nonlinear"), specular_sampling_weight(d_mean, s_mean))))
 }
 
 /// A conductor's complex index: the named `material` (`none`, the default, is `F = 1`), or
