@@ -126,21 +126,6 @@ pub enum Bsdf {
 }
 
 impl Bsdf {
-    /// The `type` names of the scene file's materials (every model, and `twosided`).
-    pub const NAMES: &'static [&'static str] = &[
-        "diffuse",
-        "phong",
-        "mirror",
-        "conductor",
-        "dielectric",
-        "thindielectric",
-        "roughconductor",
-        "roughdielectric",
-        "plastic",
-        "roughplastic",
-        "twosided",
-    ];
-
     /// The material's reflectance colour, independent of direction: what the `albedo` AOV
     /// shows (and what a denoiser expects as albedo).
     ///

@@ -918,6 +918,11 @@ fn scene_materials_and_defaults() {
     let first = |m: &str| load(m).unwrap_or_else(|e| panic!("{m}: {e}"))[0];
     assert_eq!(first("type = \"diffuse\""), Bsdf::Diffuse(Diffuse { reflectance: Rgb::splat(0.5) }));
     assert_eq!(first("type = \"phong\""), Bsdf::Phong(Phong { kd: Rgb::splat(0.5), ks: Rgb::splat(0.2), exponent: 30.0 }));
+    // an index of refraction by the name of its dielectric
+    let Bsdf::Dielectric(d) = first("type = \"dielectric\"\nint_ior = \"water\"\next_ior = \"air\"") else { panic!("a dielectric") };
+    assert_eq!((d.int_ior, d.ext_ior), (1.333, 1.000277));
+    let Bsdf::Plastic(p) = first("type = \"plastic\"\nint_ior = \"polypropylene\"") else { panic!("a plastic") };
+    assert_eq!(p.eta, 1.49);
     assert_eq!(
         first("type = \"phong\"\nkd = [0.7, 0.2, 0.1]\nks = 0.3\nexponent = 8"),
         Bsdf::Phong(Phong { kd: Rgb::new(0.7, 0.2, 0.1), ks: Rgb::splat(0.3), exponent: 8.0 })
@@ -954,6 +959,8 @@ fn scene_material_errors() {
         ("type = \"phong\"\nexponent = nan", "materials.m.exponent: must be a positive finite number, got NaN"),
         ("type = \"phong\"\nks = -0.1", "materials.m.ks: must be finite and non-negative"),
         ("type = \"roughconductor\"\nalpha = 0", "materials.m.alpha: must be in [0.0001, 1], got 0"),
+        ("type = \"dielectric\"\nint_ior = \"glass\"", "materials.m.int_ior: unknown material `glass`; known: vacuum, helium"),
+        ("type = \"thindielectric\"\next_ior = -1", "materials.m.ext_ior: must be a positive finite number, got -1"),
         ("type = \"roughconductor\"\nalpha = 1.5", "materials.m.alpha: must be in [0.0001, 1], got 1.5"),
         ("type = \"roughconductor\"\nspecular_reflectance = 1.2", "materials.m.specular_reflectance: must be at most 1"),
         ("type = \"dielectric\"\nint_ior = -1", "materials.m.int_ior: must be a positive finite number, got -1"),

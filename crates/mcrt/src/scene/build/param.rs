@@ -35,6 +35,9 @@ pub enum Ty {
     /// An RGB colour as [`Ty::Rgb`], or a texture: a table with its `type`.
     Tex(Option<f32>),
     Float(Rule),
+    /// An index of refraction: a positive number, or the name of a dielectric
+    /// ([`crate::bsdf::fresnel::DIELECTRICS`]: `"water"`, `"bk7"`, …).
+    Ior,
     /// A number as [`Ty::Float`], or a texture (read as a scalar).
     FloatTex(Rule),
     /// An integer in `lo..=hi`.
@@ -390,6 +393,14 @@ fn read_value(v: &Value, ty: Ty, at: &Origin) -> Result<Val, Error> {
             Val::Float(x)
         }
         (Ty::Float(_), v) => return Err(bad(invalid(v, "a number"))),
+        (Ty::Ior, Value::Str(name)) => match crate::bsdf::fresnel::dielectric_ior(name) {
+            Some(x) => Val::Float(x as f32),
+            None => {
+                let names: Vec<&str> = crate::bsdf::fresnel::DIELECTRICS.iter().map(|d| d.0).collect();
+                return Err(bad(format!("unknown material `{}`; known: {}", name.escape_debug(), names.join(", "))));
+            }
+        },
+        (Ty::Ior, v) => return read_value(v, Ty::Float(POSITIVE), at),
         (Ty::Int(lo, hi), Value::Int(x)) => {
             if !(lo..=hi).contains(x) {
                 return Err(bad(format!("must be in {lo}..={hi}, got {x}")));
