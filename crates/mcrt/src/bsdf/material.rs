@@ -106,6 +106,11 @@ impl Material {
         }
     }
 
+    /// Whether a texture drives any parameter, on either side.
+    pub fn is_textured(&self) -> bool {
+        !self.textures.is_empty() || matches!(&self.sides, Sides::Back(b) if b.is_textured())
+    }
+
     /// Whether the material's roughness differs along the surface's two tangents (a texture
     /// of `alpha_u` or `alpha_v`, or unequal values), on either side.
     pub fn is_anisotropic(&self) -> bool {

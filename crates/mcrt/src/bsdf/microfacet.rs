@@ -157,6 +157,19 @@ impl Microfacet {
         }
     }
 
+    /// The density of `wi` when `wo` (above the surface) is reflected about a normal drawn
+    /// by [`sample`](Self::sample): `pdf(wo, m) / (4 wo·m)` at the half vector `m` (0 when
+    /// `wo` does not face it). The callers check that both directions are above.
+    #[inline]
+    pub fn reflection_pdf(&self, wo: Vec3, wi: Vec3) -> f32 {
+        let m = (wo + wi).normalize();
+        let wo_m = wo.dot(m);
+        if wo_m <= 0.0 {
+            return 0.0;
+        }
+        self.pdf(wo, m) / (4.0 * wo_m)
+    }
+
     /// A microfacet normal, from `u ∈ [0, 1)²`, seen from `wo` above the surface.
     #[inline]
     pub fn sample(&self, wo: Vec3, u: Vec2) -> Vec3 {

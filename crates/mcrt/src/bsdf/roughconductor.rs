@@ -103,12 +103,7 @@ impl BsdfModel for RoughConductor {
         if wo.z <= 0.0 || wi.z <= 0.0 {
             return 0.0;
         }
-        let m = (wo + wi).normalize();
-        let wo_m = wo.dot(m);
-        if wo_m <= 0.0 {
-            return 0.0;
-        }
-        self.microfacet.pdf(wo, m) / (4.0 * wo_m)
+        self.microfacet.reflection_pdf(wo, wi)
     }
 
     /// The upper bound `R` (see the module docs).

@@ -200,17 +200,6 @@ impl RoughPlastic {
             0.0
         }
     }
-
-    /// The density of the microfacet reflection lobe.
-    #[inline]
-    fn specular_pdf(&self, wo: Vec3, wi: Vec3) -> f32 {
-        let m = (wo + wi).normalize();
-        let wo_m = wo.dot(m);
-        if wo_m <= 0.0 {
-            return 0.0;
-        }
-        self.microfacet.pdf(wo, m) / (4.0 * wo_m)
-    }
 }
 
 impl BsdfModel for RoughPlastic {
@@ -263,7 +252,7 @@ impl BsdfModel for RoughPlastic {
             return 0.0;
         }
         let p_s = self.specular_probability(wo);
-        p_s * self.specular_pdf(wo, wi) + (1.0 - p_s) * wi.z * FRAC_1_PI
+        p_s * self.microfacet.reflection_pdf(wo, wi) + (1.0 - p_s) * wi.z * FRAC_1_PI
     }
 
     /// The upper bound `R_s + ρ''` (see the module docs).

@@ -19,6 +19,7 @@
 //! cutoff_angle = 25      # degrees; beam_width defaults to 3/4 of it
 //! ```
 
+use super::point::point_sample;
 use super::LightSample;
 use crate::math::{Frame, Rgb, Vec3};
 
@@ -28,49 +29,43 @@ pub struct SpotLight {
     /// The beam's frame: `n` is its axis.
     pub frame: Frame,
     pub intensity: Rgb,
-    /// The cutoff and beam angles in radians (`beam ≤ cutoff`).
+    /// The cutoff and beam angles in radians (`beam ≤ cutoff`), and their cosines.
     pub cutoff: f32,
     pub beam: f32,
+    cos_cutoff: f32,
+    cos_beam: f32,
 }
 
 impl SpotLight {
     pub fn new(position: Vec3, direction: Vec3, intensity: Rgb, cutoff_deg: f32, beam_deg: f32) -> SpotLight {
-        SpotLight {
-            position,
-            frame: Frame::from_normal(direction.normalize()),
-            intensity,
-            cutoff: cutoff_deg.to_radians(),
-            beam: beam_deg.to_radians(),
-        }
+        let (cutoff, beam) = (cutoff_deg.to_radians(), beam_deg.to_radians());
+        let frame = Frame::from_normal(direction.normalize());
+        SpotLight { position, frame, intensity, cutoff, beam, cos_cutoff: cutoff.cos(), cos_beam: beam.cos() }
     }
 
     /// The fraction of the axis intensity sent along the unit direction `d` (world).
     #[inline]
     pub fn falloff(&self, d: Vec3) -> f32 {
         let cos = d.dot(self.frame.n);
-        if cos >= self.beam.cos() {
+        if cos >= self.cos_beam {
             1.0
-        } else if cos <= self.cutoff.cos() {
+        } else if cos <= self.cos_cutoff {
             0.0
         } else {
             ((self.cutoff - cos.clamp(-1.0, 1.0).acos()) / (self.cutoff - self.beam)).clamp(0.0, 1.0)
         }
     }
 
+    /// The point light's sample, its intensity times the falloff towards `x`.
     #[inline]
     pub fn sample_li(&self, x: Vec3) -> Option<LightSample> {
-        let d = self.position - x;
-        let dist2 = d.length_squared();
-        if dist2 <= 0.0 {
-            return None;
-        }
-        let dist = dist2.sqrt();
-        let wi = d / dist;
-        let falloff = self.falloff(-wi);
+        let mut ls = point_sample(self.position, self.intensity, x)?;
+        let falloff = self.falloff(-ls.wi);
         if falloff <= 0.0 {
             return None;
         }
-        Some(LightSample { wi, dist, p: self.position, n: Vec3::ZERO, li: self.intensity * (falloff / dist2), pdf: 1.0, is_delta: true })
+        ls.li *= falloff;
+        Some(ls)
     }
 
     /// Flux `∫ I(θ) dω = 2π I (1 - cos beam + ∫_beam^cutoff ramp(θ) sin θ dθ)`.

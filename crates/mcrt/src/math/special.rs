@@ -94,16 +94,9 @@ pub fn gauss_legendre(n: usize) -> Vec<(f64, f64)> {
                 p0 = p1;
                 p1 = p2;
             }
-            let p = if n == 0 {
-                1.0
-            } else if n == 1 {
-                x
-            } else {
-                p1
-            };
-            let p_prev = if n == 1 { 1.0 } else { p0 };
-            dp = n as f64 * (x * p - p_prev) / (x * x - 1.0);
-            let step = p / dp;
+            // (p1, p0) = (P_n, P_{n-1}), also for n = 1
+            dp = n as f64 * (x * p1 - p0) / (x * x - 1.0);
+            let step = p1 / dp;
             x -= step;
             if step.abs() < 1e-15 {
                 break;

@@ -154,10 +154,7 @@ pub fn build(d: SceneDesc, src: &Source, opt: &LoadOptions) -> Result<Scene, Err
         },
         by_name: &by_name,
         default_material,
-        textured: materials
-            .iter()
-            .map(|m| !m.textures.is_empty() || matches!(&m.sides, crate::bsdf::Sides::Back(b) if !b.textures.is_empty()))
-            .collect(),
+        textured: materials.iter().map(|m| m.is_textured()).collect(),
         anisotropic: materials.iter().map(|m| m.is_anisotropic()).collect(),
         textures,
     };
