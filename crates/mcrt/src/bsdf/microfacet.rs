@@ -35,14 +35,15 @@
 //!   hemisphere, unstretch); for Beckmann, the slopes of the unit-roughness configuration
 //!   (Heitz and d'Eon 2014): with `μ` the cotangent of the stretched `ωo`, the slope along its
 //!   azimuth has the density `∝ (μ - x) exp(-x²)` on `x < μ`, whose CDF
-//!   `μ √π/2 erfc(-x) + exp(-x²)/2` is inverted by safeguarded Newton steps in `f64`, and the
+//!   `μ √π/2 erfc(-x) + exp(-x²)/2` is inverted by safeguarded Newton steps on its logarithm
+//!   (in `f32`, to a relative error of the CDF of 1e-6: three steps on average), and the
 //!   slope across it is Gaussian, `erfinv(2u - 1)`.
 //!
 //!   The visible density uses the *exact* `G1(ωo)` (for Beckmann, with `erf`): it is the
 //!   density the sampler draws, so the sample weights stay unbiased; it differs from
 //!   Mitsuba's pdf (which takes the rational fit) by at most 0.31%, near grazing.
 
-use crate::math::special::{erfc, erfinv};
+use crate::math::special::{erfc_f32, erfinv_f32};
 use crate::math::{Vec2, Vec3};
 use crate::sampling::warp::sin_cos_2pi;
 use std::f32::consts::FRAC_1_PI;
@@ -133,12 +134,15 @@ impl Microfacet {
         match self.distribution {
             Distribution::Ggx => 2.0 / (1.0 + (1.0 + self.alpha2_tan2(v)).sqrt()),
             Distribution::Beckmann => {
-                let a = 1.0 / (self.alpha2_tan2(v) as f64).sqrt();
+                let a = 1.0 / self.alpha2_tan2(v).sqrt();
                 if a > 8.0 {
                     return 1.0;
                 }
-                let lambda = 0.5 * ((-a * a).exp() / (a * std::f64::consts::PI.sqrt()) - erfc(a));
-                (1.0 / (1.0 + lambda.max(0.0))) as f32
+                // Λ is small where its two terms cancel; G1 = 1/(1 + Λ) needs it only to
+                // absolute precision
+                const SQRT_PI: f32 = 1.772_453_9;
+                let lambda = 0.5 * ((-a * a).exp() / (a * SQRT_PI) - erfc_f32(a));
+                1.0 / (1.0 + lambda.max(0.0))
             }
         }
     }
@@ -220,38 +224,50 @@ impl Microfacet {
         let v = Vec3::new(self.alpha_u * wo.x, self.alpha_v * wo.y, wo.z).normalize();
         let sin_t = (v.x * v.x + v.y * v.y).sqrt();
         let (cos_p, sin_p) = if sin_t > 0.0 { (v.x / sin_t, v.y / sin_t) } else { (1.0, 0.0) };
-        let sy = erfinv(2.0 * u.y as f64 - 1.0);
-        let sx = if sin_t > 0.0 { beckmann_visible_slope((v.z / sin_t) as f64, u.x as f64) } else { erfinv(2.0 * u.x as f64 - 1.0) };
-        let (sx, sy) = (sx as f32, sy as f32);
+        let sy = erfinv_f32(2.0 * u.y - 1.0);
+        let sx = if sin_t > 0.0 { beckmann_visible_slope(v.z / sin_t, u.x) } else { erfinv_f32(2.0 * u.x - 1.0) };
         self.unstretch(cos_p * sx - sin_p * sy, sin_p * sx + cos_p * sy)
     }
 }
 
 /// The slope `x < μ` with `F(x) = u F(μ)`, where `F(x) = μ √π/2 erfc(-x) + exp(-x²)/2` is the
-/// unnormalised CDF of the visible Beckmann slopes `(μ - x) exp(-x²)` at unit roughness.
-fn beckmann_visible_slope(mu: f64, u: f64) -> f64 {
-    let half_sqrt_pi = 0.5 * std::f64::consts::PI.sqrt();
-    let cdf = |x: f64| mu * half_sqrt_pi * erfc(-x) + 0.5 * (-x * x).exp();
-    let target = u * cdf(mu.min(9.0));
+/// unnormalised CDF of the visible Beckmann slopes `(μ - x) exp(-x²)` at unit roughness
+/// (`μ ≥ 0`).
+///
+/// Newton's method on `ln F(x) - ln(u F(μ))`, whose derivative is `(μ - x) exp(-x²) / F`,
+/// converges in the Gaussian left tail, where Newton on `F` itself crawls; every step keeps
+/// a bracket and falls back to bisection when it would leave it. It starts from a blend of
+/// the two closed forms, `-sqrt(-ln u)` at `μ = 0` and the Gaussian quantile as `μ → ∞`,
+/// and stops when the CDF is matched to a relative 1e-6 (or the step is below 1e-5).
+fn beckmann_visible_slope(mu: f32, u: f32) -> f32 {
+    const HALF_SQRT_PI: f32 = 0.886_226_9;
+    let cdf = |x: f32, e: f32| mu * HALF_SQRT_PI * erfc_f32(-x) + 0.5 * e;
     // the mass below -9 or above 9 is below exp(-81)
-    let (mut lo, mut hi) = (-9.0f64, mu.min(9.0));
-    let mut x = erfinv(2.0 * u - 1.0);
+    let (mut lo, mut hi) = (-9.0f32, mu.min(9.0));
+    let ln_target = u.ln() + cdf(hi, (-hi * hi).exp()).ln();
+    let w = mu / (1.0 + mu);
+    let mut x = (1.0 - w) * -(-u.ln()).sqrt() + w * erfinv_f32(2.0 * u - 1.0).min(mu);
     if !(x > lo && x < hi) {
         x = 0.5 * (lo + hi);
     }
-    for _ in 0..64 {
-        let f = cdf(x) - target;
-        if f > 0.0 {
+    for _ in 0..32 {
+        let e = (-x * x).exp();
+        let f = cdf(x, e);
+        let r = f.ln() - ln_target;
+        if r.abs() <= 1e-6 {
+            return x;
+        }
+        if r > 0.0 {
             hi = x;
         } else {
             lo = x;
         }
-        let slope = (mu - x) * (-x * x).exp();
-        let mut next = if slope > 0.0 { x - f / slope } else { f64::NAN };
+        let d = (mu - x) * e;
+        let mut next = if d > 0.0 { x - r * f / d } else { f32::NAN };
         if !(next > lo && next < hi) {
             next = 0.5 * (lo + hi);
         }
-        if (next - x).abs() <= 1e-12 * (1.0 + x.abs()) || hi - lo <= 1e-12 {
+        if (next - x).abs() <= 1e-5 * (1.0 + x.abs()) || hi - lo <= 1e-5 {
             return next;
         }
         x = next;
@@ -319,15 +335,19 @@ mod tests {
 
     #[test]
     fn visible_slopes_invert_their_cdf() {
-        for mu in [0.01, 0.3, 1.0, 4.0, 50.0] {
-            let mut last = f64::NEG_INFINITY;
+        use crate::math::special::erfc;
+        for mu in [0.0f32, 0.01, 0.3, 1.0, 4.0, 50.0] {
+            let mut last = f32::NEG_INFINITY;
             for i in 1..200 {
-                let u = i as f64 / 200.0;
+                let u = i as f32 / 200.0;
                 let x = beckmann_visible_slope(mu, u);
-                assert!(x < mu && x > last, "μ = {mu}, u = {u}: {x}");
+                assert!(x < mu && x >= last, "μ = {mu}, u = {u}: {x}");
                 last = x;
-                let cdf = |x: f64| mu * 0.5 * std::f64::consts::PI.sqrt() * erfc(-x) + 0.5 * (-x * x).exp();
-                assert!((cdf(x) / cdf(mu.min(9.0)) - u).abs() < 1e-9, "μ = {mu}, u = {u}");
+                // the CDF in f64: the f32 solution reaches it to the f32 sampler's accuracy
+                let (m, x) = (mu as f64, x as f64);
+                let cdf = |x: f64| m * 0.5 * std::f64::consts::PI.sqrt() * erfc(-x) + 0.5 * (-x * x).exp();
+                let err = (cdf(x) / cdf(m.min(9.0)) - u as f64).abs();
+                assert!(err < 2e-6, "μ = {mu}, u = {u}: CDF off by {err}");
             }
         }
     }

@@ -1,6 +1,6 @@
 //! The error function and its inverse, which the Beckmann microfacet distribution needs
-//! (its slopes are Gaussian). `f64` throughout: these run once per sample, and the Beckmann
-//! sampler inverts a CDF built from them.
+//! (its slopes are Gaussian): `f64` versions for tables and tests, and `f32` ones for the
+//! sampler, which runs once per sample and needs no more than single precision.
 
 /// The complementary error function `erfc(x) = 1 - erf(x)`, to a relative error below
 /// `1.2e-7` for every `x`: the Chebyshev-fitted form `t exp(-x² + P(t))`, `t = 1/(1 + |x|/2)`
@@ -77,6 +77,49 @@ pub fn erfinv(y: f64) -> f64 {
     x
 }
 
+/// [`erfc`] in single precision: the same fit, evaluated in `f32` (relative error below
+/// `4e-7 (1 + x²)`, from the rounding of the exponent `-x² + P`; for `x < 0` the result
+/// `2 - erfc(|x|)` keeps only absolute accuracy).
+#[inline]
+pub fn erfc_f32(x: f32) -> f32 {
+    let z = x.abs();
+    let t = 1.0 / (1.0 + 0.5 * z);
+    const C: [f32; 10] =
+        [-1.265_512_2, 1.000_023_7, 0.374_091_96, 0.096_784_18, -0.186_288_06, 0.278_868_07, -1.135_203_98, 1.488_515_87, -0.822_152_23, 0.170_872_77];
+    let poly = C.iter().rev().fold(0.0, |acc, &c| acc * t + c);
+    let r = t * (-z * z + poly).exp();
+    if x >= 0.0 {
+        r
+    } else {
+        2.0 - r
+    }
+}
+
+/// The inverse error function in single precision: Giles' polynomials alone, which were
+/// fitted for `f32` (absolute error below `1e-6` on `(-1, 1)`; `±∞` at `±1`).
+#[inline]
+pub fn erfinv_f32(y: f32) -> f32 {
+    if y <= -1.0 {
+        return f32::NEG_INFINITY;
+    }
+    if y >= 1.0 {
+        return f32::INFINITY;
+    }
+    let w = -((1.0 - y) * (1.0 + y)).ln();
+    let p = if w < 5.0 {
+        let w = w - 2.5;
+        [2.810_226_4e-8f32, 3.432_739_4e-7, -3.523_387_7e-6, -4.391_506_5e-6, 2.185_808_7e-4, -1.253_725e-3, -4.177_681_6e-3, 0.246_640_73, 1.501_409_4]
+            .iter()
+            .fold(0.0, |acc, &c| acc * w + c)
+    } else {
+        let w = w.sqrt() - 3.0;
+        [-2.002_142_6e-4f32, 1.009_505_6e-4, 1.349_343_2e-3, -3.673_428_4e-3, 5.739_507_7e-3, -7.622_461e-3, 9.438_870_5e-3, 1.001_674_1, 2.832_976_8]
+            .iter()
+            .fold(0.0, |acc, &c| acc * w + c)
+    };
+    p * y
+}
+
 /// The nodes and weights of the `n`-point Gauss–Legendre rule on `[-1, 1]` (exact for
 /// polynomials of degree `2n - 1`): the roots of the Legendre polynomial `P_n`, found by
 /// Newton's method from Tricomi's estimate `cos(π (i - 1/4) / (n + 1/2))`, with the weights
@@ -149,5 +192,22 @@ mod tests {
         }
         assert!(erfinv(0.0).abs() < 1e-7);
         assert_eq!(erfinv(1.0), f64::INFINITY);
+    }
+
+    #[test]
+    fn single_precision_versions_agree_with_double() {
+        for i in -4000..=4000 {
+            let x = i as f64 / 500.0;
+            let (a, b) = (erfc_f32(x as f32) as f64, erfc(x));
+            // relative for x ≥ 0 (the far tail included), absolute (of 2) below
+            let tol = if x >= 0.0 { 4e-7 * (1.0 + x * x) * b } else { 1e-6 };
+            assert!((a - b).abs() <= tol, "erfc({x}): {a} against {b}");
+        }
+        for i in -9999..=9999 {
+            let y = i as f64 / 10000.0;
+            let (a, b) = (erfinv_f32(y as f32) as f64, erfinv(y as f32 as f64));
+            assert!((a - b).abs() <= 1e-6 * (1.0 + b.abs()), "erfinv({y}): {a} against {b}");
+        }
+        assert_eq!(erfinv_f32(1.0), f32::INFINITY);
     }
 }
