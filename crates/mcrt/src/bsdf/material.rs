@@ -2,6 +2,18 @@
 //! at a surface point, [`Material::bsdf_at`] looks every texture up at the point's texture
 //! coordinates and returns the plain [`Bsdf`] of that point (pbrt-v4's split of materials
 //! and BSDFs), so each model keeps its one contract and its tests.
+//!
+//! Around the model, a material may also be
+//! - two-sided ([`Sides`], Mitsuba's `twosided`);
+//! - a blend of two materials (Mitsuba's `blendbsdf`, [`Blend`]): at each scattering event one
+//!   of the two is chosen, the second with the probability `weight`, and scatters alone
+//!   (pbrt-v4's `MixMaterial` does the same). Since the light leaving a point is linear in
+//!   its BSDF, the expected value of every estimator is that of the mixture
+//!   `(1 - w) f₀ + w f₁`, while the [`Bsdf`] stays one plain model;
+//! - partly transparent (Mitsuba's `mask`, [`Material::opacity`]): a ray stops at a point
+//!   with the probability `opacity` and passes through unchanged otherwise, in the scene's
+//!   intersection itself, so camera rays, scattered rays and shadow rays all see through
+//!   (pbrt-v4's stochastic alpha). Mitsuba's `null` is opacity 0.
 
 use super::{Bsdf, RoughConductor, RoughDielectric};
 use crate::math::Vec2;
@@ -79,41 +91,102 @@ pub enum Sides {
     Back(Box<Material>),
 }
 
+/// Two materials and the probability of the second (Mitsuba's `blendbsdf`: `weight` is the
+/// share of its second BSDF).
+#[derive(Clone, Debug, PartialEq)]
+pub struct Blend {
+    /// The probability of `second` at a point: the texture's luminance, clamped to `[0, 1]`.
+    pub weight: Texture,
+    pub first: Material,
+    pub second: Material,
+}
+
 /// A BSDF and the textures that drive some of its parameters.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Material {
-    /// The BSDF with every untextured parameter set (a textured one holds a placeholder).
+    /// The BSDF with every untextured parameter set (a textured one holds a placeholder; a
+    /// blend holds its first material's).
     pub bsdf: Bsdf,
     pub textures: Vec<(Slot, Texture)>,
     pub sides: Sides,
+    /// The probability that a ray stops at a point (the texture's luminance, clamped to
+    /// `[0, 1]`); `None` for an opaque material.
+    pub opacity: Option<Texture>,
+    /// When set, the material is this blend of two others, and its own `bsdf` and `textures`
+    /// are not used.
+    pub blend: Option<Box<Blend>>,
 }
 
 impl Material {
     /// A material without textures.
     pub fn constant(bsdf: Bsdf) -> Material {
-        Material { bsdf, textures: Vec::new(), sides: Sides::One }
+        Material { bsdf, textures: Vec::new(), sides: Sides::One, opacity: None, blend: None }
+    }
+
+    /// The blend of `first` and `second`, the second with the probability `weight`.
+    pub fn blend(weight: Texture, first: Material, second: Material) -> Material {
+        Material { blend: Some(Box::new(Blend { weight, first: first.clone(), second })), ..Material::constant(first.bsdf) }
     }
 
     /// The BSDF at `uv` for a viewer on the side `wo_z` gives (the local `z` of the direction
     /// to the viewer), and whether the surface must be turned over for it (two-sided
-    /// materials seen from behind).
+    /// materials seen from behind). `u ∈ [0, 1)` chooses between the materials of a blend.
     #[inline]
-    pub fn bsdf_facing(&self, uv: Vec2, wo_z: f32) -> (Bsdf, bool) {
-        match &self.sides {
-            Sides::Both if wo_z < 0.0 => (self.bsdf_at(uv), true),
-            Sides::Back(back) if wo_z < 0.0 => (back.bsdf_at(uv), true),
-            _ => (self.bsdf_at(uv), false),
-        }
+    pub fn bsdf_facing(&self, uv: Vec2, wo_z: f32, u: f32) -> (Bsdf, bool) {
+        let behind = wo_z < 0.0;
+        let (m, flip) = match &self.sides {
+            Sides::Both if behind => (self, true),
+            Sides::Back(back) if behind => (&**back, true),
+            _ => (self, false),
+        };
+        let Some(b) = &m.blend else { return (m.bsdf_at(uv), flip) };
+        let w = b.weight.eval_1(uv).clamp(0.0, 1.0);
+        let (next, u) = if u < w { (&b.second, u / w) } else { (&b.first, (u - w) / (1.0 - w)) };
+        // once turned over, the viewer is in front of the surface
+        let (bsdf, again) = next.bsdf_facing(uv, if flip { -wo_z } else { wo_z }, u.min(ONE_BELOW));
+        (bsdf, flip != again)
     }
 
-    /// Whether a texture drives any parameter, on either side.
+    /// The materials a blend may choose at `uv` for a viewer on the side `wo_z`, with their
+    /// probabilities (one material with probability 1 when there is no blend), each as
+    /// [`bsdf_facing`](Self::bsdf_facing) gives it. The expected value of a blend's BSDF is
+    /// the sum of these, weighted.
+    pub fn choices(&self, uv: Vec2, wo_z: f32) -> Vec<(f32, Bsdf, bool)> {
+        let (m, flip) = match &self.sides {
+            Sides::Both if wo_z < 0.0 => (self, true),
+            Sides::Back(back) if wo_z < 0.0 => (&**back, true),
+            _ => (self, false),
+        };
+        let Some(b) = &m.blend else { return vec![(1.0, m.bsdf_at(uv), flip)] };
+        let w = b.weight.eval_1(uv).clamp(0.0, 1.0);
+        let z = if flip { -wo_z } else { wo_z };
+        let scaled = |m: &Material, p: f32| m.choices(uv, z).into_iter().map(move |(q, bsdf, f)| (p * q, bsdf, flip != f));
+        scaled(&b.first, 1.0 - w).chain(scaled(&b.second, w)).filter(|c| c.0 > 0.0).collect()
+    }
+
+    /// The probability that a ray stops at `uv` (1 for an opaque material).
+    #[inline]
+    pub fn opacity_at(&self, uv: Vec2) -> f32 {
+        self.opacity.as_ref().map_or(1.0, |t| t.eval_1(uv).clamp(0.0, 1.0))
+    }
+
+    /// Whether a texture drives any parameter, on either side or in either material of a
+    /// blend.
     pub fn is_textured(&self) -> bool {
-        !self.textures.is_empty() || matches!(&self.sides, Sides::Back(b) if b.is_textured())
+        let own = match &self.blend {
+            Some(b) => !matches!(b.weight, Texture::Constant(_)) || b.first.is_textured() || b.second.is_textured(),
+            None => !self.textures.is_empty(),
+        };
+        own || self.opacity.as_ref().is_some_and(|t| !matches!(t, Texture::Constant(_)))
+            || matches!(&self.sides, Sides::Back(b) if b.is_textured())
     }
 
     /// Whether the material's roughness differs along the surface's two tangents (a texture
     /// of `alpha_u` or `alpha_v`, or unequal values), on either side.
     pub fn is_anisotropic(&self) -> bool {
+        if let Some(b) = &self.blend {
+            return b.first.is_anisotropic() || b.second.is_anisotropic() || matches!(&self.sides, Sides::Back(b) if b.is_anisotropic());
+        }
         let own = self.textures.iter().any(|(s, _)| matches!(s, Slot::AlphaU | Slot::AlphaV))
             || match &self.bsdf {
                 Bsdf::RoughConductor(c) => c.microfacet.alpha_u != c.microfacet.alpha_v,
@@ -134,6 +207,9 @@ impl Material {
     }
 }
 
+/// The largest `f32` below 1.
+const ONE_BELOW: f32 = 1.0 - f32::EPSILON / 2.0;
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -148,16 +224,17 @@ mod tests {
         let m = Material {
             bsdf: Bsdf::Diffuse(Diffuse { reflectance: Rgb::BLACK }),
             textures: vec![(Slot::Reflectance, check.clone())],
-            sides: Sides::One,
+            ..Material::constant(Bsdf::Diffuse(Diffuse { reflectance: Rgb::BLACK }))
         };
         assert_eq!(m.bsdf_at(Vec2::new(0.1, 0.1)), Bsdf::Diffuse(Diffuse { reflectance: Rgb::splat(0.8) }));
         assert_eq!(m.bsdf_at(Vec2::new(0.6, 0.1)), Bsdf::Diffuse(Diffuse { reflectance: Rgb::new(0.1, 0.2, 0.3) }));
         let rough =
             RoughConductor { microfacet: Microfacet::isotropic(Distribution::Ggx, 0.3), ior: None, specular_reflectance: Rgb::splat(0.9) };
-        let m = Material { bsdf: Bsdf::RoughConductor(rough), textures: vec![(Slot::Alpha, check)], sides: Sides::One };
+        let m = Material { textures: vec![(Slot::Alpha, check)], ..Material::constant(Bsdf::RoughConductor(rough)) };
         let Bsdf::RoughConductor(r) = m.bsdf_at(Vec2::new(0.6, 0.1)) else { panic!() };
         assert_eq!(r.specular_reflectance, Rgb::splat(0.9));
-        assert!((r.microfacet.alpha_u - Rgb::new(0.1, 0.2, 0.3).luminance()).abs() < 1e-7);
+        // a scalar checkerboard takes Mitsuba's swapped square: color0's mean where the colour is color1
+        assert!((r.microfacet.alpha_u - 0.8).abs() < 1e-7);
         assert_eq!(r.microfacet.alpha_u, r.microfacet.alpha_v);
         assert_eq!(Material::constant(Bsdf::RoughConductor(rough)).bsdf_at(Vec2::ZERO), Bsdf::RoughConductor(rough));
     }

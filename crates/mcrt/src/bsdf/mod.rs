@@ -54,7 +54,7 @@ pub use conductor::Conductor;
 pub use dielectric::Dielectric;
 pub use diffuse::Diffuse;
 pub use fresnel::{fresnel_dielectric, ComplexIor};
-pub use material::{Material, Sides, Slot};
+pub use material::{Blend, Material, Sides, Slot};
 pub use microfacet::{Distribution, Microfacet};
 pub use phong::Phong;
 pub use plastic::Plastic;

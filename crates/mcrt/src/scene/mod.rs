@@ -79,6 +79,9 @@ pub struct Scene {
     pub lights: Vec<Light>,
     /// Index of the environment light in `lights`.
     pub background: Option<usize>,
+    /// Whether a material is partly transparent (its [`Material::opacity`]): rays then pass
+    /// through such surfaces where they do not stop.
+    pub masked: bool,
     selectors: [LightSelector; 2],
     pub bounds: Aabb,
     /// The scene file's integrator, if it names one.
@@ -98,16 +101,34 @@ pub struct Scene {
 /// Offset of a shadow ray's end before the light sample, relative to its length.
 const SHADOW_EPS: f32 = 1e-4;
 
+/// The most partly transparent surfaces a ray passes through before it stops at the next.
+const MAX_LAYERS: usize = 256;
+
+/// A number in `[0, 1)` from a point and a direction: the stochastic choices made at a
+/// surface (a ray's stop at a partly transparent one, the material of a blend). A hash of
+/// the exact bits, so that the choice is the same however often it is asked, and
+/// uncorrelated with the sampler's numbers.
+#[inline]
+fn choice(p: Vec3, d: Vec3) -> f32 {
+    let bits = |v: Vec3| ((v.x.to_bits() as u64) << 32 | v.y.to_bits() as u64, v.z.to_bits() as u64);
+    let ((a, b), (c, e)) = (bits(p), bits(d));
+    let h = crate::sampling::rng::hash_words(&[a, b, c, e]);
+    (h >> 40) as f32 * (1.0 / (1u64 << 24) as f32)
+}
+
 impl Scene {
     #[inline]
     pub fn selector(&self, how: LightSelection) -> &LightSelector {
         &self.selectors[how as usize]
     }
 
-    /// The BSDF at a surface point: its shape's material, textures looked up at its `uv`.
+    /// The BSDF at a surface point for a viewer in front: its shape's material, textures
+    /// looked up at its `uv` (for a blend, the material chosen as [`Scene::scattering`]
+    /// chooses it for a viewer along the normal).
     #[inline]
     pub fn bsdf(&self, si: &SurfaceInteraction) -> Bsdf {
-        self.materials[self.shapes[si.shape as usize].material as usize].bsdf_at(si.uv)
+        let material = &self.materials[self.shapes[si.shape as usize].material as usize];
+        material.bsdf_facing(si.uv, 1.0, choice(si.p, si.frame.n)).0
     }
 
     /// The BSDF at a hit for a viewer in the direction `wo_world`, and that direction in the
@@ -119,7 +140,7 @@ impl Scene {
     pub fn scattering(&self, si: &mut SurfaceInteraction, wo_world: Vec3) -> (Bsdf, Vec3) {
         let material = &self.materials[self.shapes[si.shape as usize].material as usize];
         let mut wo = si.frame.to_local(wo_world);
-        let (bsdf, flip) = material.bsdf_facing(si.uv, wo.z);
+        let (bsdf, flip) = material.bsdf_facing(si.uv, wo.z, choice(si.p, wo_world));
         if flip {
             si.frame.n = -si.frame.n;
             wo.z = -wo.z;
@@ -145,8 +166,12 @@ impl Scene {
         }
     }
 
+    /// Whether a surface stops `ray` before its end.
     #[inline(always)]
     pub fn occluded(&self, ray: &Ray) -> bool {
+        if self.masked {
+            return self.intersect(ray).is_some();
+        }
         self.accel.occluded(ray) || self.instances.as_ref().is_some_and(|i| i.occluded(ray))
     }
 
@@ -163,10 +188,52 @@ impl Scene {
         Ray::segment(o, target - o, 1.0 - SHADOW_EPS)
     }
 
-    /// The closest surface along `ray`. (Always inlined: the integrators' loops are the
-    /// only callers, and a call here measurably costs.)
+    /// The closest surface along `ray` that stops it. (Always inlined: the integrators'
+    /// loops are the only callers, and a call here measurably costs.)
     #[inline(always)]
     pub fn intersect(&self, ray: &Ray) -> Option<SurfaceInteraction> {
+        let si = self.intersect_surface(ray)?;
+        if !self.masked {
+            return Some(si);
+        }
+        self.through_masks(ray, si)
+    }
+
+    /// Past the surfaces that let `ray` through, from its first hit `si`: a ray stops at a
+    /// point with the probability of its material's opacity there, decided by a hash of the
+    /// ray and the point (so the image stays a function of the seed alone); otherwise it
+    /// goes on unchanged from just behind the surface. The hit returned keeps `t` along
+    /// `ray`.
+    #[inline(never)]
+    fn through_masks(&self, ray: &Ray, mut si: SurfaceInteraction) -> Option<SurfaceInteraction> {
+        let mut rest = *ray;
+        let mut t0 = 0.0f32;
+        // beyond this many layers the ray stops at the next one (against endless loops on
+        // coincident surfaces)
+        for _ in 0..MAX_LAYERS {
+            let material = &self.materials[self.shapes[si.shape as usize].material as usize];
+            let opacity = material.opacity_at(si.uv);
+            if opacity >= 1.0 || (opacity > 0.0 && choice(si.p, rest.d) < opacity) {
+                si.t += t0;
+                return Some(si);
+            }
+            let o = si.spawn_origin(rest.d);
+            // the parameter of the new origin along the current ray (the offset is tiny)
+            let dt = (o - rest.o).dot(rest.d) / rest.d.length_squared();
+            t0 += dt;
+            rest = Ray { o, d: rest.d, t_min: 0.0, t_max: rest.t_max - dt };
+            if rest.t_max.is_nan() || rest.t_max <= 0.0 {
+                return None;
+            }
+            si = self.intersect_surface(&rest)?;
+        }
+        si.t += t0;
+        Some(si)
+    }
+
+    /// The closest surface along `ray`, transparent or not.
+    #[inline(always)]
+    fn intersect_surface(&self, ray: &Ray) -> Option<SurfaceInteraction> {
         let h = self.accel.intersect(ray);
         if let Some(top) = &self.instances {
             let nearer = Ray { t_max: h.map_or(ray.t_max, |h| h.hit.t), ..*ray };

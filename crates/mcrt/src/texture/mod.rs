@@ -71,10 +71,14 @@ impl Texture {
         }
     }
 
-    /// The scalar at `uv`: the colour's luminance (Rec. 709 weights, as Mitsuba's bitmap).
+    /// The scalar at `uv`: the colour's luminance (Rec. 709 weights, as Mitsuba's bitmap);
+    /// for a checkerboard, Mitsuba's scalar ([`Checkerboard::eval_1`]).
     #[inline]
     pub fn eval_1(&self, uv: Vec2) -> f32 {
-        self.eval(uv).luminance()
+        match self {
+            Texture::Checkerboard(c) => c.eval_1(uv),
+            t => t.eval(uv).luminance(),
+        }
     }
 
     /// The least and the greatest value of any channel the texture can return (filtering
@@ -106,7 +110,7 @@ impl Texture {
             Texture::Constant(c) => (c.luminance(), c.luminance()),
             Texture::Bitmap(b) => b.texels.range_1(),
             Texture::Checkerboard(c) => {
-                let (a, b) = (c.color0.luminance(), c.color1.luminance());
+                let (a, b) = c.scalars();
                 (a.min(b), a.max(b))
             }
         }

@@ -1,5 +1,6 @@
 //! The integration tests, one binary: each module is one subject.
 
+mod adapters;
 mod analytic_lights;
 mod aov;
 mod bsdf_models;

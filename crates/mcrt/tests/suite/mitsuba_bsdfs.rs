@@ -14,6 +14,13 @@
 //!   (Smith's `G1` from `erf`), Mitsuba's takes Walter's rational fit of it (which is 1
 //!   where `cot θ_o / α ≥ 1.6`), so the pdfs may differ by up to 0.32%; `eval`, which is the
 //!   model itself, agrees to 1e-4 (it uses the fit, as Mitsuba does).
+//!
+//! Mitsuba's `mask` and `blendbsdf` are BSDFs; mcrt's are choices made at the surface (a
+//! ray stops with the probability `opacity`, a blend scatters by one of its materials, see
+//! `bsdf::material`). Their tables are held to the expected value of those choices at a
+//! point: `opacity · Σ pⱼ fⱼ` for `eval` and `opacity · Σ pⱼ pdfⱼ` for `pdf`, which is the
+//! density of the direction the surface scatters to (Mitsuba's value for both); `null` is
+//! opacity 0, so both vanish.
 
 use mcrt::bsdf::{Bsdf, BsdfModel, Material};
 use mcrt::math::{Vec2, Vec3};
@@ -25,6 +32,9 @@ use std::path::{Path, PathBuf};
 /// must be in [`NOT_YET`], so that a new table cannot be skipped silently.
 const CHECKED: &[&str] = &[
     "diffuse",
+    "blend_diffuse_conductor",
+    "mask_diffuse",
+    "null",
     "conductor_none",
     "conductor_au",
     "conductor_eta_k",
@@ -60,9 +70,6 @@ const CHECKED: &[&str] = &[
 
 /// Tables of models mcrt does not have yet.
 const NOT_YET: &[&str] = &[
-    "blend_diffuse_conductor",
-    "mask_diffuse",
-    "null",
     "principled_default",
     "principled_metal",
     "principled_plastic",
@@ -114,12 +121,24 @@ fn load(xml: &str) -> Material {
     scene.materials[0].clone()
 }
 
-/// The BSDF the material shows a viewer in the local direction `wo`, and `wo` and `wi` in
-/// its frame (a two-sided material seen from behind turns the surface over).
-fn facing(m: &Material, wo: Vec3, wi: Vec3) -> (Bsdf, Vec3, Vec3) {
-    let (b, flip) = m.bsdf_facing(UV, wo.z);
-    let turn = |w: Vec3| if flip { Vec3::new(w.x, w.y, -w.z) } else { w };
-    (b, turn(wo), turn(wi))
+/// The expected `f |cos θ_i|` and pdf of the material for a viewer in the local direction
+/// `wo` and light from `wi`, over its choices at the point (a blend's materials, the
+/// opacity; a two-sided material seen from behind turns the surface over), and whether a
+/// chosen model is Beckmann sampled by visible normals.
+fn expected(m: &Material, wo: Vec3, wi: Vec3) -> ([f32; 3], f32, bool) {
+    let opacity = m.opacity_at(UV);
+    let (mut f, mut pdf, mut beckmann) = ([0.0f32; 3], 0.0f32, false);
+    for (p, b, flip) in m.choices(UV, wo.z) {
+        let turn = |w: Vec3| if flip { Vec3::new(w.x, w.y, -w.z) } else { w };
+        let (wo, wi) = (turn(wo), turn(wi));
+        let v = b.eval(wo, wi) * wi.z.abs();
+        for (ch, x) in f.iter_mut().enumerate() {
+            *x += opacity * p * v[ch];
+        }
+        pdf += opacity * p * b.pdf(wo, wi);
+        beckmann |= beckmann_visible(&b);
+    }
+    (f, pdf, beckmann)
 }
 
 fn v3(r: &[f32]) -> Vec3 {
@@ -166,8 +185,7 @@ fn eval_and_pdf_match_mitsuba() {
         for r in &table {
             // Mitsuba's wi (towards the viewer) is mcrt's wo, its wo mcrt's wi
             let (wo, wi) = (v3(&r[0..3]), v3(&r[3..6]));
-            let (bsdf, wo, wi) = facing(&material, wo, wi);
-            let f = bsdf.eval(wo, wi) * wi.z.abs();
+            let (f, p, beckmann) = expected(&material, wo, wi);
             for ch in 0..3 {
                 let (a, b) = (f[ch], r[6 + ch]);
                 worst_f = worst_f.max((a - b).abs() / (a.abs().max(b.abs()) + ABS / REL * scale_f).max(1e-30));
@@ -175,8 +193,8 @@ fn eval_and_pdf_match_mitsuba() {
                     failures.push(format!("{}: eval channel {ch} at wo = {wo}, wi = {wi}: mcrt {a}, Mitsuba {b}", c.name));
                 }
             }
-            let (p, q) = (bsdf.pdf(wo, wi), r[9]);
-            let rel = if beckmann_visible(&bsdf) { 3.2e-3 } else { REL };
+            let q = r[9];
+            let rel = if beckmann { 3.2e-3 } else { REL };
             worst_p = worst_p.max((p - q).abs() / (p.abs().max(q.abs()) + ABS / REL * scale_p).max(1e-30));
             if (p - q).abs() > rel * p.abs().max(q.abs()) + ABS * scale_p {
                 failures.push(format!("{}: pdf at wo = {wo}, wi = {wi}: mcrt {p}, Mitsuba {q}", c.name));

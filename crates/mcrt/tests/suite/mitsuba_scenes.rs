@@ -151,3 +151,8 @@ fn conductors_by_name_and_by_eta_k_beckmann_rough_glass_plastics_a_thin_pane_and
 fn a_spot_light_by_lookat_and_a_directional_sun_match_mitsuba() {
     check("lights");
 }
+
+#[test]
+fn blends_masks_with_holes_a_half_transparent_card_and_a_null_sphere_match_mitsuba() {
+    check("adapters");
+}

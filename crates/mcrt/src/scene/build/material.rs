@@ -29,6 +29,7 @@ use crate::texture::Texture;
 /// A reflectance-like colour: each channel in `[0, 1]`, or a texture.
 const REFLECTANCE: Ty = Ty::Tex(Some(1.0));
 const ALPHA: Rule = Rule { ok: |a| (1e-4..=1.0).contains(&a), rule: "must be in [0.0001, 1]" };
+const UNIT: Rule = Rule { ok: |a| (0.0..=1.0).contains(&a), rule: "must be in [0, 1]" };
 
 /// Every kind of material: one entry per model (and `twosided`), in the order messages list
 /// them.
@@ -202,13 +203,67 @@ pub const MATERIALS: &[KindDef<Material, TexCx>] = &[
             };
             let mut front = side("bsdf", cx)?.expect("a required parameter");
             front.sides = match side("back", cx)? {
+                Some(back) if back.opacity.is_some() => {
+                    return a.err("back", "the back cannot be a mask: put the mask around the two-sided material")
+                }
                 Some(back) => Sides::Back(Box::new(back)),
                 None => Sides::Both,
             };
             Ok(front)
         },
     },
+    KindDef {
+        name: "mask",
+        params: &[Param::new("opacity", Ty::FloatTex(UNIT), Num(0.5)), Param::new("bsdf", Ty::Object, Required)],
+        build: |a, cx| {
+            let mut m = material(a.object("bsdf").expect("a required parameter"), cx)?;
+            if m.opacity.is_some() {
+                return a.err("bsdf", "a mask cannot hold another mask (or null)");
+            }
+            m.opacity = Some(scalar_texture(a, "opacity", cx)?);
+            Ok(m)
+        },
+    },
+    KindDef {
+        name: "null",
+        params: &[],
+        build: |_, _| {
+            Ok(Material {
+                opacity: Some(Texture::Constant(Rgb::BLACK)),
+                ..Material::constant(Bsdf::Diffuse(Diffuse { reflectance: Rgb::BLACK }))
+            })
+        },
+    },
+    KindDef {
+        name: "blendbsdf",
+        params: &[
+            Param::new("weight", Ty::FloatTex(UNIT), Required),
+            Param::new("bsdf_0", Ty::Object, Required),
+            Param::new("bsdf_1", Ty::Object, Required),
+        ],
+        build: |a, cx| {
+            let weight = scalar_texture(a, "weight", cx)?;
+            let mut pair = Vec::new();
+            for name in ["bsdf_0", "bsdf_1"] {
+                let m = material(a.object(name).expect("a required parameter"), cx)?;
+                if m.opacity.is_some() {
+                    return a.err(name, "a blend cannot hold a mask (or null): put the mask around the blend");
+                }
+                pair.push(m);
+            }
+            let second = pair.pop().expect("two materials");
+            Ok(Material::blend(weight, pair.pop().expect("two materials"), second))
+        },
+    },
 ];
+
+/// A scalar parameter that may be a texture, as a texture (a number as a constant one).
+fn scalar_texture(a: &Args, name: &str, cx: &mut TexCx) -> Result<Texture, Error> {
+    match a.object(name) {
+        Some(o) => texture(o, cx),
+        None => Ok(Texture::Constant(Rgb::splat(a.float(name)))),
+    }
+}
 
 /// The textures of one material as its parameters are read.
 struct Textured<'a, 'b> {
@@ -286,7 +341,7 @@ impl<'a, 'b> Textured<'a, 'b> {
     }
 
     fn done(self, bsdf: Bsdf) -> Material {
-        Material { bsdf, textures: self.textures, sides: Sides::One }
+        Material { textures: self.textures, ..Material::constant(bsdf) }
     }
 }
 

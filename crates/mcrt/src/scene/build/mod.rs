@@ -156,6 +156,7 @@ pub fn build(d: SceneDesc, src: &Source, opt: &LoadOptions) -> Result<Scene, Err
         default_material,
         textured: materials.iter().map(|m| m.is_textured()).collect(),
         anisotropic: materials.iter().map(|m| m.is_anisotropic()).collect(),
+        transparent: materials.iter().map(|m| m.opacity.is_some()).collect(),
         textures,
     };
     // instances wait for their groups: (group name, placement, the instance's arguments' place)
@@ -232,6 +233,7 @@ pub fn build(d: SceneDesc, src: &Source, opt: &LoadOptions) -> Result<Scene, Err
         [LightSelector::new(&lights, LightSelection::Uniform, radius), LightSelector::new(&lights, LightSelection::Power, radius)];
     let accel = Bvh::build(prims);
     let instances = (!instances.is_empty()).then(|| Bvh::build(instances));
+    let masked = materials.iter().any(|m| m.opacity.is_some());
     // eight bytes per word, folded in place (no copy of the text)
     let source_hash = src.text.as_bytes().chunks(8).fold(src.text.len() as u64, |h, c| {
         let mut w = [0u8; 8];
@@ -254,6 +256,7 @@ pub fn build(d: SceneDesc, src: &Source, opt: &LoadOptions) -> Result<Scene, Err
         materials,
         lights,
         background,
+        masked,
         selectors,
         bounds,
         integrator,
@@ -277,6 +280,8 @@ struct Shapes<'a> {
     textured: Vec<bool>,
     /// By material: anisotropic roughness (its shapes' hits get Mitsuba's tangent frames).
     anisotropic: Vec<bool>,
+    /// By material: partly transparent (a mask or `null`).
+    transparent: Vec<bool>,
     /// For textured emitters (the materials' textures are built before the shapes).
     textures: texture::TexCx,
 }
@@ -345,6 +350,9 @@ impl Shapes<'_> {
             anisotropic: self.anisotropic[material as usize],
         };
         prims.extend(g.prims);
+        if a.given("emitter").is_some() && self.transparent[material as usize] {
+            return a.err("material", "an emitter's material must be opaque (not a mask or null)");
+        }
         let emitter = match a.object("emitter") {
             Some(e) if in_group => {
                 return Err(e.origin.error("a shape in a shape group cannot emit (instanced emitters are not supported, as in Mitsuba)"))

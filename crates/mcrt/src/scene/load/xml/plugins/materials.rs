@@ -49,33 +49,62 @@ impl<'r> Mapper<'r> {
                 }
             }
             "twosided" => {
-                let mut sides = Vec::new();
-                for n in p.children() {
-                    let child = match &n.prop {
-                        Prop::Object(c) if c.tag == "bsdf" => (**c).clone(),
-                        Prop::Ref(id) => match self.ids.iter().find(|(k, _)| k == id).map(|(_, o)| o.clone()) {
-                            Some(c) if c.tag == "bsdf" => c,
-                            Some(c) => return Err(p.err(n.line, "bsdf", format!("`{id}` is {}, not a bsdf", c.shown()))),
-                            None => return Err(p.err(n.line, "bsdf", format!("no object has id `{id}`"))),
-                        },
-                        _ => return Err(p.err(n.line, "bsdf", format!("{} holds only <bsdf> elements", o.shown()))),
-                    };
-                    sides.push((self.bsdf(&child, &format!("{field}.bsdf"))?, n.line));
-                }
-                if sides.is_empty() || sides.len() > 2 {
-                    return Err(p.err(o.line, "bsdf", format!("{} needs one or two nested <bsdf> (it has {})", o.shown(), sides.len())));
-                }
+                let sides = self.nested_bsdfs(&mut p, o, field, 1..=2)?;
                 for ((m, line), name) in sides.into_iter().zip(["bsdf", "back"]) {
                     out.params.push(Param { name: name.into(), value: as_table(m), origin: p.origin(name, line) });
                 }
             }
+            "mask" => {
+                self.pass_tex(&mut p, "opacity", "opacity", &mut out)?;
+                let (m, line) = self.nested_bsdfs(&mut p, o, field, 1..=1)?.remove(0);
+                out.params.push(Param { name: "bsdf".into(), value: as_table(m), origin: p.origin("bsdf", line) });
+            }
+            "blendbsdf" => {
+                self.pass_tex(&mut p, "weight", "weight", &mut out)?;
+                let pair = self.nested_bsdfs(&mut p, o, field, 2..=2)?;
+                for ((m, line), name) in pair.into_iter().zip(["bsdf_0", "bsdf_1"]) {
+                    out.params.push(Param { name: name.into(), value: as_table(m), origin: p.origin(name, line) });
+                }
+            }
+            "null" => {}
             k => {
                 let supported =
-                    "diffuse, conductor, roughconductor, dielectric, thindielectric, roughdielectric, plastic, roughplastic, twosided";
+                    "diffuse, conductor, roughconductor, dielectric, thindielectric, roughdielectric, plastic, roughplastic, twosided, mask, blendbsdf, null";
                 return self.lenient_bsdf(o, field, &format!("BSDF `{k}` is not supported yet; supported: {supported}"), o.line);
             }
         }
         p.finish(self)?;
+        Ok(out)
+    }
+
+    /// The nested BSDFs of an adapter (`twosided`, `mask`, `blendbsdf`), in order, each
+    /// mapped, with its line: `<bsdf>` elements or `<ref>`s to them, as many as `count`
+    /// allows.
+    fn nested_bsdfs(
+        &mut self,
+        p: &mut Props,
+        o: &Obj,
+        field: &str,
+        count: std::ops::RangeInclusive<usize>,
+    ) -> Result<Vec<(Object, u32)>, Error> {
+        let mut out = Vec::new();
+        for n in p.children() {
+            let child = match &n.prop {
+                Prop::Object(c) if c.tag == "bsdf" => (**c).clone(),
+                Prop::Ref(id) => match self.ids.iter().find(|(k, _)| k == id).map(|(_, o)| o.clone()) {
+                    Some(c) if c.tag == "bsdf" => c,
+                    Some(c) => return Err(p.err(n.line, "bsdf", format!("`{id}` is {}, not a bsdf", c.shown()))),
+                    None => return Err(p.err(n.line, "bsdf", format!("no object has id `{id}`"))),
+                },
+                _ => return Err(p.err(n.line, "bsdf", format!("{} holds only <bsdf> elements", o.shown()))),
+            };
+            out.push((self.bsdf(&child, &format!("{field}.bsdf"))?, n.line));
+        }
+        if !count.contains(&out.len()) {
+            let want =
+                if count.start() == count.end() { count.start().to_string() } else { format!("{} or {}", count.start(), count.end()) };
+            return Err(p.err(o.line, "bsdf", format!("{} needs {want} nested <bsdf> (it has {})", o.shown(), out.len())));
+        }
         Ok(out)
     }
 
