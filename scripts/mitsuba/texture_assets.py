@@ -5,6 +5,9 @@ Writes, next to the scenes:
   darker cross, so that every texel differs from its neighbours, and the row and column
   orders, filters and wrap modes all show in an image;
 - rough.png: 8 x 8 pixels, 8-bit grey: roughness values from 0.12 to 0.78, for `raw` use;
+- normal.png: 32 x 32 pixels, 8-bit RGB, a tangent-space normal map (for `raw` use) of
+  round bumps, each tilted towards +x so that the tangent's direction shows, with a flat
+  border between them;
 - uvsphere.obj: a UV sphere of 16 x 8 quads (as triangles) with `vt` texture coordinates and
   `vn` normals, the seam and the poles repeating their vertices.
 
@@ -33,6 +36,19 @@ for y in range(8):
         rough[y, x] = 30 + 24 * ((x + 2 * y) % 8)
 mi.Bitmap(rough, pixel_format=mi.Bitmap.PixelFormat.Y).write(os.path.join(here, "rough.png"))
 
+n = 32
+nm = np.zeros((n, n, 3), dtype=np.uint8)
+for y in range(n):
+    for x in range(n):
+        # four bumps per side, cells of 8 texels; inside a cell, a dome of radius 3.5
+        cx, cy = (x % 8) - 3.5, (y % 8) - 3.5
+        r2 = cx * cx + cy * cy
+        gx, gy = (-0.35 * cx + 0.25, -0.35 * cy) if r2 < 12.25 else (0.0, 0.0)
+        v = np.array([-gx, -gy, 1.0])
+        v /= np.linalg.norm(v)
+        nm[y, x] = np.round((v + 1) / 2 * 255)
+mi.Bitmap(nm).write(os.path.join(here, "normal.png"))
+
 nu, nv = 16, 8
 with open(os.path.join(here, "uvsphere.obj"), "w") as f:
     f.write("# a UV sphere of %d x %d quads, with texture coordinates and normals\n" % (nu, nv))
@@ -51,4 +67,4 @@ with open(os.path.join(here, "uvsphere.obj"), "w") as f:
             # counter-clockwise seen from outside
             f.write("f %d/%d/%d %d/%d/%d %d/%d/%d\n" % (a, a, a, b, b, b, c, c, c))
             f.write("f %d/%d/%d %d/%d/%d %d/%d/%d\n" % (a, a, a, c, c, c, d, d, d))
-print("wrote tiles.png, rough.png, uvsphere.obj in", os.path.normpath(here))
+print("wrote tiles.png, rough.png, normal.png, uvsphere.obj in", os.path.normpath(here))

@@ -15,7 +15,7 @@
 //!   intersection itself, so camera rays, scattered rays and shadow rays all see through
 //!   (pbrt-v4's stochastic alpha). Mitsuba's `null` is opacity 0.
 
-use super::{Bsdf, RoughConductor, RoughDielectric};
+use super::{Bsdf, NormalMap, RoughConductor, RoughDielectric};
 use crate::math::Vec2;
 use crate::texture::Texture;
 
@@ -115,12 +115,14 @@ pub struct Material {
     /// When set, the material is this blend of two others, and its own `bsdf` and `textures`
     /// are not used.
     pub blend: Option<Box<Blend>>,
+    /// A normal map that tilts the shading frame (Mitsuba's `normalmap`).
+    pub normal_map: Option<Box<NormalMap>>,
 }
 
 impl Material {
     /// A material without textures.
     pub fn constant(bsdf: Bsdf) -> Material {
-        Material { bsdf, textures: Vec::new(), sides: Sides::One, opacity: None, blend: None }
+        Material { bsdf, textures: Vec::new(), sides: Sides::One, opacity: None, blend: None, normal_map: None }
     }
 
     /// The blend of `first` and `second`, the second with the probability `weight`.
@@ -133,18 +135,27 @@ impl Material {
     /// materials seen from behind). `u ∈ [0, 1)` chooses between the materials of a blend.
     #[inline]
     pub fn bsdf_facing(&self, uv: Vec2, wo_z: f32, u: f32) -> (Bsdf, bool) {
+        let (m, flip) = self.facing(uv, wo_z, u);
+        (m.bsdf_at(uv), flip)
+    }
+
+    /// The material that scatters at `uv` for a viewer on the side `wo_z` gives, and whether
+    /// the surface must be turned over for it: the material itself, its back, or the one
+    /// of a blend that `u ∈ [0, 1)` chooses.
+    #[inline]
+    pub fn facing(&self, uv: Vec2, wo_z: f32, u: f32) -> (&Material, bool) {
         let behind = wo_z < 0.0;
         let (m, flip) = match &self.sides {
             Sides::Both if behind => (self, true),
             Sides::Back(back) if behind => (&**back, true),
             _ => (self, false),
         };
-        let Some(b) = &m.blend else { return (m.bsdf_at(uv), flip) };
+        let Some(b) = &m.blend else { return (m, flip) };
         let w = b.weight.eval_1(uv).clamp(0.0, 1.0);
         let (next, u) = if u < w { (&b.second, u / w) } else { (&b.first, (u - w) / (1.0 - w)) };
         // once turned over, the viewer is in front of the surface
-        let (bsdf, again) = next.bsdf_facing(uv, if flip { -wo_z } else { wo_z }, u.min(ONE_BELOW));
-        (bsdf, flip != again)
+        let (leaf, again) = next.facing(uv, if flip { -wo_z } else { wo_z }, u.min(ONE_BELOW));
+        (leaf, flip != again)
     }
 
     /// The materials a blend may choose at `uv` for a viewer on the side `wo_z`, with their
@@ -178,14 +189,21 @@ impl Material {
             None => !self.textures.is_empty(),
         };
         own || self.opacity.as_ref().is_some_and(|t| !matches!(t, Texture::Constant(_)))
+            || self.normal_map.as_ref().is_some_and(|n| !matches!(n.texture, Texture::Constant(_)))
             || matches!(&self.sides, Sides::Back(b) if b.is_textured())
     }
 
-    /// Whether the material's roughness differs along the surface's two tangents (a texture
-    /// of `alpha_u` or `alpha_v`, or unequal values), on either side.
-    pub fn is_anisotropic(&self) -> bool {
+    /// Whether the material depends on the direction of the surface's tangents: roughness
+    /// that differs along them (a texture of `alpha_u` or `alpha_v`, or unequal values), or
+    /// a normal map, on either side or in either material of a blend.
+    pub fn needs_tangent_frame(&self) -> bool {
+        if self.normal_map.is_some() {
+            return true;
+        }
         if let Some(b) = &self.blend {
-            return b.first.is_anisotropic() || b.second.is_anisotropic() || matches!(&self.sides, Sides::Back(b) if b.is_anisotropic());
+            return b.first.needs_tangent_frame()
+                || b.second.needs_tangent_frame()
+                || matches!(&self.sides, Sides::Back(b) if b.needs_tangent_frame());
         }
         let own = self.textures.iter().any(|(s, _)| matches!(s, Slot::AlphaU | Slot::AlphaV))
             || match &self.bsdf {
@@ -193,7 +211,7 @@ impl Material {
                 Bsdf::RoughDielectric(c) => c.microfacet.alpha_u != c.microfacet.alpha_v,
                 _ => false,
             };
-        own || matches!(&self.sides, Sides::Back(b) if b.is_anisotropic())
+        own || matches!(&self.sides, Sides::Back(b) if b.needs_tangent_frame())
     }
 
     /// The BSDF at a point with texture coordinates `uv`.

@@ -28,6 +28,10 @@
 //! Shared pieces: [`fresnel`] (dielectric and conductor Fresnel factors, named indices of
 //! refraction) and [`microfacet`] (distributions of normals, masking, their samplers).
 //!
+//! Around the models: [`Material`] (textured parameters, two sides, blends, masks) and
+//! [`SurfaceBsdf`], the model a surface point scatters by, tilted by a normal map
+//! ([`NormalMap`]) when its material has one.
+//!
 //! The chi-square and consistency tests in `tests/suite/bsdfs.rs` and `tests/suite/bsdf_models.rs` check
 //! the models against this contract.
 //!
@@ -43,6 +47,7 @@ mod diffuse;
 pub mod fresnel;
 mod material;
 pub mod microfacet;
+mod perturbed;
 mod phong;
 pub mod plastic;
 mod roughconductor;
@@ -56,6 +61,7 @@ pub use diffuse::Diffuse;
 pub use fresnel::{fresnel_dielectric, ComplexIor};
 pub use material::{Blend, Material, Sides, Slot};
 pub use microfacet::{Distribution, Microfacet};
+pub use perturbed::{NormalMap, SurfaceBsdf, Tilt};
 pub use phong::Phong;
 pub use plastic::Plastic;
 pub use roughconductor::RoughConductor;

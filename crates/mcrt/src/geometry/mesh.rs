@@ -108,6 +108,22 @@ impl Mesh {
         MeshShading { uv, normal: self.shading_normal(tri, b1, b2) }
     }
 
+    /// The derivative `dp/du` of the position along the first texture coordinate on triangle
+    /// `tri` (constant over it), from its corners' positions and texture coordinates; `None`
+    /// without texture coordinates or where they are degenerate.
+    pub fn dp_du(&self, tri: usize) -> Option<Vec3> {
+        let t = self.uvs.as_ref()?;
+        let [i0, i1, i2] = self.indices[tri];
+        let (p0, p1, p2) = (self.position(i0), self.position(i1), self.position(i2));
+        let (d1, d2) = (t[i1 as usize] - t[i0 as usize], t[i2 as usize] - t[i0 as usize]);
+        let det = d1.x * d2.y - d1.y * d2.x;
+        if det == 0.0 || !det.is_finite() {
+            return None;
+        }
+        // p1 - p0 = dp/du d1.x + dp/dv d1.y, p2 - p0 = dp/du d2.x + dp/dv d2.y
+        Some(((p1 - p0) * d2.y - (p2 - p0) * d1.y) / det)
+    }
+
     /// The shading normal of [`Mesh::shading`] alone.
     #[inline]
     pub fn shading_normal(&self, tri: usize, b1: f32, b2: f32) -> Option<Vec3> {

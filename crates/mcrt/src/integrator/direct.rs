@@ -36,7 +36,7 @@
 
 use super::lighting::{self, LightEstimate};
 use super::{IntegratorSpec, TraceStats};
-use crate::bsdf::{Bsdf, BsdfModel};
+use crate::bsdf::{BsdfModel, SurfaceBsdf};
 use crate::error::Error;
 use crate::geometry::SurfaceInteraction;
 use crate::light::LightSelection;
@@ -241,7 +241,7 @@ impl DirectIntegrator {
         &self,
         scene: &Scene,
         si: &SurfaceInteraction,
-        bsdf: &Bsdf,
+        bsdf: &SurfaceBsdf,
         wo: Vec3,
         sampler: &mut Sampler,
         stats: &mut TraceStats,
@@ -258,7 +258,7 @@ impl DirectIntegrator {
         &self,
         scene: &Scene,
         si: &SurfaceInteraction,
-        bsdf: &Bsdf,
+        bsdf: &SurfaceBsdf,
         wo: Vec3,
         sampler: &mut Sampler,
         stats: &mut TraceStats,

@@ -4,7 +4,7 @@
 //! light sampling would have produced that ray (for MIS).
 
 use super::TraceStats;
-use crate::bsdf::{Bsdf, BsdfModel};
+use crate::bsdf::{BsdfModel, SurfaceBsdf};
 use crate::geometry::SurfaceInteraction;
 use crate::light::LightSelection;
 use crate::math::{Ray, Rgb, Vec2, Vec3};
@@ -48,7 +48,7 @@ pub fn sample_light(scene: &Scene, si: &SurfaceInteraction, how: LightSelection,
 /// The numbers of a BSDF sample: the lobe (drawn only for a model with several) and the
 /// direction.
 #[inline(always)]
-pub fn bsdf_numbers(bsdf: &Bsdf, sampler: &mut Sampler) -> (f32, Vec2) {
+pub fn bsdf_numbers(bsdf: &SurfaceBsdf, sampler: &mut Sampler) -> (f32, Vec2) {
     let u_lobe = if bsdf.uses_lobe_number() { sampler.get_1d(Dim::BsdfLobe) } else { 0.5 };
     (u_lobe, sampler.get_2d(Dim::BsdfDir))
 }
@@ -108,7 +108,7 @@ pub struct LightEstimate {
 pub fn estimate_light(
     scene: &Scene,
     si: &SurfaceInteraction,
-    bsdf: &Bsdf,
+    bsdf: &SurfaceBsdf,
     wo: Vec3,
     how: LightSelection,
     sampler: &mut Sampler,

@@ -36,7 +36,7 @@
 //! ```
 
 use super::{lighting, IntegratorSpec, NoObserver, PathObserver, TraceStats};
-use crate::bsdf::{Bsdf, BsdfModel};
+use crate::bsdf::{BsdfModel, SurfaceBsdf};
 use crate::error::Error;
 use crate::geometry::SurfaceInteraction;
 use crate::light::LightSelection;
@@ -165,7 +165,7 @@ impl PathIntegrator {
         &self,
         scene: &Scene,
         si: &SurfaceInteraction,
-        bsdf: &Bsdf,
+        bsdf: &SurfaceBsdf,
         wo: Vec3,
         sampler: &mut Sampler,
         stats: &mut TraceStats,

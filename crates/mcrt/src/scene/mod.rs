@@ -18,7 +18,7 @@ pub mod load;
 pub use build::{load_scene, load_scene_with, load_scene_within, LoadOptions, SceneSource};
 
 use crate::accel::{Accel, Bvh, Hit, Instance, PrimRef};
-use crate::bsdf::{Bsdf, Material};
+use crate::bsdf::{Bsdf, Material, SurfaceBsdf};
 use crate::camera::Camera;
 use crate::film::Filter;
 use crate::geometry::sphere::sphere_uv;
@@ -48,10 +48,11 @@ pub struct ShapeInfo {
     /// Spheres with `flip_normals`: the front side is the inside. (Planar shapes and meshes
     /// are flipped when they are built.)
     pub flip: bool,
-    /// Whether the shape's material is anisotropic: its hits on spheres and planar shapes
-    /// then get Mitsuba's shading frame (the first tangent along `dp/du`), which orients the
-    /// roughness; for every other material any frame about the normal gives the same values.
-    pub anisotropic: bool,
+    /// Whether the shape's material needs Mitsuba's shading frame (the first tangent along
+    /// `dp/du`): anisotropic roughness, which it orients, or a normal map, whose `x` it is.
+    /// Its hits on spheres, planar shapes and meshes with texture coordinates get that frame;
+    /// for every other material any frame about the normal gives the same values.
+    pub tangent_frame: bool,
 }
 
 /// A scene ready to render.
@@ -136,16 +137,20 @@ impl Scene {
     /// (`si.frame.n` negated, the tangents kept, as Mitsuba's `twosided` mirrors both
     /// directions' `z`), so that its BSDF sees the viewer in front; every direction the
     /// integrator takes to or from this frame afterwards follows.
+    ///
+    /// A normal-mapped material's BSDF carries the tilt of its frame at the point (in the
+    /// coordinates of `si.frame`, which stays the surface's).
     #[inline]
-    pub fn scattering(&self, si: &mut SurfaceInteraction, wo_world: Vec3) -> (Bsdf, Vec3) {
+    pub fn scattering(&self, si: &mut SurfaceInteraction, wo_world: Vec3) -> (SurfaceBsdf, Vec3) {
         let material = &self.materials[self.shapes[si.shape as usize].material as usize];
         let mut wo = si.frame.to_local(wo_world);
-        let (bsdf, flip) = material.bsdf_facing(si.uv, wo.z, choice(si.p, wo_world));
+        let (leaf, flip) = material.facing(si.uv, wo.z, choice(si.p, wo_world));
         if flip {
             si.frame.n = -si.frame.n;
             wo.z = -wo.z;
         }
-        (bsdf, wo)
+        let tilt = leaf.normal_map.as_ref().map(|n| n.frame_at(si.uv, wo));
+        (SurfaceBsdf { bsdf: leaf.bsdf_at(si.uv), tilt }, wo)
     }
 
     /// The radiance of area light `light` at a point with texture coordinates `uv`.
@@ -276,10 +281,18 @@ impl Scene {
                 // Mitsuba's texture coordinates of a mesh without them: the barycentrics
                 None => (Vec2::new(b1, b2), None),
             };
+            let info = &self.shapes[t.shape as usize];
+            let frame = |n: Vec3| match info.mesh {
+                Some(m) if info.tangent_frame => match self.meshes[m as usize].dp_du(t.index as usize) {
+                    Some(dp_du) => Frame::from_normal_tangent(n, dp_du),
+                    None => Frame::from_normal(n),
+                },
+                _ => Frame::from_normal(n),
+            };
             match ns {
                 // keep the geometric normal on the shading normal's side
-                Some(ns) => (p, if ng.dot(ns) < 0.0 { -ng } else { ng }, Frame::from_normal(ns), uv, t.shape),
-                None => (p, ng, Frame::from_normal(ng), uv, t.shape),
+                Some(ns) => (p, if ng.dot(ns) < 0.0 { -ng } else { ng }, frame(ns), uv, t.shape),
+                None => (p, ng, frame(ng), uv, t.shape),
             }
         };
         match bvh.primitive(h.prim) {
@@ -290,7 +303,7 @@ impl Scene {
                 let info = &self.shapes[s.shape as usize];
                 let n = if info.flip { -d } else { d };
                 let uv = if info.uses_uv { sphere_uv(info.sphere_frame * d) } else { Vec2::ZERO };
-                let frame = if info.anisotropic {
+                let frame = if info.tangent_frame {
                     // dp/du is the azimuthal tangent about the sphere's local z
                     let l = info.sphere_frame * glam::Vec3::from(d);
                     let dp_du = info.sphere_frame.transpose() * glam::Vec3::new(-l.y, l.x, 0.0);
@@ -312,7 +325,7 @@ impl Scene {
                 let st = Vec2::new(h.hit.u, h.hit.v);
                 let info = &self.shapes[q.shape as usize];
                 let uv = if info.uses_uv { q.tex_uv(st) } else { Vec2::ZERO };
-                let frame = if info.anisotropic { q.tangent_frame(st) } else { q.frame };
+                let frame = if info.tangent_frame { q.tangent_frame(st) } else { q.frame };
                 (q.point(st), q.n, frame, uv, q.shape)
             }
         }

@@ -99,7 +99,7 @@ fn a_blend_scatters_by_its_second_material_with_the_probability_of_its_weight() 
     for ray in rays() {
         let mut si = s.intersect(&ray).unwrap();
         assert_eq!(si.shape, 0);
-        match s.scattering(&mut si, -ray.d.normalize()).0 {
+        match s.scattering(&mut si, -ray.d.normalize()).0.bsdf {
             Bsdf::Conductor(_) => second += 1,
             Bsdf::Diffuse(_) => {}
             b => panic!("{b:?}"),

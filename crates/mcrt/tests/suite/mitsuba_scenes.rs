@@ -156,3 +156,8 @@ fn a_spot_light_by_lookat_and_a_directional_sun_match_mitsuba() {
 fn blends_masks_with_holes_a_half_transparent_card_and_a_null_sphere_match_mitsuba() {
     check("adapters");
 }
+
+#[test]
+fn normal_maps_on_a_rectangle_a_sphere_a_uv_mesh_and_a_two_sided_card_match_mitsuba() {
+    check("normalmap");
+}

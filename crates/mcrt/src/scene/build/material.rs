@@ -17,8 +17,8 @@ use super::texture::{texture, TexCx};
 use crate::bsdf::fresnel::CONDUCTORS;
 use crate::bsdf::plastic::specular_sampling_weight;
 use crate::bsdf::{
-    Bsdf, CoatingTable, ComplexIor, Conductor, Dielectric, Diffuse, Distribution, Material, Microfacet, Phong, Plastic, RoughConductor,
-    RoughDielectric, RoughPlastic, Sides, Slot, ThinDielectric,
+    Bsdf, CoatingTable, ComplexIor, Conductor, Dielectric, Diffuse, Distribution, Material, Microfacet, NormalMap, Phong, Plastic,
+    RoughConductor, RoughDielectric, RoughPlastic, Sides, Slot, ThinDielectric,
 };
 use crate::error::Error;
 use crate::math::Rgb;
@@ -255,7 +255,46 @@ pub const MATERIALS: &[KindDef<Material, TexCx>] = &[
             Ok(Material::blend(weight, pair.pop().expect("two materials"), second))
         },
     },
+    KindDef {
+        name: "normalmap",
+        params: &[
+            Param::new("normalmap", Ty::Tex(Some(1.0)), Required),
+            Param::new("bsdf", Ty::Object, Required),
+            Param::new("flip_invalid_normals", Ty::Bool, Bool(true)),
+            Param::new("use_shadowing_function", Ty::Bool, Bool(true)),
+        ],
+        build: |a, cx| {
+            let m = material(a.object("bsdf").expect("a required parameter"), cx)?;
+            let texture = match a.object("normalmap") {
+                Some(o) => texture(o, cx)?,
+                None => Texture::Constant(a.rgb("normalmap")),
+            };
+            let map = NormalMap {
+                texture,
+                flip_invalid_normals: a.flag("flip_invalid_normals"),
+                use_shadowing_function: a.flag("use_shadowing_function"),
+            };
+            match with_normal_map(m, &map) {
+                Some(m) => Ok(m),
+                None => a.err("bsdf", "a normal map cannot hold another normal map"),
+            }
+        },
+    },
 ];
+
+/// `m` with the normal map `map` (on each material of a blend); `None` where one is there.
+fn with_normal_map(mut m: Material, map: &NormalMap) -> Option<Material> {
+    if m.normal_map.is_some() {
+        return None;
+    }
+    if let Some(b) = m.blend.as_mut() {
+        b.first = with_normal_map(b.first.clone(), map)?;
+        b.second = with_normal_map(b.second.clone(), map)?;
+        return Some(m);
+    }
+    m.normal_map = Some(Box::new(map.clone()));
+    Some(m)
+}
 
 /// A scalar parameter that may be a texture, as a texture (a number as a constant one).
 fn scalar_texture(a: &Args, name: &str, cx: &mut TexCx) -> Result<Texture, Error> {

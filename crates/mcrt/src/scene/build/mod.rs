@@ -155,7 +155,7 @@ pub fn build(d: SceneDesc, src: &Source, opt: &LoadOptions) -> Result<Scene, Err
         by_name: &by_name,
         default_material,
         textured: materials.iter().map(|m| m.is_textured()).collect(),
-        anisotropic: materials.iter().map(|m| m.is_anisotropic()).collect(),
+        tangent_frame: materials.iter().map(|m| m.needs_tangent_frame()).collect(),
         transparent: materials.iter().map(|m| m.opacity.is_some()).collect(),
         textures,
     };
@@ -278,8 +278,9 @@ struct Shapes<'a> {
     default_material: u32,
     /// Whether material `k` reads a texture (so its shapes need texture coordinates).
     textured: Vec<bool>,
-    /// By material: anisotropic roughness (its shapes' hits get Mitsuba's tangent frames).
-    anisotropic: Vec<bool>,
+    /// By material: anisotropic roughness or a normal map (its shapes' hits get Mitsuba's
+    /// tangent frames).
+    tangent_frame: Vec<bool>,
     /// By material: partly transparent (a mask or `null`).
     transparent: Vec<bool>,
     /// For textured emitters (the materials' textures are built before the shapes).
@@ -317,7 +318,7 @@ impl Shapes<'_> {
                 sphere_frame: glam::Mat3::IDENTITY,
                 uses_uv: false,
                 flip: false,
-                anisotropic: false,
+                tangent_frame: false,
             });
             return Ok(Some((group, to_world, a.origin("group"))));
         }
@@ -347,7 +348,7 @@ impl Shapes<'_> {
             },
             uses_uv: self.textured[material as usize],
             flip: g.flip_at_hit,
-            anisotropic: self.anisotropic[material as usize],
+            tangent_frame: self.tangent_frame[material as usize],
         };
         prims.extend(g.prims);
         if a.given("emitter").is_some() && self.transparent[material as usize] {

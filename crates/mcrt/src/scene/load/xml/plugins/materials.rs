@@ -67,9 +67,19 @@ impl<'r> Mapper<'r> {
                 }
             }
             "null" => {}
+            "normalmap" => {
+                self.pass_tex(&mut p, "normalmap", "normalmap", &mut out)?;
+                for name in ["flip_invalid_normals", "use_shadowing_function"] {
+                    if let Some(n) = p.get(name) {
+                        out.params.push(Param { name: name.into(), value: p.value(n)?, origin: p.origin(name, n.line) });
+                    }
+                }
+                let (m, line) = self.nested_bsdfs(&mut p, o, field, 1..=1)?.remove(0);
+                out.params.push(Param { name: "bsdf".into(), value: as_table(m), origin: p.origin("bsdf", line) });
+            }
             k => {
                 let supported =
-                    "diffuse, conductor, roughconductor, dielectric, thindielectric, roughdielectric, plastic, roughplastic, twosided, mask, blendbsdf, null";
+                    "diffuse, conductor, roughconductor, dielectric, thindielectric, roughdielectric, plastic, roughplastic, twosided, mask, blendbsdf, null, normalmap";
                 return self.lenient_bsdf(o, field, &format!("BSDF `{k}` is not supported yet; supported: {supported}"), o.line);
             }
         }
