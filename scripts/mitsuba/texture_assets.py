@@ -8,6 +8,8 @@ Writes, next to the scenes:
 - normal.png: 32 x 32 pixels, 8-bit RGB, a tangent-space normal map (for `raw` use) of
   round bumps, each tilted towards +x so that the tangent's direction shows, with a flat
   border between them;
+- height.png: 32 x 32 pixels, 8-bit grey, a height field (for `raw` use) of smooth ridges
+  along u and round bumps, for bump maps;
 - uvsphere.obj: a UV sphere of 16 x 8 quads (as triangles) with `vt` texture coordinates and
   `vn` normals, the seam and the poles repeating their vertices.
 
@@ -49,6 +51,13 @@ for y in range(n):
         nm[y, x] = np.round((v + 1) / 2 * 255)
 mi.Bitmap(nm).write(os.path.join(here, "normal.png"))
 
+hm = np.zeros((32, 32), dtype=np.uint8)
+for y in range(32):
+    for x in range(32):
+        v = 0.5 + 0.25 * math.sin(2 * math.pi * x / 16) + 0.2 * math.cos(2 * math.pi * y / 8) * math.sin(2 * math.pi * x / 32)
+        hm[y, x] = round(255 * min(max(v, 0), 1))
+mi.Bitmap(hm, pixel_format=mi.Bitmap.PixelFormat.Y).write(os.path.join(here, "height.png"))
+
 nu, nv = 16, 8
 with open(os.path.join(here, "uvsphere.obj"), "w") as f:
     f.write("# a UV sphere of %d x %d quads, with texture coordinates and normals\n" % (nu, nv))
@@ -67,4 +76,4 @@ with open(os.path.join(here, "uvsphere.obj"), "w") as f:
             # counter-clockwise seen from outside
             f.write("f %d/%d/%d %d/%d/%d %d/%d/%d\n" % (a, a, a, b, b, b, c, c, c))
             f.write("f %d/%d/%d %d/%d/%d %d/%d/%d\n" % (a, a, a, c, c, c, d, d, d))
-print("wrote tiles.png, rough.png, normal.png, uvsphere.obj in", os.path.normpath(here))
+print("wrote tiles.png, rough.png, normal.png, height.png, uvsphere.obj in", os.path.normpath(here))

@@ -15,7 +15,7 @@
 //!   intersection itself, so camera rays, scattered rays and shadow rays all see through
 //!   (pbrt-v4's stochastic alpha). Mitsuba's `null` is opacity 0.
 
-use super::{Bsdf, NormalMap, RoughConductor, RoughDielectric};
+use super::{Bsdf, NormalMap, NormalSource, RoughConductor, RoughDielectric};
 use crate::math::Vec2;
 use crate::texture::Texture;
 
@@ -189,7 +189,9 @@ impl Material {
             None => !self.textures.is_empty(),
         };
         own || self.opacity.as_ref().is_some_and(|t| !matches!(t, Texture::Constant(_)))
-            || self.normal_map.as_ref().is_some_and(|n| !matches!(n.texture, Texture::Constant(_)))
+            || self.normal_map.as_ref().is_some_and(|n| match &n.source {
+                NormalSource::Map(t) | NormalSource::Bump { height: t, .. } => !matches!(t, Texture::Constant(_)),
+            })
             || matches!(&self.sides, Sides::Back(b) if b.is_textured())
     }
 

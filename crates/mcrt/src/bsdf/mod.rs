@@ -61,7 +61,7 @@ pub use diffuse::Diffuse;
 pub use fresnel::{fresnel_dielectric, ComplexIor};
 pub use material::{Blend, Material, Sides, Slot};
 pub use microfacet::{Distribution, Microfacet};
-pub use perturbed::{NormalMap, SurfaceBsdf, Tilt};
+pub use perturbed::{NormalMap, NormalSource, SurfaceBsdf, Tilt};
 pub use phong::Phong;
 pub use plastic::Plastic;
 pub use roughconductor::RoughConductor;

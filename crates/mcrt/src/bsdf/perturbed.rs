@@ -1,8 +1,14 @@
-//! Normal maps (Mitsuba's `normalmap`): a texture tilts the shading normal, and the BSDF is
-//! evaluated in the tilted frame, as Mitsuba 3.9.1 does it.
+//! Normal and bump maps (Mitsuba's `normalmap` and `bumpmap`): a texture tilts the shading
+//! normal, and the BSDF is evaluated in the tilted frame, as Mitsuba 3.9.1 does it.
 //!
-//! At a point with the shading frame `(s, t, n)` (Mitsuba's: `s` along `dp/du`), the texture's
-//! colour `c` gives the normal `m = 2c - 1` in that frame (so the map should be read `raw`).
+//! At a point with the shading frame `(s, t, n)` (Mitsuba's: `s` along `dp/du`), the normal
+//! `m` in that frame is
+//! - for a normal map, `2c - 1` from the texture's colour `c` (so the map should be read
+//!   `raw`);
+//! - for a bump map with the height `h` and `scale`, `∂p'/∂u × ∂p'/∂v` of the raised surface,
+//!   where each tangent `∂p/∂u` keeps its components along `s` and `t` and takes
+//!   `scale ∂h/∂u` along `n` (as Mitsuba builds it), turned to the geometric normal's side.
+//!
 //! Then, with `ωo` towards the viewer and `ωi` towards the light, both in the shading frame:
 //! 1. if `flip_invalid_normals` and the viewer is behind `m` (`ωo.z (ωo·m) ≤ 0`), the tilt is
 //!    mirrored, `m ← (-m.x, -m.y, m.z)`;
@@ -30,21 +36,46 @@ use super::{Bsdf, BsdfModel, BsdfSample};
 use crate::math::{Frame, Rgb, Vec2, Vec3};
 use crate::texture::Texture;
 
-/// A normal map around a material (the material holds it).
+/// Where a tilted normal comes from.
+#[derive(Clone, Debug, PartialEq)]
+pub enum NormalSource {
+    /// `normalmap`: the texture's colour `c` is the normal `2c - 1`.
+    Map(Texture),
+    /// `bumpmap`: a height field, scaled, raises the surface along its normal.
+    Bump { height: Texture, scale: f32 },
+}
+
+/// A normal map or a bump map around a material (the material holds it).
 #[derive(Clone, Debug, PartialEq)]
 pub struct NormalMap {
-    pub texture: Texture,
+    pub source: NormalSource,
     pub flip_invalid_normals: bool,
     pub use_shadowing_function: bool,
 }
 
 impl NormalMap {
     /// The tilted frame at `uv` for a viewer in the shading-frame direction `wo` (module
-    /// docs, steps 1 and 2), in shading-frame coordinates.
+    /// docs, steps 1 and 2), in shading-frame coordinates. `tangents` gives a bump map
+    /// `dp/du`, `dp/dv` and the geometric normal in the shading frame.
     #[inline]
-    pub fn frame_at(&self, uv: Vec2, wo: Vec3) -> Tilt {
-        let c = self.texture.eval(uv);
-        let mut m = Vec3::new(2.0 * c.r - 1.0, 2.0 * c.g - 1.0, 2.0 * c.b - 1.0);
+    pub fn tilt_at(&self, uv: Vec2, wo: Vec3, tangents: impl FnOnce() -> (Vec3, Vec3, Vec3)) -> Tilt {
+        let mut m = match &self.source {
+            NormalSource::Map(t) => {
+                let c = t.eval(uv);
+                Vec3::new(2.0 * c.r - 1.0, 2.0 * c.g - 1.0, 2.0 * c.b - 1.0)
+            }
+            NormalSource::Bump { height, scale } => {
+                // the tangents' components along the normal replaced by the height's slopes
+                let g = height.grad_1(uv) * *scale;
+                let (du, dv, ng) = tangents();
+                let n = Vec3::new(du.x, du.y, g.x).cross(Vec3::new(dv.x, dv.y, g.y));
+                if n.dot(ng) < 0.0 {
+                    -n
+                } else {
+                    n
+                }
+            }
+        };
         if self.flip_invalid_normals && wo.z * wo.dot(m) <= 0.0 {
             m = Vec3::new(-m.x, -m.y, m.z);
         }
@@ -172,8 +203,14 @@ mod tests {
     use super::*;
     use crate::bsdf::Diffuse;
 
+    impl NormalMap {
+        fn frame_at(&self, wo: Vec3) -> Tilt {
+            self.tilt_at(Vec2::ZERO, wo, || unreachable!("a normal map needs no tangents"))
+        }
+    }
+
     fn map(c: Rgb, shadowing: bool) -> NormalMap {
-        NormalMap { texture: Texture::Constant(c), flip_invalid_normals: true, use_shadowing_function: shadowing }
+        NormalMap { source: NormalSource::Map(Texture::Constant(c)), flip_invalid_normals: true, use_shadowing_function: shadowing }
     }
 
     /// Mitsuba 3.9.1's `normalmap` of the constant colour (0.7, 0.4, 0.85) around a diffuse
@@ -199,14 +236,14 @@ mod tests {
         for (wo, wi, with, without, pdf) in cases {
             let (wo, wi) = (Vec3::from(wo), Vec3::from(wi));
             for (shadowing, want) in [(true, with), (false, without)] {
-                let tilt = map(Rgb::new(0.7, 0.4, 0.85), shadowing).frame_at(Vec2::ZERO, wo);
+                let tilt = map(Rgb::new(0.7, 0.4, 0.85), shadowing).frame_at(wo);
                 let b = SurfaceBsdf { bsdf: Bsdf::Diffuse(Diffuse { reflectance: Rgb::splat(0.8) }), tilt: Some(tilt) };
                 let f = b.eval(wo, wi).r * wi.z.abs();
                 assert!((f - want).abs() <= 1e-5 * want, "{wo} {wi} shadowing {shadowing}: {f} against {want}");
                 assert!((b.pdf(wo, wi) - pdf).abs() <= 1e-5 * pdf, "{wo} {wi}: pdf {} against {pdf}", b.pdf(wo, wi));
             }
         }
-        let flat = map(Rgb::new(0.5, 0.5, 1.0), true).frame_at(Vec2::ZERO, Vec3::Z);
+        let flat = map(Rgb::new(0.5, 0.5, 1.0), true).frame_at(Vec3::Z);
         assert!((flat.frame.n - Vec3::Z).length() < 1e-6 && flat.alpha2 == 0.0);
     }
 
@@ -214,7 +251,7 @@ mod tests {
     fn the_tilted_model_keeps_the_sample_contract() {
         let b = SurfaceBsdf {
             bsdf: Bsdf::Diffuse(Diffuse { reflectance: Rgb::splat(0.8) }),
-            tilt: Some(map(Rgb::new(0.7, 0.4, 0.85), true).frame_at(Vec2::ZERO, Vec3::new(0.3, 0.2, 0.9).normalize())),
+            tilt: Some(map(Rgb::new(0.7, 0.4, 0.85), true).frame_at(Vec3::new(0.3, 0.2, 0.9).normalize())),
         };
         let wo = Vec3::new(0.3, 0.2, 0.9).normalize();
         let mut r = crate::sampling::Pcg32::new(3, 5);

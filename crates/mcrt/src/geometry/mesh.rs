@@ -112,6 +112,11 @@ impl Mesh {
     /// `tri` (constant over it), from its corners' positions and texture coordinates; `None`
     /// without texture coordinates or where they are degenerate.
     pub fn dp_du(&self, tri: usize) -> Option<Vec3> {
+        self.dp_duv(tri).map(|d| d.0)
+    }
+
+    /// `dp/du` and `dp/dv` on triangle `tri`, as [`Mesh::dp_du`].
+    pub fn dp_duv(&self, tri: usize) -> Option<(Vec3, Vec3)> {
         let t = self.uvs.as_ref()?;
         let [i0, i1, i2] = self.indices[tri];
         let (p0, p1, p2) = (self.position(i0), self.position(i1), self.position(i2));
@@ -121,7 +126,8 @@ impl Mesh {
             return None;
         }
         // p1 - p0 = dp/du d1.x + dp/dv d1.y, p2 - p0 = dp/du d2.x + dp/dv d2.y
-        Some(((p1 - p0) * d2.y - (p2 - p0) * d1.y) / det)
+        let (e1, e2) = (p1 - p0, p2 - p0);
+        Some(((e1 * d2.y - e2 * d1.y) / det, (e2 * d1.x - e1 * d2.x) / det))
     }
 
     /// The shading normal of [`Mesh::shading`] alone.

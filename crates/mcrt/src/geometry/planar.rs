@@ -86,23 +86,33 @@ impl Planar {
     /// rectangle or a cube's face, the same everywhere; for a disk, radial). Only
     /// anisotropic materials see the difference from [`Planar::frame`].
     pub fn tangent_frame(&self, st: Vec2) -> Frame {
-        let dp_du = match self.kind {
+        Frame::from_normal_tangent(self.n, self.dp_duv(st).0)
+    }
+
+    /// The derivatives `dp/du` and `dp/dv` of the point along the texture coordinates, at
+    /// the local point `st`.
+    pub fn dp_duv(&self, st: Vec2) -> (Vec3, Vec3) {
+        match self.kind {
             PlanarKind::Rectangle => {
-                // uv = M (s, t) + c, p = center + a s + b t: dp/du = (a m11 - b m10) / det M
+                // uv = M (s, t) + c, p = center + a s + b t: (dp/du, dp/dv) = (a, b) M⁻¹
                 let [[m00, m01, _], [m10, m11, _]] = self.uv;
                 let det = m00 * m11 - m01 * m10;
-                (self.a * m11 - self.b * m10) / det
+                ((self.a * m11 - self.b * m10) / det, (self.b * m00 - self.a * m01) / det)
             }
             PlanarKind::Disk => {
+                // u the radius, v the angle over 2π
                 let r = st.length();
-                if r > 0.0 {
-                    (self.a * st.x + self.b * st.y) / r
-                } else {
-                    self.a
-                }
+                let radial = if r > 0.0 { (self.a * st.x + self.b * st.y) / r } else { self.a };
+                (radial, (self.b * st.x - self.a * st.y) * std::f32::consts::TAU)
             }
-        };
-        Frame::from_normal_tangent(self.n, dp_du)
+        }
+    }
+
+    /// The local coordinates `(s, t)` of a point of the shape's plane.
+    #[inline]
+    pub fn local(&self, p: Vec3) -> Vec2 {
+        let d = p - self.center;
+        Vec2::new(d.dot(self.a_dual), d.dot(self.b_dual))
     }
 
     /// The point with local coordinates `(u, v)`.

@@ -53,6 +53,8 @@ pub struct ShapeInfo {
     /// Its hits on spheres, planar shapes and meshes with texture coordinates get that frame;
     /// for every other material any frame about the normal gives the same values.
     pub tangent_frame: bool,
+    /// Whether the shape belongs to a shape group (its hits come through instances).
+    pub in_group: bool,
 }
 
 /// A scene ready to render.
@@ -145,12 +147,48 @@ impl Scene {
         let material = &self.materials[self.shapes[si.shape as usize].material as usize];
         let mut wo = si.frame.to_local(wo_world);
         let (leaf, flip) = material.facing(si.uv, wo.z, choice(si.p, wo_world));
+        let surface = *si;
         if flip {
             si.frame.n = -si.frame.n;
             wo.z = -wo.z;
         }
-        let tilt = leaf.normal_map.as_ref().map(|n| n.frame_at(si.uv, wo));
+        // a bump map's tangents and geometric normal, in the frame before any turn (as
+        // Mitsuba's twosided hands its nested BSDF the surface unchanged)
+        let tangents = || {
+            let (du, dv) = self.dp_duv(&surface);
+            let f = surface.frame;
+            (f.to_local(du), f.to_local(dv), f.to_local(surface.ng))
+        };
+        let tilt = leaf.normal_map.as_ref().map(|n| n.tilt_at(si.uv, wo, tangents));
         (SurfaceBsdf { bsdf: leaf.bsdf_at(si.uv), tilt }, wo)
+    }
+
+    /// The derivatives `dp/du` and `dp/dv` of the surface point along its texture
+    /// coordinates, as Mitsuba parameterises each shape (a mesh without texture coordinates,
+    /// a cylinder and a shape seen through an instance: the shading frame's unit tangents).
+    fn dp_duv(&self, si: &SurfaceInteraction) -> (Vec3, Vec3) {
+        let info = &self.shapes[si.shape as usize];
+        let fallback = (si.frame.s, si.frame.t);
+        if info.in_group {
+            return fallback;
+        }
+        let triangle = |index: u32| info.mesh.and_then(|m| self.meshes[m as usize].dp_duv(index as usize)).unwrap_or(fallback);
+        match self.accel.primitive(si.prim) {
+            PrimRef::Triangle(t) => triangle(t.index),
+            PrimRef::Other(Prim::Triangle(t)) => triangle(t.index),
+            PrimRef::Other(Prim::Planar(q)) => q.dp_duv(q.local(si.p)),
+            PrimRef::Other(Prim::Sphere(s)) => {
+                // u the azimuth about the local z over 2π, v the polar angle over π
+                let l = info.sphere_frame * glam::Vec3::from((si.p - s.center) / s.radius);
+                let (cos_t, sin_t) = (l.z.clamp(-1.0, 1.0), (l.x * l.x + l.y * l.y).sqrt());
+                let (cos_p, sin_p) = if sin_t > 0.0 { (l.x / sin_t, l.y / sin_t) } else { (1.0, 0.0) };
+                let back = info.sphere_frame.transpose();
+                let du = back * glam::Vec3::new(-l.y, l.x, 0.0) * (std::f32::consts::TAU * s.radius);
+                let dv = back * glam::Vec3::new(cos_t * cos_p, cos_t * sin_p, -sin_t) * (std::f32::consts::PI * s.radius);
+                (Vec3::from(du), Vec3::from(dv))
+            }
+            PrimRef::Other(Prim::Cylinder(_)) => fallback,
+        }
     }
 
     /// The radiance of area light `light` at a point with texture coordinates `uv`.

@@ -213,6 +213,28 @@ impl Bitmap {
     }
 }
 
+impl Bitmap {
+    /// The gradient of the luminance in texture coordinates (see [`super::Texture::grad_1`]).
+    pub fn grad_1(&self, uv: Vec2) -> Vec2 {
+        if self.filter == TexelFilter::Nearest {
+            return Vec2::ZERO;
+        }
+        let q = self.to_uv.apply(uv);
+        let (w, h) = (self.texels.width as f32, self.texels.height as f32);
+        let (px, py) = (q.x * w - 0.5, q.y * h - 0.5);
+        let (fx, fy) = (px.floor(), py.floor());
+        let (tx, ty) = (px - fx, py - fy);
+        let (x0, y0) = (fx as i64, fy as i64);
+        let f = |x, y| self.at(x, y).luminance();
+        let (f00, f10, f01, f11) = (f(x0, y0), f(x0 + 1, y0), f(x0, y0 + 1), f(x0 + 1, y0 + 1));
+        // per unit of the transformed coordinates, then through to_uv's linear part
+        let dx = ((1.0 - ty) * (f10 - f00) + ty * (f11 - f01)) * w;
+        let dy = ((1.0 - tx) * (f01 - f00) + tx * (f11 - f10)) * h;
+        let [[m00, m01, _], [m10, m11, _]] = self.to_uv.rows;
+        Vec2::new(dx * m00 + dy * m10, dx * m01 + dy * m11)
+    }
+}
+
 /// The width and height of an image file, read from its header alone (to hold the decoded
 /// size against the limits before decoding).
 pub fn image_size(path: &Path) -> Result<(u32, u32), String> {
@@ -324,5 +346,33 @@ mod tests {
                 assert!(w.index(i64::MIN + 1, n) < n as usize && w.index(i64::MAX, n) < n as usize);
             }
         }
+    }
+
+    // Expected values: Mitsuba 3.9.1 `eval_1` and `eval_1_grad` of the probe image, bilinear,
+    // without and with `to_uv` = scale (2, 3).
+    #[test]
+    fn the_gradient_of_the_scalar_is_mitsubas() {
+        let mut b = probe(TexelFilter::Bilinear, Wrap::Repeat);
+        let cases = [
+            ((0.3, 0.4), 0.090_423_98, (0.024_551_3, 0.258_638)),
+            ((0.55, 0.8), 0.180_329_13, (0.059_842_1, -0.258_638)),
+            ((0.1, 0.1), 0.090_810_35, (-0.187_314, -0.258_638)),
+        ];
+        let scaled = [
+            ((0.3, 0.4), 0.079_865_96, (0.119_684, -0.775_914)),
+            ((0.55, 0.8), 0.090_810_37, (-0.374_629, 0.775_914)),
+            ((0.1, 0.1), 0.062_105_03, (0.049_102_7, 0.775_914)),
+        ];
+        for (set, to_uv) in [(cases, UvTransform::IDENTITY), (scaled, UvTransform { rows: [[2.0, 0.0, 0.0], [0.0, 3.0, 0.0]] })] {
+            b.to_uv = to_uv;
+            let t = super::super::Texture::Bitmap(b.clone());
+            for ((u, v), value, (gu, gv)) in set {
+                let uv = Vec2::new(u, v);
+                assert!((t.eval_1(uv) - value).abs() < 2e-5, "eval_1 at {uv}: {}", t.eval_1(uv));
+                let g = t.grad_1(uv);
+                assert!((g.x - gu).abs() < 2e-4 && (g.y - gv).abs() < 2e-4, "gradient at {uv}: {g} against ({gu}, {gv})");
+            }
+        }
+        assert_eq!(super::super::Texture::Bitmap(probe(TexelFilter::Nearest, Wrap::Repeat)).grad_1(Vec2::new(0.3, 0.4)), Vec2::ZERO);
     }
 }

@@ -81,6 +81,18 @@ impl Texture {
         }
     }
 
+    /// The gradient of [`Texture::eval_1`] in texture coordinates, `(∂/∂u, ∂/∂v)`: that of a
+    /// bilinearly filtered bitmap's interpolant (through its `to_uv`); 0 for the piecewise
+    /// constant ones (a constant, a checkerboard, a bitmap read `nearest`), as Mitsuba's
+    /// `eval_1_grad`.
+    #[inline]
+    pub fn grad_1(&self, uv: Vec2) -> Vec2 {
+        match self {
+            Texture::Bitmap(b) => b.grad_1(uv),
+            _ => Vec2::ZERO,
+        }
+    }
+
     /// The least and the greatest value of any channel the texture can return (filtering
     /// only averages texels, so these are the texels' bounds).
     pub fn range(&self) -> (f32, f32) {

@@ -161,3 +161,8 @@ fn blends_masks_with_holes_a_half_transparent_card_and_a_null_sphere_match_mitsu
 fn normal_maps_on_a_rectangle_a_sphere_a_uv_mesh_and_a_two_sided_card_match_mitsuba() {
     check("normalmap");
 }
+
+#[test]
+fn bump_maps_on_a_rectangle_a_sphere_a_uv_mesh_and_a_disk_match_mitsuba() {
+    check("bumpmap");
+}

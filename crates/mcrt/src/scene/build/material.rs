@@ -11,14 +11,15 @@
 //! ```
 
 use super::param::{
-    build_one, Args, Default::Absent, Default::Bool, Default::Name, Default::Num, Default::Required, KindDef, Param, Rule, Ty, POSITIVE,
+    build_one, Args, Default::Absent, Default::Bool, Default::Name, Default::Num, Default::Required, KindDef, Param, Rule, Ty, ANY,
+    POSITIVE,
 };
 use super::texture::{texture, TexCx};
 use crate::bsdf::fresnel::CONDUCTORS;
 use crate::bsdf::plastic::specular_sampling_weight;
 use crate::bsdf::{
-    Bsdf, CoatingTable, ComplexIor, Conductor, Dielectric, Diffuse, Distribution, Material, Microfacet, NormalMap, Phong, Plastic,
-    RoughConductor, RoughDielectric, RoughPlastic, Sides, Slot, ThinDielectric,
+    Bsdf, CoatingTable, ComplexIor, Conductor, Dielectric, Diffuse, Distribution, Material, Microfacet, NormalMap, NormalSource, Phong,
+    Plastic, RoughConductor, RoughDielectric, RoughPlastic, Sides, Slot, ThinDielectric,
 };
 use crate::error::Error;
 use crate::math::Rgb;
@@ -30,6 +31,7 @@ use crate::texture::Texture;
 const REFLECTANCE: Ty = Ty::Tex(Some(1.0));
 const ALPHA: Rule = Rule { ok: |a| (1e-4..=1.0).contains(&a), rule: "must be in [0.0001, 1]" };
 const UNIT: Rule = Rule { ok: |a| (0.0..=1.0).contains(&a), rule: "must be in [0, 1]" };
+const FINITE: Rule = Rule { ok: f32::is_finite, rule: "must be a finite number" };
 
 /// Every kind of material: one entry per model (and `twosided`), in the order messages list
 /// them.
@@ -269,18 +271,38 @@ pub const MATERIALS: &[KindDef<Material, TexCx>] = &[
                 Some(o) => texture(o, cx)?,
                 None => Texture::Constant(a.rgb("normalmap")),
             };
-            let map = NormalMap {
-                texture,
-                flip_invalid_normals: a.flag("flip_invalid_normals"),
-                use_shadowing_function: a.flag("use_shadowing_function"),
-            };
-            match with_normal_map(m, &map) {
-                Some(m) => Ok(m),
-                None => a.err("bsdf", "a normal map cannot hold another normal map"),
-            }
+            tilted(a, m, NormalSource::Map(texture))
+        },
+    },
+    KindDef {
+        name: "bumpmap",
+        params: &[
+            Param::new("height", Ty::FloatTex(ANY), Required),
+            Param::new("scale", Ty::Float(FINITE), Num(1.0)),
+            Param::new("bsdf", Ty::Object, Required),
+            Param::new("flip_invalid_normals", Ty::Bool, Bool(true)),
+            Param::new("use_shadowing_function", Ty::Bool, Bool(true)),
+        ],
+        build: |a, cx| {
+            let m = material(a.object("bsdf").expect("a required parameter"), cx)?;
+            let height = scalar_texture(a, "height", cx)?;
+            tilted(a, m, NormalSource::Bump { height, scale: a.float("scale") })
         },
     },
 ];
+
+/// `m` under a normal or bump map from `source`, with the flags of `a`.
+fn tilted(a: &Args, m: Material, source: NormalSource) -> Result<Material, Error> {
+    let map = NormalMap {
+        source,
+        flip_invalid_normals: a.flag("flip_invalid_normals"),
+        use_shadowing_function: a.flag("use_shadowing_function"),
+    };
+    match with_normal_map(m, &map) {
+        Some(m) => Ok(m),
+        None => a.err("bsdf", "a normal or bump map cannot hold another one"),
+    }
+}
 
 /// `m` with the normal map `map` (on each material of a blend); `None` where one is there.
 fn with_normal_map(mut m: Material, map: &NormalMap) -> Option<Material> {

@@ -319,6 +319,7 @@ impl Shapes<'_> {
                 uses_uv: false,
                 flip: false,
                 tangent_frame: false,
+                in_group: false,
             });
             return Ok(Some((group, to_world, a.origin("group"))));
         }
@@ -349,6 +350,7 @@ impl Shapes<'_> {
             uses_uv: self.textured[material as usize],
             flip: g.flip_at_hit,
             tangent_frame: self.tangent_frame[material as usize],
+            in_group,
         };
         prims.extend(g.prims);
         if a.given("emitter").is_some() && self.transparent[material as usize] {

@@ -144,6 +144,18 @@ impl<'a> Props<'a> {
     }
 
     /// The unnamed children (nested objects and references) not read yet.
+    /// The unread properties that `keep` picks, marked read.
+    fn children_where(&mut self, keep: impl Fn(&Named) -> bool) -> Vec<&'a Named> {
+        let mut out = Vec::new();
+        for (i, p) in self.obj.props.iter().enumerate() {
+            if !self.used[i] && keep(p) {
+                self.used[i] = true;
+                out.push(p);
+            }
+        }
+        out
+    }
+
     fn children(&mut self) -> Vec<&'a Named> {
         let mut out = Vec::new();
         for (i, p) in self.obj.props.iter().enumerate() {

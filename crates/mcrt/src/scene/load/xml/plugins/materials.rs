@@ -67,8 +67,26 @@ impl<'r> Mapper<'r> {
                 }
             }
             "null" => {}
-            "normalmap" => {
-                self.pass_tex(&mut p, "normalmap", "normalmap", &mut out)?;
+            "normalmap" | "bumpmap" => {
+                if o.kind == "normalmap" {
+                    self.pass_tex(&mut p, "normalmap", "normalmap", &mut out)?;
+                } else {
+                    // the height field is the one nested texture, whatever its name
+                    let textures: Vec<&str> = self.ids.iter().filter(|(_, o)| o.tag == "texture").map(|(k, _)| k.as_str()).collect();
+                    let tex = p.children_where(|n| match &n.prop {
+                        Prop::Object(c) => c.tag == "texture",
+                        Prop::Ref(id) => textures.contains(&id.as_str()),
+                        _ => false,
+                    });
+                    let [n] = tex.as_slice() else {
+                        return Err(p.err(o.line, "texture", format!("{} needs one nested <texture> (it has {})", o.shown(), tex.len())));
+                    };
+                    let value = self.tex_value(&p, n, "height")?;
+                    out.params.push(Param { name: "height".into(), value, origin: p.origin("height", n.line) });
+                    if let Some(n) = p.get("scale") {
+                        out.params.push(Param { name: "scale".into(), value: p.value(n)?, origin: p.origin("scale", n.line) });
+                    }
+                }
                 for name in ["flip_invalid_normals", "use_shadowing_function"] {
                     if let Some(n) = p.get(name) {
                         out.params.push(Param { name: name.into(), value: p.value(n)?, origin: p.origin(name, n.line) });
@@ -79,7 +97,7 @@ impl<'r> Mapper<'r> {
             }
             k => {
                 let supported =
-                    "diffuse, conductor, roughconductor, dielectric, thindielectric, roughdielectric, plastic, roughplastic, twosided, mask, blendbsdf, null, normalmap";
+                    "diffuse, conductor, roughconductor, dielectric, thindielectric, roughdielectric, plastic, roughplastic, twosided, mask, blendbsdf, null, normalmap, bumpmap";
                 return self.lenient_bsdf(o, field, &format!("BSDF `{k}` is not supported yet; supported: {supported}"), o.line);
             }
         }
