@@ -30,6 +30,12 @@ pub enum Slot {
     AlphaU,
     /// `roughconductor`, `roughdielectric`: `alpha_v`.
     AlphaV,
+    /// `principled`, `principledthin`: `base_color`.
+    BaseColor,
+    /// `principled`, `principledthin`: `roughness`, a scalar (the texture's luminance).
+    Roughness,
+    /// `principled`: `metallic`, a scalar (the texture's luminance).
+    Metallic,
 }
 
 impl Slot {
@@ -62,6 +68,11 @@ impl Slot {
                     _ => microfacet.alpha_v = a,
                 }
             }
+            (Slot::BaseColor, Bsdf::Principled(p)) => p.base_color = t.eval(uv),
+            (Slot::BaseColor, Bsdf::PrincipledThin(p)) => p.base_color = t.eval(uv),
+            (Slot::Roughness, Bsdf::Principled(p)) => p.roughness = t.eval_1(uv),
+            (Slot::Roughness, Bsdf::PrincipledThin(p)) => p.roughness = t.eval_1(uv),
+            (Slot::Metallic, Bsdf::Principled(p)) => p.metallic = t.eval_1(uv),
             _ => {}
         }
     }
@@ -118,6 +129,8 @@ impl Material {
             || match &self.bsdf {
                 Bsdf::RoughConductor(c) => c.microfacet.alpha_u != c.microfacet.alpha_v,
                 Bsdf::RoughDielectric(c) => c.microfacet.alpha_u != c.microfacet.alpha_v,
+                Bsdf::Principled(p) => p.anisotropic != 0.0,
+                Bsdf::PrincipledThin(p) => p.anisotropic != 0.0,
                 _ => false,
             };
         own || matches!(&self.sides, Sides::Back(b) if b.is_anisotropic())

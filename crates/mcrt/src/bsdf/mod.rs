@@ -24,9 +24,12 @@
 //! | `roughdielectric` | [`RoughDielectric`]: microfacet reflection and refraction | glossy | two | upper bound `max(R, T)` |
 //! | `plastic` | [`Plastic`]: a Lambertian base under a smooth coating | delta + diffuse | one | upper bound within 1% |
 //! | `roughplastic` | [`RoughPlastic`]: a Lambertian base under a rough coating | glossy + diffuse | one | upper bound `R_s + ρ''` |
+//! | `principled` | [`Principled`]: Burley's principled BSDF (diffuse, sheen, metal, rough glass, clearcoat) | glossy + diffuse | two | upper bound |
+//! | `principledthin` | [`PrincipledThin`]: its thin-sheet form, with diffuse and specular transmission | glossy + diffuse | two | upper bound |
 //!
 //! Shared pieces: [`fresnel`] (dielectric and conductor Fresnel factors, named indices of
-//! refraction) and [`microfacet`] (distributions of normals, masking, their samplers).
+//! refraction), [`microfacet`] (distributions of normals, masking, their samplers) and
+//! `disney` (the principled models' Schlick, diffuse, sheen and clearcoat terms).
 //!
 //! The chi-square and consistency tests in `tests/suite/bsdfs.rs` and `tests/suite/bsdf_models.rs` check
 //! the models against this contract.
@@ -40,11 +43,14 @@
 mod conductor;
 mod dielectric;
 mod diffuse;
+mod disney;
 pub mod fresnel;
 mod material;
 pub mod microfacet;
 mod phong;
 pub mod plastic;
+mod principled;
+mod principledthin;
 mod roughconductor;
 mod roughdielectric;
 mod roughplastic;
@@ -58,6 +64,8 @@ pub use material::{Material, Sides, Slot};
 pub use microfacet::{Distribution, Microfacet};
 pub use phong::Phong;
 pub use plastic::Plastic;
+pub use principled::Principled;
+pub use principledthin::PrincipledThin;
 pub use roughconductor::RoughConductor;
 pub use roughdielectric::RoughDielectric;
 pub use roughplastic::{CoatingTable, RoughPlastic};
@@ -123,6 +131,8 @@ pub enum Bsdf {
     RoughDielectric(RoughDielectric),
     Plastic(Plastic),
     RoughPlastic(RoughPlastic),
+    Principled(Principled),
+    PrincipledThin(PrincipledThin),
 }
 
 impl Bsdf {
@@ -137,6 +147,7 @@ impl Bsdf {
     /// | `dielectric`, `thindielectric`, `roughdielectric` | `specular_transmittance` (1 for clear glass) |
     /// | `plastic`, `roughplastic` | `diffuse_reflectance` (the base's colour) |
     /// | `roughconductor` | `specular_reflectance` times `F` at normal incidence |
+    /// | `principled`, `principledthin` | `base_color` |
     pub fn reflectance(&self) -> Rgb {
         match self {
             Bsdf::Diffuse(b) => b.reflectance,
@@ -148,6 +159,8 @@ impl Bsdf {
             Bsdf::RoughDielectric(b) => b.specular_transmittance,
             Bsdf::Plastic(b) => b.diffuse_reflectance,
             Bsdf::RoughPlastic(b) => b.diffuse_reflectance,
+            Bsdf::Principled(b) => b.base_color,
+            Bsdf::PrincipledThin(b) => b.base_color,
         }
     }
 }
@@ -165,6 +178,8 @@ impl Bsdf {
                 | Bsdf::RoughDielectric(_)
                 | Bsdf::Plastic(_)
                 | Bsdf::RoughPlastic(_)
+                | Bsdf::Principled(_)
+                | Bsdf::PrincipledThin(_)
         )
     }
 }
@@ -182,6 +197,8 @@ impl BsdfModel for Bsdf {
             Bsdf::RoughDielectric(b) => b.eval(wo, wi),
             Bsdf::Plastic(b) => b.eval(wo, wi),
             Bsdf::RoughPlastic(b) => b.eval(wo, wi),
+            Bsdf::Principled(b) => b.eval(wo, wi),
+            Bsdf::PrincipledThin(b) => b.eval(wo, wi),
         }
     }
 
@@ -197,6 +214,8 @@ impl BsdfModel for Bsdf {
             Bsdf::RoughDielectric(b) => b.sample(wo, u_lobe, u),
             Bsdf::Plastic(b) => b.sample(wo, u_lobe, u),
             Bsdf::RoughPlastic(b) => b.sample(wo, u_lobe, u),
+            Bsdf::Principled(b) => b.sample(wo, u_lobe, u),
+            Bsdf::PrincipledThin(b) => b.sample(wo, u_lobe, u),
         }
     }
 
@@ -212,6 +231,8 @@ impl BsdfModel for Bsdf {
             Bsdf::RoughDielectric(b) => b.pdf(wo, wi),
             Bsdf::Plastic(b) => b.pdf(wo, wi),
             Bsdf::RoughPlastic(b) => b.pdf(wo, wi),
+            Bsdf::Principled(b) => b.pdf(wo, wi),
+            Bsdf::PrincipledThin(b) => b.pdf(wo, wi),
         }
     }
 
@@ -227,6 +248,8 @@ impl BsdfModel for Bsdf {
             Bsdf::RoughDielectric(b) => b.albedo(wo),
             Bsdf::Plastic(b) => b.albedo(wo),
             Bsdf::RoughPlastic(b) => b.albedo(wo),
+            Bsdf::Principled(b) => b.albedo(wo),
+            Bsdf::PrincipledThin(b) => b.albedo(wo),
         }
     }
 
@@ -242,6 +265,8 @@ impl BsdfModel for Bsdf {
             Bsdf::RoughDielectric(b) => b.is_delta(),
             Bsdf::Plastic(b) => b.is_delta(),
             Bsdf::RoughPlastic(b) => b.is_delta(),
+            Bsdf::Principled(b) => b.is_delta(),
+            Bsdf::PrincipledThin(b) => b.is_delta(),
         }
     }
 }

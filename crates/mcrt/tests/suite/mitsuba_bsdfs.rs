@@ -14,6 +14,17 @@
 //!   (Smith's `G1` from `erf`), Mitsuba's takes Walter's rational fit of it (which is 1
 //!   where `cot θ_o / α ≥ 1.6`), so the pdfs may differ by up to 0.32%; `eval`, which is the
 //!   model itself, agrees to 1e-4 (it uses the fit, as Mitsuba does).
+//! - `principled` with a glossy clearcoat (`principled_plastic`, `α_c = 0.031`): near the
+//!   peak of the GTR1 lobe its `1 + (α_c² - 1) cos² θ_h` cancels to about `α_c²`, so that one
+//!   rounding of `cos² θ_h` in `f32` moves `D` by up to 7e-5 relative, in mcrt and Mitsuba
+//!   alike. mcrt computes it in Mitsuba's order (one fused multiply-add) and agrees to 9e-5
+//!   there, within the common tolerance; a cancellation-free form, closer to the exact value,
+//!   would differ from Mitsuba's by up to 1.1e-4.
+//!
+//! For the models with densities, `sampled_densities_and_weights_match_mitsuba` also holds
+//! `pdf` and `eval |cos θ_i| / pdf` to Mitsuba's `pdf` and weight at the directions Mitsuba's
+//! own `sample` drew (the samples tables), which puts more of the checked pairs in the lobes'
+//! peaks.
 
 use mcrt::bsdf::{Bsdf, BsdfModel, Material};
 use mcrt::math::{Vec2, Vec3};
@@ -56,13 +67,6 @@ const CHECKED: &[&str] = &[
     "roughplastic_ggx_rough",
     "twosided_diffuse",
     "twosided_roughconductor",
-];
-
-/// Tables of models mcrt does not have yet.
-const NOT_YET: &[&str] = &[
-    "blend_diffuse_conductor",
-    "mask_diffuse",
-    "null",
     "principled_default",
     "principled_metal",
     "principled_plastic",
@@ -72,6 +76,9 @@ const NOT_YET: &[&str] = &[
     "principledthin_default",
     "principledthin_diffuse",
 ];
+
+/// Tables of models mcrt does not have yet.
+const NOT_YET: &[&str] = &["blend_diffuse_conductor", "mask_diffuse", "null"];
 
 const REL: f32 = 1e-4;
 const ABS: f32 = 1e-6;
@@ -219,5 +226,46 @@ fn delta_samples_match_mitsuba() {
             }
         }
     }
+    assert!(failures.is_empty(), "{} samples differ from Mitsuba's:\n{}", failures.len(), failures[..failures.len().min(40)].join("\n"));
+}
+
+/// The models with densities: at each direction Mitsuba's `sample` drew (from its own random
+/// numbers; mcrt's samplers map them differently), mcrt's `pdf` is Mitsuba's sampled `pdf`
+/// and `eval |cos θ_i| / pdf` its sample weight. This holds the values in the lobes' peaks,
+/// where the samples go, to the tolerances of [`eval_and_pdf_match_mitsuba`]. Left out: the
+/// smooth `plastic`, whose samples include its coating's delta reflection, and Mitsuba's
+/// `roughdielectric` sampled by all normals, whose weight omits the widened density (see
+/// `bsdf/roughdielectric.rs`), so that it is not its own `eval / pdf`.
+#[test]
+fn sampled_densities_and_weights_match_mitsuba() {
+    let mut failures = Vec::new();
+    let mut report = Vec::new();
+    for c in configs().into_iter().filter(|c| CHECKED.contains(&c.name.as_str())) {
+        let material = load(&c.xml);
+        if material.bsdf.is_delta() || matches!(material.bsdf, Bsdf::Plastic(_)) || c.name == "roughdielectric_ggx_novis" {
+            continue;
+        }
+        let table: Vec<Vec<f32>> = rows(&format!("{}.samples.bin", c.name), 12).into_iter().filter(|r| r[10] != 0.0).collect();
+        let scale_p = table.iter().map(|r| r[9]).fold(0.0f32, f32::max);
+        let scale_w = table.iter().map(|r| r[10].abs()).fold(0.0f32, f32::max);
+        let (mut worst_p, mut worst_w) = (0.0f32, 0.0f32);
+        for r in &table {
+            let (wo, wi) = (v3(&r[0..3]), v3(&r[6..9]));
+            let (bsdf, wo, wi) = facing(&material, wo, wi);
+            let (p, q) = (bsdf.pdf(wo, wi), r[9]);
+            let w = if p > 0.0 { bsdf.eval(wo, wi).r * wi.z.abs() / p } else { 0.0 };
+            let rel = if beckmann_visible(&bsdf) { 3.2e-3 } else { REL };
+            worst_p = worst_p.max((p - q).abs() / (p.abs().max(q.abs()) + ABS / REL * scale_p).max(1e-30));
+            worst_w = worst_w.max((w - r[10]).abs() / (w.abs().max(r[10].abs()) + ABS / REL * scale_w).max(1e-30));
+            if (p - q).abs() > rel * p.abs().max(q.abs()) + ABS * scale_p {
+                failures.push(format!("{}: pdf at wo = {wo}, sampled wi = {wi}: mcrt {p}, Mitsuba {q}", c.name));
+            }
+            if (w - r[10]).abs() > rel * w.abs().max(r[10].abs()) + ABS * scale_w {
+                failures.push(format!("{}: weight at wo = {wo}, sampled wi = {wi}: mcrt {w}, Mitsuba {}", c.name, r[10]));
+            }
+        }
+        report.push(format!("{:32} {} samples, worst relative difference: pdf {worst_p:.2e}, weight {worst_w:.2e}", c.name, table.len()));
+    }
+    println!("{}", report.join("\n"));
     assert!(failures.is_empty(), "{} samples differ from Mitsuba's:\n{}", failures.len(), failures[..failures.len().min(40)].join("\n"));
 }

@@ -1,6 +1,7 @@
 //! Materials: one entry of [`MATERIALS`] per BSDF model, its parameters and its
 //! constructor. Adding a material is adding an entry here (and its model in `bsdf`).
-//! A colour parameter (and `roughconductor`'s `alpha`) may be a texture
+//! A colour parameter (and the rough models' `alpha`, the principled models' `roughness` and
+//! `metallic`) may be a texture
 //! ([`super::texture`]); it must keep to the parameter's bounds everywhere.
 //!
 //! ```toml
@@ -11,14 +12,15 @@
 //! ```
 
 use super::param::{
-    build_one, Args, Default::Absent, Default::Bool, Default::Name, Default::Num, Default::Required, KindDef, Param, Rule, Ty, POSITIVE,
+    build_one, Args, Default::Absent, Default::Bool, Default::Name, Default::Num, Default::Required, KindDef, Param, Rule, Ty,
+    NON_NEGATIVE, POSITIVE,
 };
 use super::texture::{texture, TexCx};
 use crate::bsdf::fresnel::CONDUCTORS;
 use crate::bsdf::plastic::specular_sampling_weight;
 use crate::bsdf::{
-    Bsdf, CoatingTable, ComplexIor, Conductor, Dielectric, Diffuse, Distribution, Material, Microfacet, Phong, Plastic, RoughConductor,
-    RoughDielectric, RoughPlastic, Sides, Slot, ThinDielectric,
+    Bsdf, CoatingTable, ComplexIor, Conductor, Dielectric, Diffuse, Distribution, Material, Microfacet, Phong, Plastic, Principled,
+    PrincipledThin, RoughConductor, RoughDielectric, RoughPlastic, Sides, Slot, ThinDielectric,
 };
 use crate::error::Error;
 use crate::math::Rgb;
@@ -29,6 +31,10 @@ use crate::texture::Texture;
 /// A reflectance-like colour: each channel in `[0, 1]`, or a texture.
 const REFLECTANCE: Ty = Ty::Tex(Some(1.0));
 const ALPHA: Rule = Rule { ok: |a| (1e-4..=1.0).contains(&a), rule: "must be in [0.0001, 1]" };
+/// The principled models' weights.
+const UNIT: Rule = Rule { ok: |x| (0.0..=1.0).contains(&x), rule: "must be in [0, 1]" };
+const WEIGHT: Ty = Ty::Float(UNIT);
+const RATE: Ty = Ty::Float(NON_NEGATIVE);
 
 /// Every kind of material: one entry per model (and `twosided`), in the order messages list
 /// them.
@@ -185,6 +191,97 @@ pub const MATERIALS: &[KindDef<Material, TexCx>] = &[
                 nonlinear,
                 specular_sampling_weight,
                 table,
+            })))
+        },
+    },
+    KindDef {
+        name: "principled",
+        params: &[
+            Param::new("base_color", REFLECTANCE, Num(0.5)),
+            Param::new("roughness", Ty::FloatTex(UNIT), Num(0.5)),
+            Param::new("anisotropic", WEIGHT, Num(0.0)),
+            Param::new("metallic", Ty::FloatTex(UNIT), Num(0.0)),
+            Param::new("spec_trans", WEIGHT, Num(0.0)),
+            Param::new("eta", Ty::Ior, Absent),
+            Param::new("specular", WEIGHT, Num(0.5)),
+            Param::new("spec_tint", WEIGHT, Num(0.0)),
+            Param::new("sheen", WEIGHT, Num(0.0)),
+            Param::new("sheen_tint", WEIGHT, Num(0.0)),
+            Param::new("flatness", WEIGHT, Num(0.0)),
+            Param::new("clearcoat", WEIGHT, Num(0.0)),
+            Param::new("clearcoat_gloss", WEIGHT, Num(0.0)),
+            Param::new("diffuse_reflectance_sampling_rate", RATE, Num(1.0)),
+            Param::new("main_specular_sampling_rate", RATE, Num(1.0)),
+            Param::new("clearcoat_sampling_rate", RATE, Num(1.0)),
+        ],
+        build: |a, cx| {
+            if a.given("eta").is_some() && a.given("specular").is_some() {
+                return a.err("specular", "give `eta` or `specular`, not both");
+            }
+            let spec_trans = a.float("spec_trans");
+            let transmission = spec_trans != 0.0;
+            let eta = Principled::eta_of(a.given("eta").map(|_| a.float("eta")), a.float("specular"), transmission);
+            let mut t = Textured::new(a, cx);
+            let base_color = t.colour("base_color", Slot::BaseColor)?;
+            let roughness = t.scalar("roughness", Slot::Roughness, UNIT)?;
+            let metallic = t.scalar("metallic", Slot::Metallic, UNIT)?;
+            Ok(t.done(Bsdf::Principled(Principled {
+                base_color,
+                roughness,
+                anisotropic: a.float("anisotropic"),
+                metallic,
+                spec_trans,
+                spec_tint: a.float("spec_tint"),
+                sheen: a.float("sheen"),
+                sheen_tint: a.float("sheen_tint"),
+                flatness: a.float("flatness"),
+                clearcoat: a.float("clearcoat"),
+                clearcoat_gloss: a.float("clearcoat_gloss"),
+                eta,
+                diffuse_sampling_rate: a.float("diffuse_reflectance_sampling_rate"),
+                specular_sampling_rate: a.float("main_specular_sampling_rate"),
+                clearcoat_sampling_rate: a.float("clearcoat_sampling_rate"),
+                transmission,
+            })))
+        },
+    },
+    KindDef {
+        name: "principledthin",
+        params: &[
+            Param::new("base_color", REFLECTANCE, Num(0.5)),
+            Param::new("roughness", Ty::FloatTex(UNIT), Num(0.5)),
+            Param::new("anisotropic", WEIGHT, Num(0.0)),
+            Param::new("spec_trans", WEIGHT, Num(0.0)),
+            Param::new("eta", Ty::Ior, Num(1.5)),
+            Param::new("spec_tint", WEIGHT, Num(0.0)),
+            Param::new("sheen", WEIGHT, Num(0.0)),
+            Param::new("sheen_tint", WEIGHT, Num(0.0)),
+            Param::new("flatness", WEIGHT, Num(0.0)),
+            Param::new("diff_trans", Ty::Float(Rule { ok: |x| (0.0..=2.0).contains(&x), rule: "must be in [0, 2]" }), Num(0.0)),
+            Param::new("specular_reflectance_sampling_rate", RATE, Num(1.0)),
+            Param::new("specular_transmittance_sampling_rate", RATE, Num(1.0)),
+            Param::new("diffuse_reflectance_sampling_rate", RATE, Num(1.0)),
+            Param::new("diffuse_transmittance_sampling_rate", RATE, Num(1.0)),
+        ],
+        build: |a, cx| {
+            let mut t = Textured::new(a, cx);
+            let base_color = t.colour("base_color", Slot::BaseColor)?;
+            let roughness = t.scalar("roughness", Slot::Roughness, UNIT)?;
+            Ok(t.done(Bsdf::PrincipledThin(PrincipledThin {
+                base_color,
+                roughness,
+                anisotropic: a.float("anisotropic"),
+                spec_trans: a.float("spec_trans"),
+                spec_tint: a.float("spec_tint"),
+                sheen: a.float("sheen"),
+                sheen_tint: a.float("sheen_tint"),
+                flatness: a.float("flatness"),
+                diff_trans: 0.5 * a.float("diff_trans"),
+                eta: a.float("eta"),
+                specular_reflectance_sampling_rate: a.float("specular_reflectance_sampling_rate"),
+                specular_transmittance_sampling_rate: a.float("specular_transmittance_sampling_rate"),
+                diffuse_reflectance_sampling_rate: a.float("diffuse_reflectance_sampling_rate"),
+                diffuse_transmittance_sampling_rate: a.float("diffuse_transmittance_sampling_rate"),
             })))
         },
     },

@@ -48,6 +48,23 @@ impl<'r> Mapper<'r> {
                     out.params.push(Param { name: "nonlinear".into(), value: p.value(n)?, origin: p.origin("nonlinear", n.line) });
                 }
             }
+            "principled" | "principledthin" => {
+                let (names, textured): (&[&'static str], &[&str]) = if o.kind == "principled" {
+                    (PRINCIPLED, &["base_color", "roughness", "metallic"])
+                } else {
+                    (PRINCIPLED_THIN, &["base_color", "roughness"])
+                };
+                for &name in names {
+                    if textured.contains(&name) {
+                        self.pass_tex(&mut p, name, name, &mut out)?;
+                    } else if let Some(n) = p.get(name) {
+                        if matches!(n.prop, Prop::Object(_) | Prop::Ref(_)) {
+                            return self.lenient_bsdf(o, field, &format!("a textured `{name}` is not supported yet"), n.line);
+                        }
+                        out.params.push(Param { name: name.into(), value: p.value(n)?, origin: p.origin(name, n.line) });
+                    }
+                }
+            }
             "twosided" => {
                 let mut sides = Vec::new();
                 for n in p.children() {
@@ -71,7 +88,7 @@ impl<'r> Mapper<'r> {
             }
             k => {
                 let supported =
-                    "diffuse, conductor, roughconductor, dielectric, thindielectric, roughdielectric, plastic, roughplastic, twosided";
+                    "diffuse, conductor, roughconductor, dielectric, thindielectric, roughdielectric, plastic, roughplastic, principled, principledthin, twosided";
                 return self.lenient_bsdf(o, field, &format!("BSDF `{k}` is not supported yet; supported: {supported}"), o.line);
             }
         }
@@ -205,3 +222,41 @@ pub(super) fn indices(p: &mut Props, o: &Obj, out: &mut Object, int_default: &st
     }
     Ok(())
 }
+
+/// The properties of Mitsuba's `principled` (its own names, which mcrt's material takes too).
+const PRINCIPLED: &[&str] = &[
+    "base_color",
+    "roughness",
+    "anisotropic",
+    "metallic",
+    "spec_trans",
+    "eta",
+    "specular",
+    "spec_tint",
+    "sheen",
+    "sheen_tint",
+    "flatness",
+    "clearcoat",
+    "clearcoat_gloss",
+    "diffuse_reflectance_sampling_rate",
+    "main_specular_sampling_rate",
+    "clearcoat_sampling_rate",
+];
+
+/// The properties of Mitsuba's `principledthin`.
+const PRINCIPLED_THIN: &[&str] = &[
+    "base_color",
+    "roughness",
+    "anisotropic",
+    "spec_trans",
+    "eta",
+    "spec_tint",
+    "sheen",
+    "sheen_tint",
+    "flatness",
+    "diff_trans",
+    "specular_reflectance_sampling_rate",
+    "specular_transmittance_sampling_rate",
+    "diffuse_reflectance_sampling_rate",
+    "diffuse_transmittance_sampling_rate",
+];
