@@ -144,7 +144,7 @@ fn unknown_material_type() {
         &text,
         line_of(&text, "velvet"),
         "materials.cloth.type",
-        &["`velvet`", "allowed: diffuse, phong, mirror, conductor, dielectric, thindielectric, roughconductor, roughdielectric, plastic, roughplastic, twosided"],
+        &["`velvet`", "allowed: diffuse, phong, mirror, conductor, dielectric, thindielectric, roughconductor, roughdielectric, plastic, roughplastic, principled, principledthin, twosided"],
     );
 }
 

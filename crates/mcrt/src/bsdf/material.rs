@@ -150,7 +150,7 @@ impl Material {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::bsdf::{Diffuse, Distribution, Microfacet, RoughConductor};
+    use crate::bsdf::{Diffuse, Distribution, Microfacet, Principled, PrincipledThin, RoughConductor};
     use crate::math::Rgb;
     use crate::texture::{Checkerboard, UvTransform};
 
@@ -173,5 +173,19 @@ mod tests {
         assert!((r.microfacet.alpha_u - Rgb::new(0.1, 0.2, 0.3).luminance()).abs() < 1e-7);
         assert_eq!(r.microfacet.alpha_u, r.microfacet.alpha_v);
         assert_eq!(Material::constant(Bsdf::RoughConductor(rough)).bsdf_at(Vec2::ZERO), Bsdf::RoughConductor(rough));
+    }
+
+    #[test]
+    fn the_principled_models_take_textured_colour_roughness_and_metal() {
+        let check = |a: f32, b: f32| {
+            Texture::Checkerboard(Checkerboard { color0: Rgb::splat(a), color1: Rgb::splat(b), to_uv: UvTransform::IDENTITY })
+        };
+        let textures = vec![(Slot::BaseColor, check(0.8, 0.1)), (Slot::Roughness, check(0.2, 0.9)), (Slot::Metallic, check(1.0, 0.0))];
+        let m = Material { bsdf: Bsdf::Principled(Principled::default()), textures: textures.clone(), sides: Sides::One };
+        let Bsdf::Principled(p) = m.bsdf_at(Vec2::new(0.6, 0.1)) else { panic!() };
+        assert!(p.base_color == Rgb::splat(0.1) && (p.roughness - 0.9).abs() < 1e-6 && p.metallic.abs() < 1e-6, "{p:?}");
+        let m = Material { bsdf: Bsdf::PrincipledThin(PrincipledThin::default()), textures, sides: Sides::One };
+        let Bsdf::PrincipledThin(p) = m.bsdf_at(Vec2::new(0.1, 0.1)) else { panic!() };
+        assert!(p.base_color == Rgb::splat(0.8) && (p.roughness - 0.2).abs() < 1e-6, "{p:?}");
     }
 }

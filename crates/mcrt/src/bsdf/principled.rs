@@ -80,6 +80,31 @@ pub struct Principled {
     pub transmission: bool,
 }
 
+impl Default for Principled {
+    /// Mitsuba's defaults: grey (`base_color = 0.5`), `roughness = 0.5`, `specular = 0.5`
+    /// (`η = 1.5`), every other weight 0 and every sampling rate 1.
+    fn default() -> Principled {
+        Principled {
+            base_color: Rgb::splat(0.5),
+            roughness: 0.5,
+            anisotropic: 0.0,
+            metallic: 0.0,
+            spec_trans: 0.0,
+            spec_tint: 0.0,
+            sheen: 0.0,
+            sheen_tint: 0.0,
+            flatness: 0.0,
+            clearcoat: 0.0,
+            clearcoat_gloss: 0.0,
+            eta: Principled::eta_of(None, 0.5, false),
+            diffuse_sampling_rate: 1.0,
+            specular_sampling_rate: 1.0,
+            clearcoat_sampling_rate: 1.0,
+            transmission: false,
+        }
+    }
+}
+
 impl Principled {
     /// Mitsuba's `η` from `specular` (`specular = 0.5` gives 1.5), and the adjustment of either
     /// that keeps a transmitting model refractive.

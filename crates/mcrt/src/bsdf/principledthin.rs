@@ -66,6 +66,29 @@ pub struct PrincipledThin {
     pub diffuse_transmittance_sampling_rate: f32,
 }
 
+impl Default for PrincipledThin {
+    /// Mitsuba's defaults: grey (`base_color = 0.5`), `roughness = 0.5`, `eta = 1.5`, every
+    /// other weight 0 and every sampling rate 1.
+    fn default() -> PrincipledThin {
+        PrincipledThin {
+            base_color: Rgb::splat(0.5),
+            roughness: 0.5,
+            anisotropic: 0.0,
+            spec_trans: 0.0,
+            spec_tint: 0.0,
+            sheen: 0.0,
+            sheen_tint: 0.0,
+            flatness: 0.0,
+            diff_trans: 0.0,
+            eta: 1.5,
+            specular_reflectance_sampling_rate: 1.0,
+            specular_transmittance_sampling_rate: 1.0,
+            diffuse_reflectance_sampling_rate: 1.0,
+            diffuse_transmittance_sampling_rate: 1.0,
+        }
+    }
+}
+
 impl PrincipledThin {
     /// The distributions of normals of the reflection and of the transmission.
     #[inline]

@@ -1,4 +1,5 @@
-//! The scattering models `phong`, `roughconductor`, `mirror` and `dielectric` of `mcrt::bsdf`,
+//! The scattering models `phong`, `roughconductor`, `mirror`, the dielectrics, the plastics and
+//! the principled models of `mcrt::bsdf`,
 //! against the contract of its module docs and against their own formulas, and the checks
 //! the scene loader makes of their parameters.
 //!
@@ -32,7 +33,7 @@
 
 use mcrt::bsdf::{
     fresnel_dielectric, reflect, Bsdf, BsdfModel, BsdfSample, CoatingTable, ComplexIor, Conductor, Dielectric, Diffuse, Distribution, Lobe,
-    Microfacet, Phong, Plastic, RoughConductor, RoughDielectric, RoughPlastic, ThinDielectric,
+    Microfacet, Phong, Plastic, Principled, PrincipledThin, RoughConductor, RoughDielectric, RoughPlastic, ThinDielectric,
 };
 use mcrt::math::{Frame, Rgb, Vec2, Vec3};
 use mcrt::sampling::{warp, Pcg32};
@@ -44,10 +45,11 @@ use std::sync::Mutex;
 use testkit::{direction, integrate_2d, Chi2Result, MeanVar, Quadrature, SphereGrid};
 
 /// Family-wise significance of the chi-square tests, and their number: (10 phong + 8
-/// microfacet + 4 plastic configurations) x 4 directions `wo` x 2 grids, and 5 rough
-/// dielectrics x 6 directions (4 outside, 2 inside) x 2 grids.
+/// microfacet + 4 plastic configurations) x 4 directions `wo` x 2 grids, 5 rough
+/// dielectrics x 6 directions (4 outside, 2 inside) x 2 grids, and 5 principled
+/// configurations x 4 directions outside, plus 2 inside for the 2 that transmit, x 2 grids.
 const ALPHA: f64 = 0.01;
-const N_CHI2: usize = (10 + 8 + 4) * 4 * 2 + 5 * 6 * 2;
+const N_CHI2: usize = (10 + 8 + 4) * 4 * 2 + 5 * 6 * 2 + (5 * 4 + 2 * 2) * 2;
 const CHI2_SAMPLES: u64 = 1_000_000;
 /// Two-sided z-test threshold: `P(|Z| > 5) = 5.7e-7`.
 const Z_MAX: f64 = 5.0;
@@ -261,7 +263,11 @@ fn chi2_sample_matches_pdf() {
             jobs.push((name.clone(), bsdf, cap, wo));
         }
     }
-    assert_eq!(2 * jobs.len() + 2 * rough_dielectric_jobs().len(), N_CHI2, "N_CHI2 must count every chi-square test of this file");
+    assert_eq!(
+        2 * jobs.len() + 2 * rough_dielectric_jobs().len() + 2 * principled_jobs().len(),
+        N_CHI2,
+        "N_CHI2 must count every chi-square test of this file"
+    );
     let results: Vec<[Chi2Result; 2]> = par_map(&jobs, |k, (name, bsdf, cap, wo)| {
         let wo = *wo;
         let seed = 1000 + k as u64;
@@ -708,6 +714,214 @@ fn rough_dielectric_reciprocity() {
 }
 
 // ---------------------------------------------------------------------------------------
+// principled and principledthin: many lobes, both sides
+
+/// The principled model's defaults, a tinted anisotropic metal with a clearcoat, a rough
+/// satin with sheen and fake subsurface, a tinted rough glass, and two thin sheets.
+fn principled_cases() -> Vec<(String, Bsdf)> {
+    let p = Principled::default;
+    let glass = Principled {
+        base_color: Rgb::new(0.9, 0.8, 0.6),
+        roughness: 0.3,
+        spec_trans: 0.8,
+        transmission: true,
+        metallic: 0.1,
+        eta: Principled::eta_of(Some(1.45), 0.5, true),
+        ..p()
+    };
+    vec![
+        ("principled default".into(), Bsdf::Principled(p())),
+        (
+            "principled metal 0.7, spec_tint 0.5, anisotropic 0.5, clearcoat 0.6".into(),
+            Bsdf::Principled(Principled {
+                base_color: Rgb::new(0.9, 0.6, 0.3),
+                roughness: 0.35,
+                metallic: 0.7,
+                spec_tint: 0.5,
+                anisotropic: 0.5,
+                clearcoat: 0.6,
+                clearcoat_gloss: 0.5,
+                ..p()
+            }),
+        ),
+        (
+            "principled satin: sheen 0.8, sheen_tint 0.5, flatness 0.6, roughness 0.8".into(),
+            Bsdf::Principled(Principled {
+                base_color: Rgb::new(0.7, 0.2, 0.2),
+                roughness: 0.8,
+                sheen: 0.8,
+                sheen_tint: 0.5,
+                flatness: 0.6,
+                ..p()
+            }),
+        ),
+        ("principled glass: spec_trans 0.8, eta 1.45, roughness 0.3".into(), Bsdf::Principled(glass)),
+        (
+            "principledthin: spec_trans 0.6, diff_trans 0.6, eta 1.4, spec_tint 0.3, sheen 0.4".into(),
+            Bsdf::PrincipledThin(PrincipledThin {
+                base_color: Rgb::new(0.3, 0.7, 0.2),
+                roughness: 0.4,
+                spec_trans: 0.6,
+                diff_trans: 0.3,
+                eta: 1.4,
+                spec_tint: 0.3,
+                sheen: 0.4,
+                flatness: 0.3,
+                ..PrincipledThin::default()
+            }),
+        ),
+    ]
+}
+
+/// Whether a principled case samples from inside (the opaque one is black there).
+fn transmits(b: &Bsdf) -> bool {
+    match b {
+        Bsdf::Principled(p) => p.transmission,
+        _ => true,
+    }
+}
+
+/// Every case from the directions of [`wos`] outside, and from two of them inside for those
+/// that transmit.
+fn principled_jobs() -> Vec<(String, Bsdf, Vec3)> {
+    let mut jobs = Vec::new();
+    for (name, b) in principled_cases() {
+        let w = wos();
+        let inside: &[Vec3] = if transmits(&b) { &[-w[1], -w[2]] } else { &[] };
+        for wo in w.iter().chain(inside) {
+            jobs.push((name.clone(), b, *wo));
+        }
+    }
+    jobs
+}
+
+/// Chi-square of `sample` against `pdf` over the whole sphere (all lobes), and over a cap
+/// around the mirror direction that holds most of the specular reflection.
+#[test]
+fn principled_chi2() {
+    let jobs = principled_jobs();
+    let results: Vec<[Chi2Result; 2]> = par_map(&jobs, |k, (name, b, wo)| {
+        let (b, wo) = (*b, *wo);
+        let seed = 9000 + k as u64;
+        let mut rng = Pcg32::new(seed, 0);
+        let sphere = SphereGrid { quad: QUAD, ..SphereGrid::sphere().with_resolution(25, 51) }.chi2(
+            &format!("{name}, wo = {wo}, shading frame"),
+            CHI2_SAMPLES,
+            || draw(&b, wo, &mut rng).map(|s| to_f64(s.wi)),
+            |wi| b.pdf(wo, to_vec3(wi)) as f64,
+        );
+        let frame = Frame::from_normal(reflect(wo));
+        let mut rng = Pcg32::new(seed, 1);
+        let cap = SphereGrid { quad: QUAD, ..SphereGrid::cap(0.6).with_resolution(21, 41) }.chi2(
+            &format!("{name}, wo = {wo}, cap around the mirror direction"),
+            CHI2_SAMPLES,
+            || draw(&b, wo, &mut rng).map(|s| to_f64(frame.to_local(s.wi))),
+            |w| b.pdf(wo, frame.to_world(to_vec3(w)).normalize()) as f64,
+        );
+        [sphere, cap]
+    });
+    let failed: Vec<String> = results.iter().flatten().filter(|r| !r.passes(ALPHA, N_CHI2)).map(|r| r.to_string()).collect();
+    assert!(failed.is_empty(), "{} of {} chi-square tests failed:\n{}", failed.len(), 2 * jobs.len(), failed.join("\n"));
+}
+
+/// Each sample against `eval`, `pdf` and `f |cos θ_i| / pdf`, its lobe and `eta` (the index
+/// crossed by a refraction, 1 otherwise and for the thin sheet); the pdf integrates to at
+/// most 1 over the sphere; and the mean weight, with the radiance scale of refraction undone,
+/// stays within `albedo` (an upper bound).
+#[test]
+fn principled_samples_are_consistent() {
+    let mut rng = Pcg32::new(23, 2);
+    for (name, bsdf, wo) in principled_jobs() {
+        let (mut same_side, mut across) = (0, 0);
+        for _ in 0..20_000 {
+            let Some(s) = draw(&bsdf, wo, &mut rng) else { continue };
+            let ctx = || format!("{name}, wo = {wo}, wi = {}", s.wi);
+            assert!((s.wi.length() - 1.0).abs() < 1e-5 && !s.is_delta(), "{}: {s:?}", ctx());
+            assert!(rgb_close(s.f, bsdf.eval(wo, s.wi), REL), "{}: f = {:?}, eval = {:?}", ctx(), s.f, bsdf.eval(wo, s.wi));
+            assert!(rel_close(s.pdf, bsdf.pdf(wo, s.wi), REL), "{}: pdf {} against {}", ctx(), s.pdf, bsdf.pdf(wo, s.wi));
+            assert!(rgb_close(s.weight, s.f * (s.wi.z.abs() / s.pdf), REL), "{}: weight {:?}", ctx(), s.weight);
+            let refracts = matches!(bsdf, Bsdf::Principled(_)) && s.wi.z * wo.z < 0.0;
+            let eta = match bsdf {
+                Bsdf::Principled(p) if refracts && wo.z > 0.0 => p.eta,
+                Bsdf::Principled(p) if refracts => 1.0 / p.eta,
+                _ => 1.0,
+            };
+            assert!(rel_close(s.eta, eta, 1e-6), "{}: eta {} against {eta}", ctx(), s.eta);
+            if s.wi.z * wo.z > 0.0 {
+                same_side += 1;
+            } else {
+                across += 1;
+                assert!(s.lobe != Lobe::Diffuse || matches!(bsdf, Bsdf::PrincipledThin(_)), "{}: a diffuse transmission", ctx());
+            }
+        }
+        assert!(same_side > 0 && (across > 0 || !transmits(&bsdf)), "{name}, wo = {wo}: {same_side} reflected, {across} transmitted");
+        let total = band_integral(&|wi| bsdf.pdf(wo, to_vec3(wi)) as f64, -1.0, 0.0)
+            + band_integral(&|wi| bsdf.pdf(wo, to_vec3(wi)) as f64, 0.0, 1.0);
+        assert!(total <= 1.0 + 1e-3, "{name}, wo = {wo}: ∫ pdf = {total}");
+        let m = mean_weight(&bsdf, wo, 100_000, 800, true);
+        let albedo = bsdf.albedo(wo);
+        for (c, mc) in m.iter().enumerate() {
+            assert!(
+                mc.mean() <= albedo[c] as f64 + Z_ENERGY * mc.std_error() + 1e-6,
+                "{name}, wo = {wo}: mean weight {} above the albedo {}",
+                mc.mean(),
+                albedo[c]
+            );
+        }
+    }
+}
+
+/// The principled models are reciprocal, with the radiance scale of refraction undone as for
+/// the rough dielectric; the thin sheet only in reflection: Mitsuba's specular transmission
+/// through it asks `ωi·h < 0` of the unmirrored `ωi` at the half vector of the mirrored pair,
+/// a condition that does not hold both ways (mcrt keeps it, to agree with Mitsuba).
+#[test]
+fn principled_reciprocity() {
+    let mut rng = Pcg32::new(24, 2);
+    for (name, bsdf) in principled_cases() {
+        for _ in 0..20_000 {
+            let wo = warp::square_to_uniform_sphere(Vec2::new(rng.next_f32(), rng.next_f32()));
+            let wi = warp::square_to_uniform_sphere(Vec2::new(rng.next_f32(), rng.next_f32()));
+            let (a, c) = match bsdf {
+                Bsdf::Principled(p) => {
+                    let ior = |w: Vec3| if w.z > 0.0 { 1.0 } else { p.eta };
+                    (bsdf.eval(wo, wi) / (ior(wo) * ior(wo)), bsdf.eval(wi, wo) / (ior(wi) * ior(wi)))
+                }
+                _ if wo.z * wi.z < 0.0 => continue,
+                _ => (bsdf.eval(wo, wi), bsdf.eval(wi, wo)),
+            };
+            let ok = (0..3).all(|k| (a[k] - c[k]).abs() <= 1e-3 * a[k].abs().max(c[k].abs()) + 1e-5);
+            assert!(ok, "{name}: wo = {wo}, wi = {wi}: {a:?} against {c:?}");
+        }
+    }
+}
+
+/// Seen from inside, the opaque principled model is black and samples nothing; a thin sheet
+/// looks the same from both sides.
+#[test]
+fn principled_sides() {
+    let mut rng = Pcg32::new(25, 2);
+    for (name, bsdf) in principled_cases() {
+        for _ in 0..2000 {
+            let wo = warp::square_to_uniform_sphere(Vec2::new(rng.next_f32(), rng.next_f32()));
+            let wi = warp::square_to_uniform_sphere(Vec2::new(rng.next_f32(), rng.next_f32()));
+            match bsdf {
+                Bsdf::PrincipledThin(_) => {
+                    let (a, c) = (bsdf.eval(wo, wi), bsdf.eval(-wo, -wi));
+                    assert!(rgb_close(a, c, REL), "{name}: wo = {wo}, wi = {wi}: {a:?} against {c:?}");
+                    assert!(rel_close(bsdf.pdf(wo, wi), bsdf.pdf(-wo, -wi), REL), "{name}: wo = {wo}, wi = {wi}");
+                }
+                _ if !transmits(&bsdf) && wo.z < 0.0 => {
+                    assert!(bsdf.eval(wo, wi).is_black(), "{name}: wo = {wo}, wi = {wi}");
+                    assert!(draw(&bsdf, wo, &mut rng).is_none(), "{name}: a sample from inside, wo = {wo}");
+                }
+                _ => {}
+            }
+        }
+    }
+}
+
+// ---------------------------------------------------------------------------------------
 // mirror
 
 #[test]
@@ -928,6 +1142,15 @@ fn scene_materials_and_defaults() {
         Bsdf::Phong(Phong { kd: Rgb::new(0.7, 0.2, 0.1), ks: Rgb::splat(0.3), exponent: 8.0 })
     );
     assert_eq!(first("type = \"mirror\""), Bsdf::Conductor(Conductor::mirror(Rgb::WHITE)));
+    assert_eq!(first("type = \"principled\""), Bsdf::Principled(Principled::default()));
+    assert_eq!(first("type = \"principledthin\""), Bsdf::PrincipledThin(PrincipledThin::default()));
+    // a transmitting principled model keeps η away from 1, as Mitsuba does
+    let Bsdf::Principled(p) = first("type = \"principled\"\nspec_trans = 0.5\neta = 1") else { panic!("a principled material") };
+    assert_eq!((p.eta, p.transmission), (1.001, true));
+    let Bsdf::Principled(p) = first("type = \"principled\"\nspecular = 1") else { panic!("a principled material") };
+    assert!((p.eta - (2.0 / (1.0 - 0.08f32.sqrt()) - 1.0)).abs() < 1e-6 && !p.transmission);
+    let Bsdf::PrincipledThin(p) = first("type = \"principledthin\"\ndiff_trans = 1.5") else { panic!("a thin principled material") };
+    assert_eq!(p.diff_trans, 0.75);
     assert_eq!(
         first("type = \"dielectric\""),
         Bsdf::Dielectric(Dielectric { int_ior: 1.5, ext_ior: 1.0, specular_reflectance: Rgb::WHITE, specular_transmittance: Rgb::WHITE })
@@ -975,9 +1198,14 @@ fn scene_material_errors() {
         ),
         (
             "type = \"glass\"",
-            "materials.m.type: unknown material `glass`; allowed: diffuse, phong, mirror, conductor, dielectric, thindielectric, roughconductor, roughdielectric, plastic, roughplastic, twosided",
+            "materials.m.type: unknown material `glass`; allowed: diffuse, phong, mirror, conductor, dielectric, thindielectric, roughconductor, roughdielectric, plastic, roughplastic, principled, principledthin, twosided",
         ),
         ("type = \"phong\"\nshininess = 3", "unknown field `shininess`"),
+        ("type = \"principled\"\neta = 1.5\nspecular = 0.3", "materials.m.specular: give `eta` or `specular`, not both"),
+        ("type = \"principled\"\nmetallic = 1.2", "materials.m.metallic: must be in [0, 1], got 1.2"),
+        ("type = \"principled\"\nmain_specular_sampling_rate = -1", "materials.m.main_specular_sampling_rate: must be finite and non-negative"),
+        ("type = \"principledthin\"\ndiff_trans = 2.5", "materials.m.diff_trans: must be in [0, 2], got 2.5"),
+        ("type = \"principledthin\"\nclearcoat = 0.5", "materials.m.clearcoat: not a parameter of `principledthin`"),
     ];
     for (m, want) in cases {
         match load(m) {
