@@ -42,6 +42,12 @@ pub enum Slot {
     AlphaU,
     /// `roughconductor`, `roughdielectric`: `alpha_v`.
     AlphaV,
+    /// `principled`, `principledthin`: `base_color`.
+    BaseColor,
+    /// `principled`, `principledthin`: `roughness`, a scalar (the texture's luminance).
+    Roughness,
+    /// `principled`: `metallic`, a scalar (the texture's luminance).
+    Metallic,
 }
 
 impl Slot {
@@ -74,6 +80,11 @@ impl Slot {
                     _ => microfacet.alpha_v = a,
                 }
             }
+            (Slot::BaseColor, Bsdf::Principled(p)) => p.base_color = t.eval(uv),
+            (Slot::BaseColor, Bsdf::PrincipledThin(p)) => p.base_color = t.eval(uv),
+            (Slot::Roughness, Bsdf::Principled(p)) => p.roughness = t.eval_1(uv),
+            (Slot::Roughness, Bsdf::PrincipledThin(p)) => p.roughness = t.eval_1(uv),
+            (Slot::Metallic, Bsdf::Principled(p)) => p.metallic = t.eval_1(uv),
             _ => {}
         }
     }
@@ -211,6 +222,8 @@ impl Material {
             || match &self.bsdf {
                 Bsdf::RoughConductor(c) => c.microfacet.alpha_u != c.microfacet.alpha_v,
                 Bsdf::RoughDielectric(c) => c.microfacet.alpha_u != c.microfacet.alpha_v,
+                Bsdf::Principled(p) => p.anisotropic != 0.0,
+                Bsdf::PrincipledThin(p) => p.anisotropic != 0.0,
                 _ => false,
             };
         own || matches!(&self.sides, Sides::Back(b) if b.needs_tangent_frame())
@@ -233,7 +246,7 @@ const ONE_BELOW: f32 = 1.0 - f32::EPSILON / 2.0;
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::bsdf::{Diffuse, Distribution, Microfacet, RoughConductor};
+    use crate::bsdf::{Diffuse, Distribution, Microfacet, Principled, PrincipledThin, RoughConductor};
     use crate::math::Rgb;
     use crate::texture::{Checkerboard, UvTransform};
 
@@ -257,5 +270,20 @@ mod tests {
         assert!((r.microfacet.alpha_u - 0.8).abs() < 1e-7);
         assert_eq!(r.microfacet.alpha_u, r.microfacet.alpha_v);
         assert_eq!(Material::constant(Bsdf::RoughConductor(rough)).bsdf_at(Vec2::ZERO), Bsdf::RoughConductor(rough));
+    }
+
+    #[test]
+    fn the_principled_models_take_textured_colour_roughness_and_metal() {
+        let check = |a: f32, b: f32| {
+            Texture::Checkerboard(Checkerboard { color0: Rgb::splat(a), color1: Rgb::splat(b), to_uv: UvTransform::IDENTITY })
+        };
+        let textures = vec![(Slot::BaseColor, check(0.8, 0.1)), (Slot::Roughness, check(0.2, 0.9)), (Slot::Metallic, check(1.0, 0.0))];
+        // scalars from a checkerboard take Mitsuba's swapped squares (texture::checkerboard)
+        let m = Material { textures: textures.clone(), ..Material::constant(Bsdf::Principled(Principled::default())) };
+        let Bsdf::Principled(p) = m.bsdf_at(Vec2::new(0.6, 0.1)) else { panic!() };
+        assert!(p.base_color == Rgb::splat(0.1) && (p.roughness - 0.2).abs() < 1e-6 && (p.metallic - 1.0).abs() < 1e-6, "{p:?}");
+        let m = Material { textures, ..Material::constant(Bsdf::PrincipledThin(PrincipledThin::default())) };
+        let Bsdf::PrincipledThin(p) = m.bsdf_at(Vec2::new(0.1, 0.1)) else { panic!() };
+        assert!(p.base_color == Rgb::splat(0.8) && (p.roughness - 0.9).abs() < 1e-6, "{p:?}");
     }
 }

@@ -24,9 +24,12 @@
 //! | `roughdielectric` | [`RoughDielectric`]: microfacet reflection and refraction | glossy | two | upper bound `max(R, T)` |
 //! | `plastic` | [`Plastic`]: a Lambertian base under a smooth coating | delta + diffuse | one | upper bound within 1% |
 //! | `roughplastic` | [`RoughPlastic`]: a Lambertian base under a rough coating | glossy + diffuse | one | upper bound `R_s + ρ''` |
+//! | `principled` | [`Principled`]: Burley's principled BSDF (diffuse, sheen, metal, rough glass, clearcoat) | glossy + diffuse | two | upper bound |
+//! | `principledthin` | [`PrincipledThin`]: its thin-sheet form, with diffuse and specular transmission | glossy + diffuse | two | upper bound |
 //!
 //! Shared pieces: [`fresnel`] (dielectric and conductor Fresnel factors, named indices of
-//! refraction) and [`microfacet`] (distributions of normals, masking, their samplers).
+//! refraction), [`microfacet`] (distributions of normals, masking, their samplers) and
+//! `disney` (the principled models' Schlick, diffuse, sheen and clearcoat terms).
 //!
 //! Around the models: [`Material`] (textured parameters, two sides, blends, masks) and
 //! [`SurfaceBsdf`], the model a surface point scatters by, tilted by a normal map
@@ -44,12 +47,15 @@
 mod conductor;
 mod dielectric;
 mod diffuse;
+mod disney;
 pub mod fresnel;
 mod material;
 pub mod microfacet;
 mod perturbed;
 mod phong;
 pub mod plastic;
+mod principled;
+mod principledthin;
 mod roughconductor;
 mod roughdielectric;
 mod roughplastic;
@@ -64,6 +70,8 @@ pub use microfacet::{Distribution, Microfacet};
 pub use perturbed::{NormalMap, NormalSource, SurfaceBsdf, Tilt};
 pub use phong::Phong;
 pub use plastic::Plastic;
+pub use principled::Principled;
+pub use principledthin::PrincipledThin;
 pub use roughconductor::RoughConductor;
 pub use roughdielectric::RoughDielectric;
 pub use roughplastic::{CoatingTable, RoughPlastic};
@@ -129,6 +137,8 @@ pub enum Bsdf {
     RoughDielectric(RoughDielectric),
     Plastic(Plastic),
     RoughPlastic(RoughPlastic),
+    Principled(Principled),
+    PrincipledThin(PrincipledThin),
 }
 
 impl Bsdf {
@@ -143,6 +153,7 @@ impl Bsdf {
     /// | `dielectric`, `thindielectric`, `roughdielectric` | `specular_transmittance` (1 for clear glass) |
     /// | `plastic`, `roughplastic` | `diffuse_reflectance` (the base's colour) |
     /// | `roughconductor` | `specular_reflectance` times `F` at normal incidence |
+    /// | `principled`, `principledthin` | `base_color` |
     pub fn reflectance(&self) -> Rgb {
         match self {
             Bsdf::Diffuse(b) => b.reflectance,
@@ -154,6 +165,8 @@ impl Bsdf {
             Bsdf::RoughDielectric(b) => b.specular_transmittance,
             Bsdf::Plastic(b) => b.diffuse_reflectance,
             Bsdf::RoughPlastic(b) => b.diffuse_reflectance,
+            Bsdf::Principled(b) => b.base_color,
+            Bsdf::PrincipledThin(b) => b.base_color,
         }
     }
 }
@@ -171,6 +184,8 @@ impl Bsdf {
                 | Bsdf::RoughDielectric(_)
                 | Bsdf::Plastic(_)
                 | Bsdf::RoughPlastic(_)
+                | Bsdf::Principled(_)
+                | Bsdf::PrincipledThin(_)
         )
     }
 }
@@ -188,6 +203,8 @@ impl BsdfModel for Bsdf {
             Bsdf::RoughDielectric(b) => b.eval(wo, wi),
             Bsdf::Plastic(b) => b.eval(wo, wi),
             Bsdf::RoughPlastic(b) => b.eval(wo, wi),
+            Bsdf::Principled(b) => b.eval(wo, wi),
+            Bsdf::PrincipledThin(b) => b.eval(wo, wi),
         }
     }
 
@@ -203,6 +220,8 @@ impl BsdfModel for Bsdf {
             Bsdf::RoughDielectric(b) => b.sample(wo, u_lobe, u),
             Bsdf::Plastic(b) => b.sample(wo, u_lobe, u),
             Bsdf::RoughPlastic(b) => b.sample(wo, u_lobe, u),
+            Bsdf::Principled(b) => b.sample(wo, u_lobe, u),
+            Bsdf::PrincipledThin(b) => b.sample(wo, u_lobe, u),
         }
     }
 
@@ -218,6 +237,8 @@ impl BsdfModel for Bsdf {
             Bsdf::RoughDielectric(b) => b.pdf(wo, wi),
             Bsdf::Plastic(b) => b.pdf(wo, wi),
             Bsdf::RoughPlastic(b) => b.pdf(wo, wi),
+            Bsdf::Principled(b) => b.pdf(wo, wi),
+            Bsdf::PrincipledThin(b) => b.pdf(wo, wi),
         }
     }
 
@@ -233,6 +254,8 @@ impl BsdfModel for Bsdf {
             Bsdf::RoughDielectric(b) => b.albedo(wo),
             Bsdf::Plastic(b) => b.albedo(wo),
             Bsdf::RoughPlastic(b) => b.albedo(wo),
+            Bsdf::Principled(b) => b.albedo(wo),
+            Bsdf::PrincipledThin(b) => b.albedo(wo),
         }
     }
 
@@ -248,6 +271,8 @@ impl BsdfModel for Bsdf {
             Bsdf::RoughDielectric(b) => b.is_delta(),
             Bsdf::Plastic(b) => b.is_delta(),
             Bsdf::RoughPlastic(b) => b.is_delta(),
+            Bsdf::Principled(b) => b.is_delta(),
+            Bsdf::PrincipledThin(b) => b.is_delta(),
         }
     }
 }

@@ -48,6 +48,23 @@ impl<'r> Mapper<'r> {
                     out.params.push(Param { name: "nonlinear".into(), value: p.value(n)?, origin: p.origin("nonlinear", n.line) });
                 }
             }
+            "principled" | "principledthin" => {
+                let (names, textured): (&[&'static str], &[&str]) = if o.kind == "principled" {
+                    (PRINCIPLED, &["base_color", "roughness", "metallic"])
+                } else {
+                    (PRINCIPLED_THIN, &["base_color", "roughness"])
+                };
+                for &name in names {
+                    if textured.contains(&name) {
+                        self.pass_tex(&mut p, name, name, &mut out)?;
+                    } else if let Some(n) = p.get(name) {
+                        if matches!(n.prop, Prop::Object(_) | Prop::Ref(_)) {
+                            return self.lenient_bsdf(o, field, &format!("a textured `{name}` is not supported yet"), n.line);
+                        }
+                        out.params.push(Param { name: name.into(), value: p.value(n)?, origin: p.origin(name, n.line) });
+                    }
+                }
+            }
             "twosided" => {
                 let sides = self.nested_bsdfs(&mut p, o, field, 1..=2)?;
                 for ((m, line), name) in sides.into_iter().zip(["bsdf", "back"]) {
@@ -97,7 +114,7 @@ impl<'r> Mapper<'r> {
             }
             k => {
                 let supported =
-                    "diffuse, conductor, roughconductor, dielectric, thindielectric, roughdielectric, plastic, roughplastic, twosided, mask, blendbsdf, null, normalmap, bumpmap";
+                    "diffuse, conductor, roughconductor, dielectric, thindielectric, roughdielectric, plastic, roughplastic, principled, principledthin, twosided, mask, blendbsdf, null, normalmap, bumpmap";
                 return self.lenient_bsdf(o, field, &format!("BSDF `{k}` is not supported yet; supported: {supported}"), o.line);
             }
         }
@@ -262,3 +279,41 @@ pub(super) fn indices(p: &mut Props, o: &Obj, out: &mut Object, int_default: &st
     }
     Ok(())
 }
+
+/// The properties of Mitsuba's `principled` (its own names, which mcrt's material takes too).
+const PRINCIPLED: &[&str] = &[
+    "base_color",
+    "roughness",
+    "anisotropic",
+    "metallic",
+    "spec_trans",
+    "eta",
+    "specular",
+    "spec_tint",
+    "sheen",
+    "sheen_tint",
+    "flatness",
+    "clearcoat",
+    "clearcoat_gloss",
+    "diffuse_reflectance_sampling_rate",
+    "main_specular_sampling_rate",
+    "clearcoat_sampling_rate",
+];
+
+/// The properties of Mitsuba's `principledthin`.
+const PRINCIPLED_THIN: &[&str] = &[
+    "base_color",
+    "roughness",
+    "anisotropic",
+    "spec_trans",
+    "eta",
+    "spec_tint",
+    "sheen",
+    "sheen_tint",
+    "flatness",
+    "diff_trans",
+    "specular_reflectance_sampling_rate",
+    "specular_transmittance_sampling_rate",
+    "diffuse_reflectance_sampling_rate",
+    "diffuse_transmittance_sampling_rate",
+];
