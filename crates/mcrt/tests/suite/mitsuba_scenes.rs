@@ -166,3 +166,8 @@ fn normal_maps_on_a_rectangle_a_sphere_a_uv_mesh_and_a_two_sided_card_match_mits
 fn bump_maps_on_a_rectangle_a_sphere_a_uv_mesh_and_a_disk_match_mitsuba() {
     check("bumpmap");
 }
+
+#[test]
+fn principled_metal_clearcoat_glass_sheen_and_a_thin_sheet_match_mitsuba() {
+    check("principled");
+}
