@@ -114,6 +114,7 @@ pub fn run(a: InfoArgs) -> Result<()> {
             Light::Area(_) => "area",
             Light::Point(_) => "point",
             Light::Spot(_) => "spot",
+            Light::Projector(_) => "projector",
             Light::Directional(_) => "directional",
             Light::Background(_) => "constant background",
             Light::EnvMap(_) => "envmap",

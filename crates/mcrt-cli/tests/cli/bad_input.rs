@@ -160,8 +160,8 @@ fn unknown_emitter_and_light_types() {
     let d = Dir::new();
     let text = with("\n[[shapes]]\ntype = \"sphere\"\nemitter = { type = \"spot\", radiance = 1 }\n");
     d.scene_fails(&text, line_of(&text, "spot"), "shapes[0].emitter.type", &["`spot`", "area"]);
-    let text = with("\n[[lights]]\ntype = \"projector\"\n");
-    d.scene_fails(&text, line_of(&text, "projector"), "lights[0].type", &["`projector`", "point, spot, directional"]);
+    let text = with("\n[[lights]]\ntype = \"laser\"\n");
+    d.scene_fails(&text, line_of(&text, "laser"), "lights[0].type", &["`laser`", "point, spot, projector, directional"]);
 }
 
 // ---------------------------------------------------------------- values

@@ -75,7 +75,7 @@ fn lenient_renders_what_it_can_and_warns_once_per_plugin() {
     let d = Dir::new();
     let more = r#"<bsdf type="measured" id="p"/>
     <bsdf type="measured" id="q"/>
-    <emitter type="projector"/>
+    <emitter type="directionalarea"/>
     <bsdf type="diffuse" id="v"><texture type="mesh_attribute" name="reflectance"><string name="name" value="vertex_color"/></texture></bsdf>
 "#;
     d.write("s.xml", scene(more));

@@ -28,6 +28,7 @@ mod background;
 mod directional;
 mod envmap;
 mod point;
+mod projector;
 mod select;
 mod spot;
 
@@ -36,6 +37,7 @@ pub use background::ConstantBackground;
 pub use directional::DirectionalLight;
 pub use envmap::EnvMap;
 pub use point::PointLight;
+pub use projector::Projector;
 pub use select::{LightSelection, LightSelector};
 pub use spot::SpotLight;
 
@@ -64,6 +66,7 @@ pub enum Light {
     Area(AreaLight),
     Point(PointLight),
     Spot(SpotLight),
+    Projector(Projector),
     Directional(DirectionalLight),
     Background(ConstantBackground),
     EnvMap(EnvMap),
@@ -77,6 +80,7 @@ impl Light {
             Light::Area(l) => l.sample_li(p, u),
             Light::Point(l) => l.sample_li(p),
             Light::Spot(l) => l.sample_li(p),
+            Light::Projector(l) => l.sample_li(p),
             Light::Directional(l) => l.sample_li(p),
             Light::Background(l) => l.sample_li(u),
             Light::EnvMap(l) => l.sample_li(u),
@@ -89,14 +93,14 @@ impl Light {
     pub fn pdf_li(&self, p: Vec3, wi: Vec3, y: Vec3, n_y: Vec3) -> f32 {
         match self {
             Light::Area(l) => l.pdf_li(p, y, n_y),
-            Light::Point(_) | Light::Spot(_) | Light::Directional(_) => 0.0,
+            Light::Point(_) | Light::Spot(_) | Light::Projector(_) | Light::Directional(_) => 0.0,
             Light::Background(l) => l.pdf_li(wi),
             Light::EnvMap(l) => l.pdf_li(wi),
         }
     }
 
     pub fn is_delta(&self) -> bool {
-        matches!(self, Light::Point(_) | Light::Spot(_) | Light::Directional(_))
+        matches!(self, Light::Point(_) | Light::Spot(_) | Light::Projector(_) | Light::Directional(_))
     }
 
     /// Total emitted power (flux), used by the power light selector. For the background it is
@@ -106,6 +110,7 @@ impl Light {
             Light::Area(l) => l.power(),
             Light::Point(l) => l.power(),
             Light::Spot(l) => l.power(),
+            Light::Projector(l) => l.power(),
             Light::Directional(l) => l.power(),
             Light::Background(l) => l.power(scene_radius),
             Light::EnvMap(l) => l.power(scene_radius),

@@ -17,18 +17,27 @@
 //! direction = [0, -1, 0]
 //! intensity = 20
 //! cutoff_angle = 25      # degrees; beam_width defaults to 3/4 of it
+//! # or placed by to_world (the light at its origin, shining along its +z), with a texture:
+//! # to_world = [{ translate = [0, 3, 0] }, { rotate = { axis = [1, 0, 0], angle = 90 } }]
+//! # texture = { type = "bitmap", file = "slide.png" }
 //! ```
 
 use super::point::point_sample;
 use super::LightSample;
-use crate::math::{Frame, Rgb, Vec3};
+use crate::math::{Frame, Rgb, Vec2, Vec3};
+use crate::texture::Texture;
 
 #[derive(Clone, Debug)]
 pub struct SpotLight {
     pub position: Vec3,
-    /// The beam's frame: `n` is its axis.
+    /// The beam's frame: `n` is its axis; `s` and `t` orient a texture.
     pub frame: Frame,
     pub intensity: Rgb,
+    /// A texture projected by the beam (Mitsuba's `texture`): the intensity towards the
+    /// local direction `d` is multiplied by its colour at
+    /// `(½ + ½ d.x / (d.z tan cutoff), ½ + ½ d.y / (d.z tan cutoff))`, the square inscribed
+    /// in the cutoff cone.
+    pub texture: Option<Texture>,
     /// The cutoff and beam angles in radians (`beam ≤ cutoff`), and their cosines.
     pub cutoff: f32,
     pub beam: f32,
@@ -38,9 +47,14 @@ pub struct SpotLight {
 
 impl SpotLight {
     pub fn new(position: Vec3, direction: Vec3, intensity: Rgb, cutoff_deg: f32, beam_deg: f32) -> SpotLight {
+        SpotLight::oriented(position, Frame::from_normal(direction.normalize()), intensity, cutoff_deg, beam_deg)
+    }
+
+    /// A spot at `position` shining along `frame.n`, a texture (if one is set) oriented by
+    /// `frame.s` and `frame.t`.
+    pub fn oriented(position: Vec3, frame: Frame, intensity: Rgb, cutoff_deg: f32, beam_deg: f32) -> SpotLight {
         let (cutoff, beam) = (cutoff_deg.to_radians(), beam_deg.to_radians());
-        let frame = Frame::from_normal(direction.normalize());
-        SpotLight { position, frame, intensity, cutoff, beam, cos_cutoff: cutoff.cos(), cos_beam: beam.cos() }
+        SpotLight { position, frame, intensity, texture: None, cutoff, beam, cos_cutoff: cutoff.cos(), cos_beam: beam.cos() }
     }
 
     /// The fraction of the axis intensity sent along the unit direction `d` (world).
@@ -65,12 +79,19 @@ impl SpotLight {
             return None;
         }
         ls.li *= falloff;
+        if let Some(t) = &self.texture {
+            let d = self.frame.to_local(-ls.wi);
+            let k = 0.5 / (d.z * self.cutoff.tan());
+            ls.li *= t.eval(Vec2::new(0.5 + d.x * k, 0.5 + d.y * k));
+        }
         Some(ls)
     }
 
-    /// Flux `∫ I(θ) dω = 2π I (1 - cos beam + ∫_beam^cutoff ramp(θ) sin θ dθ)`.
+    /// Flux `∫ I(θ) dω = 2π I (1 - cos beam + ∫_beam^cutoff ramp(θ) sin θ dθ)` (with a
+    /// texture, times its mean: an estimate, which only the choice of lights by power uses).
     pub fn power(&self) -> f32 {
-        2.0 * std::f32::consts::PI * self.intensity.mean() * ((1.0 - self.beam.cos()) + ramp_part(self.beam, self.cutoff))
+        let texture = self.texture.as_ref().map_or(1.0, |t| t.mean().mean());
+        2.0 * std::f32::consts::PI * self.intensity.mean() * texture * ((1.0 - self.beam.cos()) + ramp_part(self.beam, self.cutoff))
     }
 }
 

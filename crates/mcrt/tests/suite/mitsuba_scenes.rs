@@ -171,3 +171,8 @@ fn bump_maps_on_a_rectangle_a_sphere_a_uv_mesh_and_a_disk_match_mitsuba() {
 fn principled_metal_clearcoat_glass_sheen_and_a_thin_sheet_match_mitsuba() {
     check("principled");
 }
+
+#[test]
+fn projectors_by_fov_and_focal_length_and_a_textured_spot_match_mitsuba() {
+    check("projectors");
+}

@@ -11,15 +11,19 @@
 //! background = { type = "envmap", file = "sky.exr", scale = 1 }
 //! ```
 
-use super::param::{build_one, Args, Default::*, KindDef, Param, Ty, NON_NEGATIVE};
+use super::param::{build_one, Args, Default::*, KindDef, Param, Ty, NON_NEGATIVE, POSITIVE};
+use super::texture::{texture, TexCx};
 use super::MAX_RESOLUTION;
+use crate::camera::{focal_length_to_fov, FovAxis};
 use crate::error::Error;
-use crate::light::{ConstantBackground, DirectionalLight, EnvMap, Light, PointLight, SpotLight};
+use crate::light::{ConstantBackground, DirectionalLight, EnvMap, Light, PointLight, Projector, SpotLight};
+use crate::math::{Frame, Vec3};
 use crate::scene::desc::Object;
+use crate::texture::Texture;
 use std::path::PathBuf;
 
 /// Every kind of `[[lights]]` entry.
-pub const LIGHTS: &[KindDef<Light>] = &[
+pub const LIGHTS: &[KindDef<Light, TexCx>] = &[
     KindDef {
         name: "point",
         params: &[Param::new("position", Ty::Vec3, Required), Param::new("intensity", Ty::Rgb(None), Required)],
@@ -28,23 +32,57 @@ pub const LIGHTS: &[KindDef<Light>] = &[
     KindDef {
         name: "spot",
         params: &[
-            Param::new("position", Ty::Vec3, Required),
-            Param::new("direction", Ty::Vec3, Required),
+            Param::new("position", Ty::Vec3, Absent),
+            Param::new("direction", Ty::Vec3, Absent),
+            Param::new("to_world", Ty::Transform, Absent),
             Param::new("intensity", Ty::Rgb(None), Required),
             Param::new("cutoff_angle", Ty::Float(ANGLE), Num(20.0)),
             Param::new("beam_width", Ty::Float(ANGLE), Absent),
+            Param::new("texture", Ty::Tex(None), Absent),
         ],
-        build: |a, _| {
-            let direction = a.vec3("direction");
-            if direction.length_squared() == 0.0 {
-                return a.err("direction", "must not be the zero vector");
-            }
+        build: |a, cx| {
+            let (position, frame) = placed(a, true)?;
             let cutoff = a.float("cutoff_angle");
             let beam = if a.given("beam_width").is_some() { a.float("beam_width") } else { 0.75 * cutoff };
             if beam > cutoff {
                 return a.err("beam_width", format!("must be at most cutoff_angle ({cutoff}), got {beam}"));
             }
-            Ok(Light::Spot(SpotLight::new(a.vec3("position"), direction, a.rgb("intensity"), cutoff, beam)))
+            let mut spot = SpotLight::oriented(position, frame, a.rgb("intensity"), cutoff, beam);
+            spot.texture = a.object("texture").map(|o| texture(o, cx)).transpose()?;
+            Ok(Light::Spot(spot))
+        },
+    },
+    KindDef {
+        name: "projector",
+        params: &[
+            Param::new("to_world", Ty::Transform, Required),
+            Param::new("irradiance", Ty::Tex(None), Required),
+            Param::new("scale", Ty::Float(NON_NEGATIVE), Num(1.0)),
+            Param::new("fov", Ty::Float(ANGLE), Absent),
+            Param::new("fov_axis", Ty::Name(FovAxis::NAMES, "axis"), Name("x")),
+            Param::new("focal_length", Ty::Float(POSITIVE), Absent),
+        ],
+        build: |a, cx| {
+            let (position, frame) = placed(a, false)?;
+            let irradiance = match a.object("irradiance") {
+                Some(o) => texture(o, cx)?,
+                None => Texture::Constant(a.rgb("irradiance")),
+            };
+            // the image's shape gives the aspect, as a film's
+            let (w, h) = match &irradiance {
+                Texture::Bitmap(b) => (b.texels.width as u32, b.texels.height as u32),
+                _ => (1, 1),
+            };
+            let (fov, axis) = match (a.given("fov"), a.given("focal_length")) {
+                (Some(_), Some(_)) => return a.err("focal_length", "give fov or focal_length, not both"),
+                (Some(_), None) => (a.float("fov"), FovAxis::from_name(a.name("fov_axis")).unwrap_or_default()),
+                (None, f) => (focal_length_to_fov(if f.is_some() { a.float("focal_length") } else { 50.0 }), FovAxis::Diagonal),
+            };
+            let (tan_x, tan_y) = axis.tangents(fov, w, h);
+            if !(tan_x.is_finite() && tan_y.is_finite() && tan_x > 0.0 && tan_y > 0.0) {
+                return a.err("fov", "gives no field of view for this image");
+            }
+            Ok(Light::Projector(Projector { position, frame, irradiance, scale: a.float("scale"), tan_x, tan_y }))
         },
     },
     KindDef {
@@ -60,12 +98,41 @@ pub const LIGHTS: &[KindDef<Light>] = &[
     },
 ];
 
+/// Where a light sits and its axes: `to_world` (its origin, its local axes, `n` the local
+/// +z it shines along), or, when `direction_allowed`, `position` and `direction`.
+fn placed(a: &Args, direction_allowed: bool) -> Result<(Vec3, Frame), Error> {
+    if a.given("to_world").is_some() {
+        for k in ["position", "direction"] {
+            if direction_allowed && a.given(k).is_some() {
+                return a.err(k, "give `position` and `direction` or `to_world`, not both");
+            }
+        }
+        let t = a.transform("to_world");
+        let axis = |v: Vec3| t.vector(v).normalize();
+        let (s, tt, n) = (axis(Vec3::X), axis(Vec3::Y), axis(Vec3::Z));
+        if !(s.is_finite() && tt.is_finite() && n.is_finite()) {
+            return a.err("to_world", "must keep the light's axes (no zero scale)");
+        }
+        // orthonormal about the axis (a shear or unequal scale only tilts the image)
+        return Ok((t.point(Vec3::ZERO), Frame::from_normal_tangent(n, s)));
+    }
+    let (Some(_), Some(_)) = (a.given("position"), a.given("direction")) else {
+        let missing = if a.given("position").is_none() { "position" } else { "direction" };
+        return a.err(missing, "a spot light needs `position` and `direction`, or `to_world`");
+    };
+    let direction = a.vec3("direction");
+    if direction.length_squared() == 0.0 {
+        return a.err("direction", "must not be the zero vector");
+    }
+    Ok((a.vec3("position"), Frame::from_normal(direction.normalize())))
+}
+
 /// A spot light's angles, in degrees.
 const ANGLE: super::param::Rule = super::param::Rule { ok: |x| x > 0.0 && x < 180.0, rule: "must be an angle in (0, 180) degrees" };
 
 /// The light `obj` describes.
-pub fn light(obj: &Object) -> Result<Light, Error> {
-    build_one(LIGHTS, obj, ("light", None, ""), &mut ())
+pub fn light(obj: &Object, cx: &mut TexCx) -> Result<Light, Error> {
+    build_one(LIGHTS, obj, ("light", None, ""), cx)
 }
 
 /// Where a background's files are, and the files read.

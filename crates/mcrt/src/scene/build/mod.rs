@@ -198,13 +198,12 @@ pub fn build(d: SceneDesc, src: &Source, opt: &LoadOptions) -> Result<Scene, Err
     if instances.len() > MAX_TRIANGLES {
         return Err(Error::Invalid(format!("the scene has more than {MAX_TRIANGLES} instances")));
     }
-    let Shapes { shapes, meshes, mut lights, geo, textures, .. } = b;
+    let Shapes { shapes, meshes, mut lights, geo, mut textures, .. } = b;
+    for l in &d.lights {
+        lights.push(light::light(l, &mut textures)?);
+    }
     let mut geo = geo;
     geo.files.extend(textures.files);
-
-    for l in &d.lights {
-        lights.push(light::light(l)?);
-    }
     let mut files = light::Files { dir: src.dir.clone(), read: std::mem::take(&mut geo.files) };
     let background = match &d.background {
         Some(b) => light::background(b, &mut files)?.map(|l| {

@@ -52,18 +52,10 @@ impl<'r> Mapper<'r> {
             }
             "spot" => {
                 let mut out = object("spot", p.here());
-                // the light sits at the origin of its to_world, shining along its +z
+                // the light sits at the origin of its to_world, shining along its +z (whose
+                // x and y orient a texture)
                 let (m, line) = p.transform("to_world")?.unwrap_or((super::super::props::IDENTITY, o.line));
-                out.params.push(Param {
-                    name: "position".into(),
-                    value: vec3(apply(&m, [0.0; 3], 1.0), line),
-                    origin: p.origin("to_world", line),
-                });
-                out.params.push(Param {
-                    name: "direction".into(),
-                    value: vec3(apply(&m, [0.0, 0.0, 1.0], 0.0), line),
-                    origin: p.origin("to_world", line),
-                });
+                out.params.push(Param { name: "to_world".into(), value: matrix_value(&m, line), origin: p.origin("to_world", line) });
                 match p.get("intensity") {
                     Some(n) => {
                         let v = p.value(n)?;
@@ -71,12 +63,24 @@ impl<'r> Mapper<'r> {
                     }
                     None => param(&mut out, "intensity", Value::Float(1.0)),
                 }
-                if let Some(n) = p.get("texture") {
-                    let line = n.line;
-                    return self.lenient_emitter(o, field, &format!("a textured spot light (line {line}) is not supported yet"));
-                }
+                self.pass_tex(&mut p, "texture", "texture", &mut out)?;
                 p.pass("cutoff_angle", "cutoff_angle", &mut out)?;
                 p.pass("beam_width", "beam_width", &mut out)?;
+                p.finish(self)?;
+                self.desc.lights.push(out);
+            }
+            "projector" => {
+                let mut out = object("projector", p.here());
+                let (m, line) = p.transform("to_world")?.unwrap_or((super::super::props::IDENTITY, o.line));
+                out.params.push(Param { name: "to_world".into(), value: matrix_value(&m, line), origin: p.origin("to_world", line) });
+                if p.get("irradiance").is_none() {
+                    return Err(p.err(o.line, "irradiance", "a projector needs an `irradiance` texture"));
+                }
+                self.pass_tex(&mut p, "irradiance", "irradiance", &mut out)?;
+                p.pass("scale", "scale", &mut out)?;
+                p.pass("fov", "fov", &mut out)?;
+                p.pass("fov_axis", "fov_axis", &mut out)?;
+                super::sensor::focal_length(&mut p, &mut out)?;
                 p.finish(self)?;
                 self.desc.lights.push(out);
             }
@@ -141,7 +145,7 @@ impl<'r> Mapper<'r> {
             k => self.lenient_emitter(
                 o,
                 field,
-                &format!("emitter `{k}` is not supported yet; supported: point, spot, directional, constant, envmap, and area on shapes"),
+                &format!("emitter `{k}` is not supported yet; supported: point, spot, projector, directional, constant, envmap, and area on shapes"),
             )?,
         }
         Ok(())

@@ -19,26 +19,7 @@ impl<'r> Mapper<'r> {
         if o.kind != "orthographic" {
             p.pass("fov", "fov", &mut cam)?;
             p.pass("fov_axis", "fov_axis", &mut cam)?;
-            // Mitsuba writes it as a string with its unit ("35mm") or as a number
-            match p.get("focal_length") {
-                None => {}
-                Some(n) => {
-                    let mm = match &n.prop {
-                        Prop::Str(s) => s.trim().trim_end_matches("mm").trim().parse::<f64>().ok(),
-                        Prop::Float(x) => Some(*x),
-                        Prop::Int(i) => Some(*i as f64),
-                        _ => None,
-                    };
-                    let Some(mm) = mm else {
-                        return Err(p.err(n.line, "focal_length", "expected a length in millimetres such as \"50mm\""));
-                    };
-                    cam.params.push(Param {
-                        name: "focal_length".into(),
-                        value: Value::Float(mm),
-                        origin: p.origin("focal_length", n.line),
-                    });
-                }
-            }
+            focal_length(&mut p, &mut cam)?;
             p.pass("principal_point_offset_x", "principal_point_offset_x", &mut cam)?;
             p.pass("principal_point_offset_y", "principal_point_offset_y", &mut cam)?;
         }
@@ -184,4 +165,21 @@ impl<'r> Mapper<'r> {
         p.finish(self)?;
         Ok(s)
     }
+}
+
+/// `focal_length`, which Mitsuba writes as a string with its unit ("35mm") or as a number,
+/// as a number of millimetres (a camera's, a projector's).
+pub(super) fn focal_length(p: &mut Props, out: &mut Object) -> Result<(), Error> {
+    let Some(n) = p.get("focal_length") else { return Ok(()) };
+    let mm = match &n.prop {
+        Prop::Str(s) => s.trim().trim_end_matches("mm").trim().parse::<f64>().ok(),
+        Prop::Float(x) => Some(*x),
+        Prop::Int(i) => Some(*i as f64),
+        _ => None,
+    };
+    let Some(mm) = mm else {
+        return Err(p.err(n.line, "focal_length", "expected a length in millimetres such as \"50mm\""));
+    };
+    out.params.push(Param { name: "focal_length".into(), value: Value::Float(mm), origin: p.origin("focal_length", n.line) });
+    Ok(())
 }
