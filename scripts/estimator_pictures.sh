@@ -52,4 +52,7 @@ rs cornell-small-light small-light-nee --spp 32 -i path:lighting=nee
 for l in implicit nee mis; do
     rs materials materials-$l --spp 32 -i path:lighting=$l
 done
+for l in implicit nee mis; do
+    rs room room-$l --spp 16 -i path:lighting=$l
+done
 fi
