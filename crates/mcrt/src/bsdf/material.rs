@@ -130,6 +130,18 @@ pub struct Material {
     pub normal_map: Option<Box<NormalMap>>,
 }
 
+impl Blend {
+    /// The material the blend's choice `u` takes at `uv` (module docs), for a viewer on the
+    /// side `wo_z` of the surface as already turned (`flip`).
+    #[inline(never)]
+    fn choose(&self, uv: Vec2, wo_z: f32, u: f32, flip: bool) -> (&Material, bool) {
+        let w = self.weight.eval_1(uv).clamp(0.0, 1.0);
+        let (next, u) = if u < w { (&self.second, u / w) } else { (&self.first, (u - w) / (1.0 - w)) };
+        let (leaf, again) = next.facing(uv, wo_z, u.min(ONE_BELOW));
+        (leaf, flip != again)
+    }
+}
+
 impl Material {
     /// A material without textures.
     pub fn constant(bsdf: Bsdf) -> Material {
@@ -153,7 +165,7 @@ impl Material {
     /// The material that scatters at `uv` for a viewer on the side `wo_z` gives, and whether
     /// the surface must be turned over for it: the material itself, its back, or the one
     /// of a blend that `u ∈ [0, 1)` chooses.
-    #[inline]
+    #[inline(always)]
     pub fn facing(&self, uv: Vec2, wo_z: f32, u: f32) -> (&Material, bool) {
         let behind = wo_z < 0.0;
         let (m, flip) = match &self.sides {
@@ -161,12 +173,10 @@ impl Material {
             Sides::Back(back) if behind => (&**back, true),
             _ => (self, false),
         };
-        let Some(b) = &m.blend else { return (m, flip) };
-        let w = b.weight.eval_1(uv).clamp(0.0, 1.0);
-        let (next, u) = if u < w { (&b.second, u / w) } else { (&b.first, (u - w) / (1.0 - w)) };
-        // once turned over, the viewer is in front of the surface
-        let (leaf, again) = next.facing(uv, if flip { -wo_z } else { wo_z }, u.min(ONE_BELOW));
-        (leaf, flip != again)
+        match &m.blend {
+            None => (m, flip),
+            Some(b) => b.choose(uv, if flip { -wo_z } else { wo_z }, u, flip),
+        }
     }
 
     /// The materials a blend may choose at `uv` for a viewer on the side `wo_z`, with their
@@ -184,6 +194,13 @@ impl Material {
         let z = if flip { -wo_z } else { wo_z };
         let scaled = |m: &Material, p: f32| m.choices(uv, z).into_iter().map(move |(q, bsdf, f)| (p * q, bsdf, flip != f));
         scaled(&b.first, 1.0 - w).chain(scaled(&b.second, w)).filter(|c| c.0 > 0.0).collect()
+    }
+
+    /// Whether the material is a blend on either side (so that choosing its BSDF takes a
+    /// random number).
+    #[inline]
+    pub fn blends(&self) -> bool {
+        self.blend.is_some() || matches!(&self.sides, Sides::Back(b) if b.blend.is_some())
     }
 
     /// The probability that a ray stops at `uv` (1 for an opaque material).

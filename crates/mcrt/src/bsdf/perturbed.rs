@@ -80,7 +80,6 @@ impl NormalMap {
             m = Vec3::new(-m.x, -m.y, m.z);
         }
         let m = m.try_normalize().unwrap_or(Vec3::Z);
-        let s = (Vec3::X - m * m.x).try_normalize().unwrap_or(Vec3::Y);
         let alpha2 = if self.use_shadowing_function {
             let z2 = m.z * m.z;
             if z2 > 0.0 {
@@ -91,19 +90,29 @@ impl NormalMap {
         } else {
             0.0
         };
-        Tilt { frame: Frame { s, t: m.cross(s), n: m }, alpha2 }
+        Tilt { normal: [m.x, m.y, m.z], alpha2 }
     }
 }
 
-/// A tilted shading frame, in the coordinates of the old one, and its shadowing.
+/// A tilted shading frame, in the coordinates of the old one, and its shadowing: kept as
+/// its normal (16 bytes, since every hit's BSDF carries the field), the frame built when
+/// used.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Tilt {
-    pub frame: Frame,
+    pub normal: [f32; 3],
     /// `α²` of the shadow-terminator term (0: no shadowing).
     pub alpha2: f32,
 }
 
 impl Tilt {
+    /// The tilted frame: `s' = normalize(x - m m.x)`, `t' = m × s'`, `n' = m`.
+    #[inline]
+    pub fn frame(&self) -> Frame {
+        let m = Vec3::from(self.normal);
+        let s = (Vec3::X - m * m.x).try_normalize().unwrap_or(Vec3::Y);
+        Frame { s, t: m.cross(s), n: m }
+    }
+
     /// The shadow-terminator factor for the light direction `wi` (old frame).
     #[inline]
     fn shadowing(&self, wi: Vec3) -> f32 {
@@ -149,37 +158,26 @@ impl SurfaceBsdf {
 impl BsdfModel for SurfaceBsdf {
     #[inline(always)]
     fn eval(&self, wo: Vec3, wi: Vec3) -> Rgb {
-        let Some(t) = &self.tilt else { return self.bsdf.eval(wo, wi) };
-        let (wo_t, wi_t) = (t.frame.to_local(wo), t.frame.to_local(wi));
-        if wi.z * wi_t.z <= 0.0 {
-            return Rgb::BLACK;
+        match &self.tilt {
+            None => self.bsdf.eval(wo, wi),
+            Some(t) => tilted_eval(&self.bsdf, t, wo, wi),
         }
-        self.bsdf.eval(wo_t, wi_t) * (wi_t.z.abs() / wi.z.abs() * t.shadowing(wi))
     }
 
     #[inline(always)]
     fn sample(&self, wo: Vec3, u_lobe: f32, u: Vec2) -> Option<BsdfSample> {
-        let Some(t) = &self.tilt else { return self.bsdf.sample(wo, u_lobe, u) };
-        let mut s = self.bsdf.sample(t.frame.to_local(wo), u_lobe, u)?;
-        let wi = t.frame.to_world(s.wi);
-        if wi.z * s.wi.z <= 0.0 {
-            return None;
+        match &self.tilt {
+            None => self.bsdf.sample(wo, u_lobe, u),
+            Some(t) => tilted_sample(&self.bsdf, t, wo, u_lobe, u),
         }
-        let g = t.shadowing(wi);
-        s.f *= s.wi.z.abs() / wi.z.abs() * g;
-        s.weight *= g;
-        s.wi = wi;
-        Some(s)
     }
 
     #[inline(always)]
     fn pdf(&self, wo: Vec3, wi: Vec3) -> f32 {
-        let Some(t) = &self.tilt else { return self.bsdf.pdf(wo, wi) };
-        let wi_t = t.frame.to_local(wi);
-        if wi.z * wi_t.z <= 0.0 {
-            return 0.0;
+        match &self.tilt {
+            None => self.bsdf.pdf(wo, wi),
+            Some(t) => tilted_pdf(&self.bsdf, t, wo, wi),
         }
-        self.bsdf.pdf(t.frame.to_local(wo), wi_t)
     }
 
     /// The nested model's albedo in the tilted frame: an upper bound, since the shadowing
@@ -188,7 +186,7 @@ impl BsdfModel for SurfaceBsdf {
     fn albedo(&self, wo: Vec3) -> Rgb {
         match &self.tilt {
             None => self.bsdf.albedo(wo),
-            Some(t) => self.bsdf.albedo(t.frame.to_local(wo)),
+            Some(t) => self.bsdf.albedo(t.frame().to_local(wo)),
         }
     }
 
@@ -196,6 +194,44 @@ impl BsdfModel for SurfaceBsdf {
     fn is_delta(&self) -> bool {
         self.bsdf.is_delta()
     }
+}
+
+// The tilted paths, out of line: the untilted ones, which every other material takes, stay
+// small where the integrators inline them.
+
+#[inline(never)]
+fn tilted_eval(bsdf: &Bsdf, t: &Tilt, wo: Vec3, wi: Vec3) -> Rgb {
+    let f = t.frame();
+    let (wo_t, wi_t) = (f.to_local(wo), f.to_local(wi));
+    if wi.z * wi_t.z <= 0.0 {
+        return Rgb::BLACK;
+    }
+    bsdf.eval(wo_t, wi_t) * (wi_t.z.abs() / wi.z.abs() * t.shadowing(wi))
+}
+
+#[inline(never)]
+fn tilted_sample(bsdf: &Bsdf, t: &Tilt, wo: Vec3, u_lobe: f32, u: Vec2) -> Option<BsdfSample> {
+    let f = t.frame();
+    let mut s = bsdf.sample(f.to_local(wo), u_lobe, u)?;
+    let wi = f.to_world(s.wi);
+    if wi.z * s.wi.z <= 0.0 {
+        return None;
+    }
+    let g = t.shadowing(wi);
+    s.f *= s.wi.z.abs() / wi.z.abs() * g;
+    s.weight *= g;
+    s.wi = wi;
+    Some(s)
+}
+
+#[inline(never)]
+fn tilted_pdf(bsdf: &Bsdf, t: &Tilt, wo: Vec3, wi: Vec3) -> f32 {
+    let f = t.frame();
+    let wi_t = f.to_local(wi);
+    if wi.z * wi_t.z <= 0.0 {
+        return 0.0;
+    }
+    bsdf.pdf(f.to_local(wo), wi_t)
 }
 
 #[cfg(test)]
@@ -244,7 +280,7 @@ mod tests {
             }
         }
         let flat = map(Rgb::new(0.5, 0.5, 1.0), true).frame_at(Vec3::Z);
-        assert!((flat.frame.n - Vec3::Z).length() < 1e-6 && flat.alpha2 == 0.0);
+        assert!((flat.frame().n - Vec3::Z).length() < 1e-6 && flat.alpha2 == 0.0);
     }
 
     #[test]

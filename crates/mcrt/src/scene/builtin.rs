@@ -32,7 +32,10 @@ pub const BUILTINS: &[Builtin] = &[
         "materials",
         "one sphere per BSDF: diffuse, phong, mirror, metals smooth and rough, glass smooth and frosted, plastics, a thin film"
     ),
-    builtin!("room", "a textured room: tiled floor, striped walls (a blend), a table, principled, metal and glass, a mirror, a cut-out plant"),
+    builtin!(
+        "room",
+        "a textured room: tiled floor, striped walls (a blend), a table, principled, metal and glass, a mirror, a cut-out plant"
+    ),
 ];
 
 pub fn find(name: &str) -> Option<&'static Builtin> {

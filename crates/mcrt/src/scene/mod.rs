@@ -131,7 +131,8 @@ impl Scene {
     #[inline]
     pub fn bsdf(&self, si: &SurfaceInteraction) -> Bsdf {
         let material = &self.materials[self.shapes[si.shape as usize].material as usize];
-        material.bsdf_facing(si.uv, 1.0, choice(si.p, si.frame.n)).0
+        let u = if material.blends() { choice(si.p, si.frame.n) } else { 0.0 };
+        material.bsdf_facing(si.uv, 1.0, u).0
     }
 
     /// The BSDF at a hit for a viewer in the direction `wo_world`, and that direction in the
@@ -142,25 +143,34 @@ impl Scene {
     ///
     /// A normal-mapped material's BSDF carries the tilt of its frame at the point (in the
     /// coordinates of `si.frame`, which stays the surface's).
-    #[inline]
+    #[inline(always)]
     pub fn scattering(&self, si: &mut SurfaceInteraction, wo_world: Vec3) -> (SurfaceBsdf, Vec3) {
         let material = &self.materials[self.shapes[si.shape as usize].material as usize];
         let mut wo = si.frame.to_local(wo_world);
-        let (leaf, flip) = material.facing(si.uv, wo.z, choice(si.p, wo_world));
-        let surface = *si;
+        // the hash only where a blend has a choice to make
+        let u = if material.blends() { choice(si.p, wo_world) } else { 0.0 };
+        let (leaf, flip) = material.facing(si.uv, wo.z, u);
         if flip {
-            si.frame.n = -si.frame.n;
             wo.z = -wo.z;
         }
-        // a bump map's tangents and geometric normal, in the frame before any turn (as
-        // Mitsuba's twosided hands its nested BSDF the surface unchanged)
-        let tangents = || {
-            let (du, dv) = self.dp_duv(&surface);
-            let f = surface.frame;
-            (f.to_local(du), f.to_local(dv), f.to_local(surface.ng))
-        };
-        let tilt = leaf.normal_map.as_ref().map(|n| n.tilt_at(si.uv, wo, tangents));
+        let tilt = leaf.normal_map.as_ref().map(|n| self.tilt(n, si, wo));
+        if flip {
+            si.frame.n = -si.frame.n;
+        }
         (SurfaceBsdf { bsdf: leaf.bsdf_at(si.uv), tilt }, wo)
+    }
+
+    /// The tilt of a normal or bump map at the hit `si` (its frame not yet turned over) for
+    /// a viewer in the direction `wo` of the frame the BSDF sees. A bump map's tangents and
+    /// geometric normal are taken in the frame before any turn, as Mitsuba's `twosided`
+    /// hands its nested BSDF the surface unchanged.
+    #[inline(never)]
+    fn tilt(&self, map: &crate::bsdf::NormalMap, si: &SurfaceInteraction, wo: Vec3) -> crate::bsdf::Tilt {
+        map.tilt_at(si.uv, wo, || {
+            let (du, dv) = self.dp_duv(si);
+            let f = si.frame;
+            (f.to_local(du), f.to_local(dv), f.to_local(si.ng))
+        })
     }
 
     /// The derivatives `dp/du` and `dp/dv` of the surface point along its texture
@@ -213,9 +223,16 @@ impl Scene {
     #[inline(always)]
     pub fn occluded(&self, ray: &Ray) -> bool {
         if self.masked {
-            return self.intersect(ray).is_some();
+            return self.occluded_through_masks(ray);
         }
         self.accel.occluded(ray) || self.instances.as_ref().is_some_and(|i| i.occluded(ray))
+    }
+
+    /// [`Scene::occluded`] where surfaces may let rays through: the first surface that
+    /// stops the ray, if any (out of line, so that the opaque test stays small).
+    #[inline(never)]
+    fn occluded_through_masks(&self, ray: &Ray) -> bool {
+        self.intersect(ray).is_some()
     }
 
     /// The shadow ray from `si` towards `wi`, to the light point `p` with normal `n` (zero for
