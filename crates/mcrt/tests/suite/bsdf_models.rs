@@ -679,16 +679,7 @@ fn rough_dielectric_samples_are_consistent() {
         assert!(reflected > 0 && (refracted > 0 || wo.z < 0.0), "{name}, wo = {wo}: {reflected} reflected, {refracted} refracted");
         let total = band_integral(&|wi| bsdf.pdf(wo, to_vec3(wi)) as f64, -1.0, 1.0);
         assert!(total <= 1.0 + 1e-3, "{name}, wo = {wo}: ∫ pdf = {total}");
-        let m = mean_weight(&bsdf, wo, 100_000, 700, true);
-        let albedo = bsdf.albedo(wo);
-        for (c, mc) in m.iter().enumerate() {
-            assert!(
-                mc.mean() <= albedo[c] as f64 + Z_ENERGY * mc.std_error() + 1e-6,
-                "{name}, wo = {wo}: mean weight {} above {}",
-                mc.mean(),
-                albedo[c]
-            );
-        }
+        weight_within_albedo(&name, &bsdf, wo, 700);
     }
 }
 
@@ -858,16 +849,7 @@ fn principled_samples_are_consistent() {
         let total = band_integral(&|wi| bsdf.pdf(wo, to_vec3(wi)) as f64, -1.0, 0.0)
             + band_integral(&|wi| bsdf.pdf(wo, to_vec3(wi)) as f64, 0.0, 1.0);
         assert!(total <= 1.0 + 1e-3, "{name}, wo = {wo}: ∫ pdf = {total}");
-        let m = mean_weight(&bsdf, wo, 100_000, 800, true);
-        let albedo = bsdf.albedo(wo);
-        for (c, mc) in m.iter().enumerate() {
-            assert!(
-                mc.mean() <= albedo[c] as f64 + Z_ENERGY * mc.std_error() + 1e-6,
-                "{name}, wo = {wo}: mean weight {} above the albedo {}",
-                mc.mean(),
-                albedo[c]
-            );
-        }
+        weight_within_albedo(&name, &bsdf, wo, 800);
     }
 }
 
@@ -1212,5 +1194,20 @@ fn scene_material_errors() {
             Ok(_) => panic!("accepted:\n{m}"),
             Err(e) => assert!(e.contains(want), "{m}:\n  got  {e}\n  want {want}"),
         }
+    }
+}
+
+/// The mean sample weight from `wo` (100,000 samples, stream `seed`) stays within the
+/// model's albedo bound, per channel, up to `Z_ENERGY` standard errors.
+fn weight_within_albedo(name: &str, bsdf: &Bsdf, wo: Vec3, seed: u64) {
+    let m = mean_weight(bsdf, wo, 100_000, seed, true);
+    let albedo = bsdf.albedo(wo);
+    for (c, mc) in m.iter().enumerate() {
+        assert!(
+            mc.mean() <= albedo[c] as f64 + Z_ENERGY * mc.std_error() + 1e-6,
+            "{name}, wo = {wo}: mean weight {} above the albedo {}",
+            mc.mean(),
+            albedo[c]
+        );
     }
 }
