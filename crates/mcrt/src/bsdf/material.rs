@@ -246,9 +246,19 @@ impl Material {
         own || matches!(&self.sides, Sides::Back(b) if b.needs_tangent_frame())
     }
 
-    /// The BSDF at a point with texture coordinates `uv`.
-    #[inline]
+    /// The BSDF at a point with texture coordinates `uv`. (The untextured case inlined: it
+    /// is a copy into the caller's slot.)
+    #[inline(always)]
     pub fn bsdf_at(&self, uv: Vec2) -> Bsdf {
+        if self.textures.is_empty() {
+            self.bsdf
+        } else {
+            self.textured_bsdf_at(uv)
+        }
+    }
+
+    #[inline(never)]
+    fn textured_bsdf_at(&self, uv: Vec2) -> Bsdf {
         let mut b = self.bsdf;
         for (slot, t) in &self.textures {
             slot.apply(&mut b, t, uv);

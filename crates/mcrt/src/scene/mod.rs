@@ -252,20 +252,22 @@ impl Scene {
     /// loops are the only callers, and a call here measurably costs.)
     #[inline(always)]
     pub fn intersect(&self, ray: &Ray) -> Option<SurfaceInteraction> {
-        let si = self.intersect_surface(ray)?;
-        if !self.masked {
-            return Some(si);
+        // the hit is built in place where nothing is masked
+        if self.masked {
+            self.through_masks(ray)
+        } else {
+            self.intersect_surface(ray)
         }
-        self.through_masks(ray, si)
     }
 
-    /// Past the surfaces that let `ray` through, from its first hit `si`: a ray stops at a
+    /// The closest surface along `ray` that stops it, past those that let it through: a ray stops at a
     /// point with the probability of its material's opacity there, decided by a hash of the
     /// ray and the point (so the image stays a function of the seed alone); otherwise it
     /// goes on unchanged from just behind the surface. The hit returned keeps `t` along
     /// `ray`.
     #[inline(never)]
-    fn through_masks(&self, ray: &Ray, mut si: SurfaceInteraction) -> Option<SurfaceInteraction> {
+    fn through_masks(&self, ray: &Ray) -> Option<SurfaceInteraction> {
+        let mut si = self.intersect_surface(ray)?;
         let mut rest = *ray;
         let mut t0 = 0.0f32;
         // beyond this many layers the ray stops at the next one (against endless loops on
