@@ -32,6 +32,7 @@
 //! beta = 2.0
 //! mis = "multi"           # multi | one
 //! light_selection = "uniform"
+//! light_candidates = 1    # > 1: resampled light samples (lighting::estimate_light)
 //! ```
 
 use super::lighting::{self, LightEstimate};
@@ -80,6 +81,9 @@ pub struct DirectOptions {
     pub beta: f32,
     pub mis: MisModel,
     pub light_selection: LightSelection,
+    /// Candidates per light sample, resampled by their contribution (1: none; see
+    /// [`lighting::estimate_light`]).
+    pub light_candidates: u32,
     pub hide_emitters: bool,
 }
 
@@ -93,6 +97,7 @@ impl Default for DirectOptions {
             beta: 2.0,
             mis: MisModel::Multi,
             light_selection: LightSelection::Uniform,
+            light_candidates: 1,
             hide_emitters: false,
         }
     }
@@ -219,6 +224,7 @@ impl DirectIntegrator {
         if !(opt.beta.is_finite() && opt.beta > 0.0) {
             return Err(spec.invalid("beta", format!("must be a positive number, got {}", opt.beta)));
         }
+        lighting::check_candidates(opt.light_candidates, spec)?;
         Ok(DirectIntegrator { opt })
     }
 
@@ -248,7 +254,8 @@ impl DirectIntegrator {
     ) -> Option<LightEstimate> {
         // unweighted: the estimator applies its MIS weight to the contribution
         let no_mis = |_, _| 1.0;
-        lighting::estimate_light(scene, si, bsdf, wo, self.opt.light_selection, sampler, no_mis, Some(stats)).map(|(est, _)| est)
+        lighting::estimate_light(scene, si, bsdf, wo, self.opt.light_selection, self.opt.light_candidates, sampler, no_mis, Some(stats))
+            .map(|(est, _)| est)
     }
 
     /// A directional sample (uniform, cosine or BSDF) and the emission it finds; `None` when

@@ -119,7 +119,9 @@ impl DistributionIntegrator {
         if !delta {
             sampler.start_vertex(vertex);
             let no_mis = |_, _| 1.0;
-            if let Some((est, _)) = lighting::estimate_light(scene, &si, bsdf, wo, self.opt.light_selection, sampler, no_mis, Some(stats)) {
+            if let Some((est, _)) =
+                lighting::estimate_light(scene, &si, bsdf, wo, self.opt.light_selection, 1, sampler, no_mis, Some(stats))
+            {
                 l += est.contribution;
             }
         }

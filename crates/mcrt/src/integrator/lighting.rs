@@ -103,6 +103,17 @@ pub struct LightEstimate {
 ///   also for a zero BSDF or an occluded light.
 ///
 /// `None` when no light sample was drawn.
+///
+/// With `candidates` = M > 1 the sample is chosen by resampled importance sampling (Talbot
+/// et al. 2005): M candidates are drawn as above, each weighed by `w_j = p̂(y_j) / p(y_j)`
+/// with `p̂` the mean of `f · Li · |cos θ|` (the unshadowed contribution), one is kept with
+/// probability `w_j / Σ w`, and `1 / p` becomes `Σ w / (M p̂(y))`. Each candidate alone is
+/// distributed as the light sample of `M = 1`, which is all the estimate's expectation
+/// needs, so the candidates are one pattern's point shifted by a rank-1 lattice, and the
+/// choice among them takes the strategy slot's number. The shadow ray is traced for the
+/// kept sample only. `light_pdf` stays the density of the light technique without
+/// resampling, and the MIS weights of both techniques are computed from it: they still sum
+/// to 1 at every direction, so the combination stays unbiased.
 #[inline(always)]
 #[allow(clippy::too_many_arguments)]
 pub fn estimate_light(
@@ -111,13 +122,20 @@ pub fn estimate_light(
     bsdf: &SurfaceBsdf,
     wo: Vec3,
     how: LightSelection,
+    candidates: u32,
     sampler: &mut Sampler,
     mis_weight: impl FnOnce(f32, f32) -> f32,
     shadow_ray: Option<&mut TraceStats>,
 ) -> Option<(LightEstimate, DirectSample)> {
-    let ds = sample_light(scene, si, how, sampler.get_2d(Dim::Light))?;
-    let wi = si.frame.to_local(ds.wi);
-    let f = bsdf.eval(wo, wi);
+    let u = sampler.get_2d(Dim::Light);
+    // `denominator`: the light sample's density, or what resampling puts in its place
+    let (ds, wi, f, denominator) = if candidates > 1 {
+        resample_light(scene, si, bsdf, wo, how, candidates, u, sampler.get_1d(Dim::Strategy))?
+    } else {
+        let ds = sample_light(scene, si, how, u)?;
+        let wi = si.frame.to_local(ds.wi);
+        (ds, wi, bsdf.eval(wo, wi), ds.pdf)
+    };
     let mut est = LightEstimate { contribution: Rgb::BLACK, mis_weight: 0.0, light_pdf: ds.pdf, bsdf_pdf: 0.0, is_delta: ds.is_delta };
     if let Some(stats) = shadow_ray {
         if f.is_black() || !unoccluded(scene, si, &ds, stats) {
@@ -133,9 +151,78 @@ pub fn estimate_light(
         mis_weight(ds.pdf, est.bsdf_pdf)
     };
     est.mis_weight = w;
-    est.contribution = f * ds.li * (wi.z.abs() * w / ds.pdf);
+    est.contribution = f * ds.li * (wi.z.abs() * w / denominator);
     Some((est, ds))
 }
+
+/// The most candidates a light sample may resample.
+pub const MAX_CANDIDATES: u32 = 64;
+
+/// `light_candidates` must be 1 to [`MAX_CANDIDATES`].
+pub fn check_candidates(candidates: u32, spec: &super::IntegratorSpec) -> Result<(), crate::error::Error> {
+    if candidates == 0 || candidates > MAX_CANDIDATES {
+        return Err(spec.invalid("light_candidates", format!("must be 1 to {MAX_CANDIDATES}, got {candidates}")));
+    }
+    Ok(())
+}
+
+/// The step between resampling candidates: the generator of the 2D Kronecker lattice of the
+/// plastic number (`1/φ₂`, `1/φ₂²`), whose first points are well spread for any count.
+const CANDIDATE_STEP: Vec2 = Vec2::new(0.754_877_7, 0.569_840_3);
+
+/// The resampled light sample of [`estimate_light`]: the kept sample, its local direction,
+/// the BSDF there and what replaces its density `p` (`M p̂ / Σ w`). A sample whose
+/// candidates all have a zero contribution is returned with a black BSDF value (so that no
+/// shadow ray is traced for it); `None` when no candidate was drawn.
+#[inline(never)]
+#[allow(clippy::too_many_arguments)]
+fn resample_light(
+    scene: &Scene,
+    si: &SurfaceInteraction,
+    bsdf: &SurfaceBsdf,
+    wo: Vec3,
+    how: LightSelection,
+    candidates: u32,
+    u: Vec2,
+    mut u_pick: f32,
+) -> Option<(DirectSample, Vec3, Rgb, f32)> {
+    let mut kept: Option<(DirectSample, Vec3, Rgb, f32)> = None;
+    let mut w_sum = 0.0f32;
+    for j in 0..candidates {
+        let o = CANDIDATE_STEP * j as f32;
+        let uj = Vec2::new((u.x + o.x).fract(), (u.y + o.y).fract());
+        let Some(ds) = sample_light(scene, si, how, uj) else { continue };
+        let wi = si.frame.to_local(ds.wi);
+        let f = bsdf.eval(wo, wi);
+        let target = (f * ds.li).mean() * wi.z.abs();
+        let w = if target > 0.0 { target / ds.pdf } else { 0.0 };
+        if !(w.is_finite() && w > 0.0) {
+            if kept.is_none() {
+                kept = Some((ds, wi, Rgb::BLACK, 0.0));
+            }
+            continue;
+        }
+        w_sum += w;
+        // keep candidate j with probability w / w_sum; the number is rescaled to stay
+        // uniform for the next decision
+        let p = w / w_sum;
+        if u_pick < p {
+            u_pick /= p;
+            kept = Some((ds, wi, f, target));
+        } else {
+            u_pick = (u_pick - p) / (1.0 - p);
+        }
+        u_pick = u_pick.min(ONE_BELOW);
+    }
+    let (ds, wi, f, target) = kept?;
+    if target <= 0.0 {
+        return Some((ds, wi, Rgb::BLACK, 1.0));
+    }
+    Some((ds, wi, f, candidates as f32 * target / w_sum))
+}
+
+/// The largest `f32` below 1.
+const ONE_BELOW: f32 = 1.0 - f32::EPSILON / 2.0;
 
 /// What a ray found where it ended: emitted radiance towards the ray's origin, and the
 /// light it belongs to (`None` for no emission).

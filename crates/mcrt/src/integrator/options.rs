@@ -77,6 +77,7 @@ impl IntegratorOptions for PathOptions {
             ("heuristic", OptionKind::name::<Heuristic>()),
             ("beta", OptionKind::Number),
             ("light_selection", OptionKind::name::<LightSelection>()),
+            ("light_candidates", OptionKind::Count),
             ("hide_emitters", OptionKind::Bool),
         ]
     }
@@ -90,6 +91,7 @@ impl IntegratorOptions for PathOptions {
             o.heuristic.name().into(),
             num(o.beta),
             o.light_selection.name().into(),
+            o.light_candidates.to_string(),
             o.hide_emitters.to_string(),
         ]
     }
@@ -105,6 +107,7 @@ impl IntegratorOptions for DirectOptions {
             ("beta", OptionKind::Number),
             ("mis", OptionKind::name::<MisModel>()),
             ("light_selection", OptionKind::name::<LightSelection>()),
+            ("light_candidates", OptionKind::Count),
             ("hide_emitters", OptionKind::Bool),
         ]
     }
@@ -118,6 +121,7 @@ impl IntegratorOptions for DirectOptions {
             num(o.beta),
             o.mis.name().into(),
             o.light_selection.name().into(),
+            o.light_candidates.to_string(),
             o.hide_emitters.to_string(),
         ]
     }
@@ -259,7 +263,8 @@ mod tests {
         let p = Integrator::from_spec(&spec("path", "lighting = \"nee\"\nbeta = 3")).unwrap().canonical();
         assert_eq!(
             p,
-            "path:beta=3.0,heuristic=power,hide_emitters=false,light_selection=uniform,lighting=nee,max_depth=-1,rr=throughput,rr_depth=5"
+            "path:beta=3.0,heuristic=power,hide_emitters=false,light_candidates=1,light_selection=uniform,lighting=nee,max_depth=-1,rr=throughput,\
+             rr_depth=5"
         );
         assert!(!p.contains('('), "not the Debug form: {p}");
     }
@@ -270,7 +275,7 @@ mod tests {
         assert_eq!(
             e("path", "foo = 1"),
             "test: foo: unknown field `foo`, expected one of `max_depth`, `rr_depth`, `lighting`, `rr`, `heuristic`, `beta`, \
-             `light_selection`, `hide_emitters`"
+             `light_selection`, `light_candidates`, `hide_emitters`"
         );
         assert_eq!(e("path", "lighting = \"bogus\""), "test: lighting: unknown value `bogus`; allowed: implicit, nee, mis");
         assert_eq!(

@@ -33,6 +33,7 @@
 //! heuristic = "power"    # average | balance | power | max
 //! beta = 2.0
 //! light_selection = "uniform"  # uniform | power
+//! light_candidates = 1   # > 1: resampled light samples (lighting::estimate_light)
 //! ```
 
 use super::{lighting, IntegratorSpec, NoObserver, PathObserver, TraceStats};
@@ -81,6 +82,9 @@ pub struct PathOptions {
     pub heuristic: Heuristic,
     pub beta: f32,
     pub light_selection: LightSelection,
+    /// Candidates per light sample, resampled by their contribution (1: none; see
+    /// [`lighting::estimate_light`]).
+    pub light_candidates: u32,
     /// Do not show emitters seen directly by the camera.
     pub hide_emitters: bool,
 }
@@ -95,6 +99,7 @@ impl Default for PathOptions {
             heuristic: Heuristic::Power,
             beta: 2.0,
             light_selection: LightSelection::Uniform,
+            light_candidates: 1,
             hide_emitters: false,
         }
     }
@@ -127,6 +132,7 @@ impl PathIntegrator {
         if !(opt.beta.is_finite() && opt.beta > 0.0) {
             return Err(spec.invalid("beta", format!("must be a positive number, got {}", opt.beta)));
         }
+        lighting::check_candidates(opt.light_candidates, spec)?;
         Ok(PathIntegrator { opt })
     }
 
@@ -175,7 +181,8 @@ impl PathIntegrator {
         // the MIS weight and the contribution come before the shadow ray: they do not depend
         // on it, and their arithmetic then overlaps with the traversal
         let mis = |p_light, p_bsdf| if o.lighting == Lighting::Nee { 1.0 } else { o.heuristic.weight2(p_light, p_bsdf, o.beta) };
-        let Some((est, ds)) = lighting::estimate_light(scene, si, bsdf, wo, o.light_selection, sampler, mis, None) else {
+        let Some((est, ds)) = lighting::estimate_light(scene, si, bsdf, wo, o.light_selection, o.light_candidates, sampler, mis, None)
+        else {
             obs.no_light_sample();
             return Rgb::BLACK;
         };

@@ -22,6 +22,11 @@ fn plane_scene(extra: &str, albedo: f64) -> mcrt::Scene {
 
 /// [`plane_scene`] on a `size` × `size` film.
 pub fn plane_scene_sized(extra: &str, albedo: f64, size: u32) -> mcrt::Scene {
+    plane_scene_of(&format!("type = \"diffuse\"\nreflectance = {albedo}"), extra, size)
+}
+
+/// [`plane_scene_sized`] with the plane's material given as the keys of its TOML table.
+fn plane_scene_of(material: &str, extra: &str, size: u32) -> mcrt::Scene {
     let (top, tables) = if extra.starts_with('[') { ("", extra) } else { (extra, "") };
     scene(&format!(
         r#"
@@ -35,8 +40,7 @@ fov = 0.01
 width = {size}
 height = {size}
 [materials.m]
-type = "diffuse"
-reflectance = {albedo}
+{material}
 [[shapes]]
 type = "rectangle"
 material = "m"
@@ -127,4 +131,60 @@ fn sphere_light_on_a_lambertian_plane() {
         ],
         1024,
     );
+}
+
+/// Two sphere lights of different size and radiance above a Lambertian plane: one straight
+/// above the point, one off to the side. A sphere wholly above the horizon gives
+/// `E = π L (r/D)² cos θ` (D the distance to its centre, θ the angle of the centre from the
+/// normal), so `L_o = ρ L (r/D)² cos θ` summed over both. Resampling the light samples
+/// (`light_candidates`) must keep every estimator unbiased: alone, in both MIS models, with
+/// several light samples and in the path tracer.
+#[test]
+fn resampled_light_samples_are_unbiased() {
+    let rho = 0.8;
+    let (l1, r1, d1) = (5.0, 0.1, 0.6);
+    let (l2, r2, x2, h2) = (40.0, 0.03, 0.5, 0.4);
+    let lights = format!(
+        "[[shapes]]\ntype = \"sphere\"\ncenter = [0, {d1}, 0]\nradius = {r1}\nemitter = {{ radiance = {l1} }}\n\
+         [[shapes]]\ntype = \"sphere\"\ncenter = [{x2}, {h2}, 0]\nradius = {r2}\nemitter = {{ radiance = {l2}, sampling = \"solid_angle\" }}"
+    );
+    let s = plane_scene(&lights, rho);
+    let dist2 = f64::hypot(x2, h2);
+    let lo = rho * l1 * r1 * r1 / (d1 * d1) + rho * l2 * (r2 / dist2).powi(2) * (h2 / dist2);
+    check(
+        &[
+            (&s, "direct:strategy=light,light_candidates=4", lo),
+            (&s, "direct:strategy=light,light_candidates=2,light_samples=3", lo),
+            (&s, "direct:strategy=mis,light_candidates=3,heuristic=power", lo),
+            (&s, "direct:strategy=mis,mis=one,light_candidates=4", lo),
+            (&s, "path:max_depth=2,light_candidates=4", lo),
+            (&s, "path:max_depth=2,light_candidates=4,lighting=nee", lo),
+        ],
+        1024,
+    );
+}
+
+/// The same two lights over a rough conductor, where the target of the resampling (the
+/// unshadowed contribution) differs from the light's own density by the glossy lobe: the
+/// resampled light estimate, the plain one and BSDF sampling must agree (two-sample z-tests
+/// on the image means, |z| below the Šidák bound for α = 1e-4 over the pairs), and
+/// resampling must lower the variance of the light technique where one light dominates the
+/// lobe (its standard error at most 0.7 of the plain one's: four candidates find the light
+/// in the lobe about four times as often).
+#[test]
+fn resampling_agrees_with_plain_sampling_on_a_glossy_plane() {
+    let lights = "[[shapes]]\ntype = \"sphere\"\ncenter = [0, 0.6, 0]\nradius = 0.1\nemitter = { radiance = 5 }\n\
+         [[shapes]]\ntype = \"sphere\"\ncenter = [0.5, 0.4, 0]\nradius = 0.03\nemitter = { radiance = 40 }\n\
+         [[shapes]]\ntype = \"sphere\"\ncenter = [-0.5, 0.4, 0.3]\nradius = 0.05\nemitter = { radiance = 20 }";
+    let s = plane_scene_of("type = \"roughconductor\"\nalpha = 0.15", lights, 8);
+    let run = |spec: &str, seed| mean_and_se(&render_film(&s, spec, 1024, seed));
+    let plain = run("direct:strategy=light", 31);
+    let resampled = run("direct:strategy=light,light_candidates=4", 32);
+    let bsdf = run("direct:strategy=bsdf", 33);
+    let z = z_sidak(1e-4, 2);
+    for (name, (m, se)) in [("resampled", resampled), ("bsdf", bsdf)] {
+        let zz = (m - plain.0) / (se * se + plain.1 * plain.1).sqrt();
+        assert!(zz.abs() < z, "{name}: mean {m} (se {se}) vs plain light sampling {} (se {}), z = {zz:.2}", plain.0, plain.1);
+    }
+    assert!(resampled.1 < 0.7 * plain.1, "resampling did not lower the error: se {} vs {}", resampled.1, plain.1);
 }

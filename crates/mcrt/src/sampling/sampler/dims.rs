@@ -13,7 +13,7 @@
 //! | 2 + 5 (v − 1) + 1 | BSDF lobe (drawn only for a BSDF with several) | 1 |
 //! | 2 + 5 (v − 1) + 2 | BSDF direction (also uniform and cosine directions) | 2 |
 //! | 2 + 5 (v − 1) + 3 | Russian roulette | 1 |
-//! | 2 + 5 (v − 1) + 4 | strategy of one-sample MIS | 1 |
+//! | 2 + 5 (v − 1) + 4 | strategy of one-sample MIS; the choice among resampled light candidates | 1 |
 //!
 //! Vertex v = 1 is where the camera ray ends. So a light sample of `direct` and of `path` at
 //! the first vertex read the same slots, a path that skips its roulette at a vertex does not
