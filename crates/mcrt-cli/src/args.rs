@@ -158,7 +158,7 @@ pub fn integrator_help() -> String {
         "Integrator and options, `name:key=value,…` (overrides the scene's `[integrator]` when the names agree; \
          docs/estimators.md explains each). \
          `path`: lighting={}, rr={}, rr_depth=K, max_depth=D (path segments including the camera ray: 1 = emitters only, \
-         2 = direct light, -1 = unlimited), heuristic={}, beta=B, light_selection={}, light_candidates=M (1-64), hide_emitters=true|false. \
+         2 = direct light, -1 = unlimited), heuristic={}, beta=B, light_selection={}, light_candidates=M (0 = one on each light, up to 64), hide_emitters=true|false. \
          `direct`: strategy={}, light_samples=N, bsdf_samples=M, heuristic=…, beta=B, mis={}, light_selection=…, light_candidates=M, hide_emitters=…. \
          `irradiance`: strategy={}, samples=N, light_selection=…. \
          `distribution`: branching=N, max_depth=D, min_contribution=C, light_selection=…",

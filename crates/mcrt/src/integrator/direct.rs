@@ -32,7 +32,7 @@
 //! beta = 2.0
 //! mis = "multi"           # multi | one
 //! light_selection = "uniform"
-//! light_candidates = 1    # > 1: resampled light samples (lighting::estimate_light)
+//! light_candidates = 1    # 0 or > 1: resampled light samples (lighting::estimate_light)
 //! ```
 
 use super::lighting::{self, LightEstimate};
@@ -81,7 +81,8 @@ pub struct DirectOptions {
     pub beta: f32,
     pub mis: MisModel,
     pub light_selection: LightSelection,
-    /// Candidates per light sample, resampled by their contribution (1: none; see
+    /// Candidates per light sample, resampled by their contribution (1: none; 0: one on
+    /// each light; see
     /// [`lighting::estimate_light`]).
     pub light_candidates: u32,
     pub hide_emitters: bool,

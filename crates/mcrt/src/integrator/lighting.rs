@@ -114,6 +114,13 @@ pub struct LightEstimate {
 /// kept sample only. `light_pdf` stays the density of the light technique without
 /// resampling, and the MIS weights of both techniques are computed from it: they still sum
 /// to 1 at every direction, so the combination stays unbiased.
+///
+/// With `candidates` = 0 every light gives one candidate, placed by the pattern's point as
+/// if it had been chosen, and weighed by its own density without the choice: `1 / p`
+/// becomes `Σ w / p̂(y)`. Each candidate is then a full estimate of its own light's share,
+/// the choice of a light costs no variance beyond that of visibility, and the light
+/// pattern keeps its stratification on every light. (Scenes of more than
+/// [`MAX_CANDIDATES`] lights take that many candidates drawn as for M > 1.)
 #[inline(always)]
 #[allow(clippy::too_many_arguments)]
 pub fn estimate_light(
@@ -129,7 +136,7 @@ pub fn estimate_light(
 ) -> Option<(LightEstimate, DirectSample)> {
     let u = sampler.get_2d(Dim::Light);
     // `denominator`: the light sample's density, or what resampling puts in its place
-    let (ds, wi, f, denominator) = if candidates > 1 {
+    let (ds, wi, f, denominator) = if candidates != 1 {
         resample_light(scene, si, bsdf, wo, how, candidates, u, sampler.get_1d(Dim::Strategy))?
     } else {
         let ds = sample_light(scene, si, how, u)?;
@@ -158,10 +165,10 @@ pub fn estimate_light(
 /// The most candidates a light sample may resample.
 pub const MAX_CANDIDATES: u32 = 64;
 
-/// `light_candidates` must be 1 to [`MAX_CANDIDATES`].
+/// `light_candidates` must be 0 (one on each light) to [`MAX_CANDIDATES`].
 pub fn check_candidates(candidates: u32, spec: &super::IntegratorSpec) -> Result<(), crate::error::Error> {
-    if candidates == 0 || candidates > MAX_CANDIDATES {
-        return Err(spec.invalid("light_candidates", format!("must be 1 to {MAX_CANDIDATES}, got {candidates}")));
+    if candidates > MAX_CANDIDATES {
+        return Err(spec.invalid("light_candidates", format!("must be 0 (one on each light) to {MAX_CANDIDATES}, got {candidates}")));
     }
     Ok(())
 }
@@ -186,16 +193,32 @@ fn resample_light(
     u: Vec2,
     mut u_pick: f32,
 ) -> Option<(DirectSample, Vec3, Rgb, f32)> {
+    let n = scene.lights.len() as u32;
+    let each = candidates == 0 && n <= MAX_CANDIDATES;
+    let count = if each { n } else { candidates.max(1).min(MAX_CANDIDATES) };
     let mut kept: Option<(DirectSample, Vec3, Rgb, f32)> = None;
     let mut w_sum = 0.0f32;
-    for j in 0..candidates {
-        let o = CANDIDATE_STEP * j as f32;
-        let uj = Vec2::new((u.x + o.x).fract(), (u.y + o.y).fract());
-        let Some(ds) = sample_light(scene, si, how, uj) else { continue };
+    for j in 0..count {
+        // the candidate and the density its weight divides by (for one on each light: the
+        // light's own, without the choice)
+        let (ds, p) = if each {
+            let Some(ls) = scene.lights[j as usize].sample_li(si.p, u) else { continue };
+            if ls.li.is_black() || ls.pdf <= 0.0 {
+                continue;
+            }
+            let pmf = scene.selector(how).pmf(j as usize);
+            let ds = DirectSample { wi: ls.wi, li: ls.li, pdf: ls.pdf * pmf, is_delta: ls.is_delta, p: ls.p, n: ls.n, dist: ls.dist };
+            (ds, ls.pdf)
+        } else {
+            let o = CANDIDATE_STEP * j as f32;
+            let uj = Vec2::new((u.x + o.x).fract(), (u.y + o.y).fract());
+            let Some(ds) = sample_light(scene, si, how, uj) else { continue };
+            (ds, ds.pdf * count as f32)
+        };
         let wi = si.frame.to_local(ds.wi);
         let f = bsdf.eval(wo, wi);
         let target = (f * ds.li).mean() * wi.z.abs();
-        let w = if target > 0.0 { target / ds.pdf } else { 0.0 };
+        let w = if target > 0.0 { target / p } else { 0.0 };
         if !(w.is_finite() && w > 0.0) {
             if kept.is_none() {
                 kept = Some((ds, wi, Rgb::BLACK, 0.0));
@@ -218,7 +241,7 @@ fn resample_light(
     if target <= 0.0 {
         return Some((ds, wi, Rgb::BLACK, 1.0));
     }
-    Some((ds, wi, f, candidates as f32 * target / w_sum))
+    Some((ds, wi, f, target / w_sum))
 }
 
 /// The largest `f32` below 1.

@@ -33,7 +33,7 @@
 //! heuristic = "power"    # average | balance | power | max
 //! beta = 2.0
 //! light_selection = "uniform"  # uniform | power
-//! light_candidates = 1   # > 1: resampled light samples (lighting::estimate_light)
+//! light_candidates = 1   # 0 or > 1: resampled light samples (lighting::estimate_light)
 //! ```
 
 use super::{lighting, IntegratorSpec, NoObserver, PathObserver, TraceStats};
@@ -82,7 +82,8 @@ pub struct PathOptions {
     pub heuristic: Heuristic,
     pub beta: f32,
     pub light_selection: LightSelection,
-    /// Candidates per light sample, resampled by their contribution (1: none; see
+    /// Candidates per light sample, resampled by their contribution (1: none; 0: one on
+    /// each light; see
     /// [`lighting::estimate_light`]).
     pub light_candidates: u32,
     /// Do not show emitters seen directly by the camera.

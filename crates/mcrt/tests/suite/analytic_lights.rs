@@ -159,6 +159,9 @@ fn resampled_light_samples_are_unbiased() {
             (&s, "direct:strategy=mis,mis=one,light_candidates=4", lo),
             (&s, "path:max_depth=2,light_candidates=4", lo),
             (&s, "path:max_depth=2,light_candidates=4,lighting=nee", lo),
+            (&s, "direct:strategy=light,light_candidates=0", lo),
+            (&s, "direct:strategy=mis,light_candidates=0,light_selection=power", lo),
+            (&s, "path:max_depth=2,light_candidates=0", lo),
         ],
         1024,
     );
@@ -180,11 +183,13 @@ fn resampling_agrees_with_plain_sampling_on_a_glossy_plane() {
     let run = |spec: &str, seed| mean_and_se(&render_film(&s, spec, 1024, seed));
     let plain = run("direct:strategy=light", 31);
     let resampled = run("direct:strategy=light,light_candidates=4", 32);
+    let each = run("direct:strategy=light,light_candidates=0", 34);
     let bsdf = run("direct:strategy=bsdf", 33);
-    let z = z_sidak(1e-4, 2);
-    for (name, (m, se)) in [("resampled", resampled), ("bsdf", bsdf)] {
+    let z = z_sidak(1e-4, 3);
+    for (name, (m, se)) in [("resampled", resampled), ("one on each light", each), ("bsdf", bsdf)] {
         let zz = (m - plain.0) / (se * se + plain.1 * plain.1).sqrt();
         assert!(zz.abs() < z, "{name}: mean {m} (se {se}) vs plain light sampling {} (se {}), z = {zz:.2}", plain.0, plain.1);
     }
     assert!(resampled.1 < 0.7 * plain.1, "resampling did not lower the error: se {} vs {}", resampled.1, plain.1);
+    assert!(each.1 < 0.7 * plain.1, "resampling every light did not lower the error: se {} vs {}", each.1, plain.1);
 }
