@@ -195,7 +195,13 @@ fn resample_light(
 ) -> Option<(DirectSample, Vec3, Rgb, f32)> {
     let n = scene.lights.len() as u32;
     let each = candidates == 0 && n <= MAX_CANDIDATES;
-    let count = if each { n } else { candidates.max(1).min(MAX_CANDIDATES) };
+    let count = if each {
+        n
+    } else if candidates == 0 {
+        MAX_CANDIDATES
+    } else {
+        candidates.min(MAX_CANDIDATES)
+    };
     let mut kept: Option<(DirectSample, Vec3, Rgb, f32)> = None;
     let mut w_sum = 0.0f32;
     for j in 0..count {
