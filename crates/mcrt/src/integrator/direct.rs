@@ -296,7 +296,7 @@ impl DirectIntegrator {
         }
         let wi = si.frame.to_world(wi_local);
         let ray = Ray::new(si.spawn_origin(wi), wi);
-        let (_, emitted) = lighting::trace(scene, &ray, stats);
+        let emitted = lighting::trace_emission(scene, &ray, stats);
         let e = emitted?;
         let light_pdf = if delta { 0.0 } else { lighting::light_pdf(scene, self.opt.light_selection, si.p, wi, &e) };
         Some(DirectionSample { contribution: weight * e.le, light_pdf, dir_pdf: pdf, is_delta: delta })
@@ -350,8 +350,8 @@ impl DirectIntegrator {
     #[inline(always)]
     fn estimate<P: Parts>(&self, scene: &Scene, ray: Ray, sampler: &mut Sampler, stats: &mut TraceStats) -> P {
         let o = &self.opt;
-        let (hit, emitted) = lighting::trace(scene, &ray, stats);
-        let mut l = match emitted {
+        let hit = lighting::trace(scene, &ray, stats);
+        let mut l = match lighting::emission(scene, &ray, hit.as_ref()) {
             Some(e) if !o.hide_emitters => P::emitted(e.le),
             _ => P::ZERO,
         };

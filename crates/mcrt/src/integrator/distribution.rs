@@ -103,8 +103,8 @@ impl DistributionIntegrator {
         sampler: &mut Sampler,
         stats: &mut TraceStats,
     ) -> Rgb {
-        let (hit, emitted) = lighting::trace(scene, &ray, stats);
-        let mut l = match emitted {
+        let hit = lighting::trace(scene, &ray, stats);
+        let mut l = match lighting::emission(scene, &ray, hit.as_ref()) {
             Some(e) if count_emission => e.le,
             _ => Rgb::BLACK,
         };

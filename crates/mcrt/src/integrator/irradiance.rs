@@ -93,7 +93,7 @@ impl IrradianceIntegrator {
                     }
                     let wi = frame.to_world(local);
                     let r = Ray::new(crate::math::offset_origin(si.p, n, wi), wi);
-                    let (_, emitted) = lighting::trace(scene, &r, stats);
+                    let emitted = lighting::trace_emission(scene, &r, stats);
                     match emitted {
                         Some(em) => em.le * weight,
                         None => Rgb::BLACK,

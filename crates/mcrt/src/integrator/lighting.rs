@@ -286,11 +286,18 @@ pub fn light_pdf(scene: &Scene, how: LightSelection, from: Vec3, dir: Vec3, e: &
     scene.selector(how).pmf(e.light) * scene.lights[e.light].pdf_li(from, dir, e.p, e.n)
 }
 
-/// Traces `ray` and returns what it hits and the emission found there.
+/// Traces `ray` (counted in `stats`) and returns what it hits; [`emission`] gives the
+/// emission found there. (Returned alone rather than in a pair with the emission: the hit is
+/// then built in the caller's place, not copied; 2% of the instructions on `cornell`.)
 #[inline(always)]
-pub fn trace(scene: &Scene, ray: &Ray, stats: &mut TraceStats) -> (Option<SurfaceInteraction>, Option<Emission>) {
+pub fn trace(scene: &Scene, ray: &Ray, stats: &mut TraceStats) -> Option<SurfaceInteraction> {
     stats.rays += 1;
-    let hit = scene.intersect(ray);
-    let e = emission(scene, ray, hit.as_ref());
-    (hit, e)
+    scene.intersect(ray)
+}
+
+/// Traces `ray` and returns the emission it finds where it ends.
+#[inline(always)]
+pub fn trace_emission(scene: &Scene, ray: &Ray, stats: &mut TraceStats) -> Option<Emission> {
+    let hit = trace(scene, ray, stats);
+    emission(scene, ray, hit.as_ref())
 }

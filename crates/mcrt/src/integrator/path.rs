@@ -220,8 +220,8 @@ impl PathIntegrator {
         let mut vertex: i64 = 0;
         let mut eta_scale = 1.0f32;
         loop {
-            let (hit, emitted) = lighting::trace(scene, &ray, stats);
-            if let Some(e) = emitted {
+            let hit = lighting::trace(scene, &ray, stats);
+            if let Some(e) = lighting::emission(scene, &ray, hit.as_ref()) {
                 let w = self.emission_weight(prev, |p| lighting::light_pdf(scene, o.light_selection, p.p, ray.d, &e));
                 l += beta * e.le * w;
                 obs.emission(&e, w, beta);
