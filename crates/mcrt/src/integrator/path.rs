@@ -220,13 +220,14 @@ impl PathIntegrator {
         let mut vertex: i64 = 0;
         let mut eta_scale = 1.0f32;
         loop {
-            let hit = lighting::trace(scene, &ray, stats);
+            let mut hit = lighting::trace(scene, &ray, stats);
             if let Some(e) = lighting::emission(scene, &ray, hit.as_ref()) {
                 let w = self.emission_weight(prev, |p| lighting::light_pdf(scene, o.light_selection, p.p, ray.d, &e));
                 l += beta * e.le * w;
                 obs.emission(&e, w, beta);
             }
-            let Some(mut si) = hit else {
+            // the hit where it is, not a copy
+            let Some(si) = hit.as_mut() else {
                 obs.end("the ray leaves the scene");
                 break;
             };
@@ -238,7 +239,7 @@ impl PathIntegrator {
                 obs.end("max_depth reached");
                 break;
             }
-            let (bsdf, wo) = scene.scattering(&mut si, wo_world);
+            let (bsdf, wo) = scene.scattering(si, wo_world);
             let bsdf = &bsdf;
             // The continuation is sampled before the light: the two are independent, and the
             // sampling arithmetic then overlaps with the shadow ray's traversal.

@@ -265,6 +265,7 @@ impl Scene {
     /// ray and the point (so the image stays a function of the seed alone); otherwise it
     /// goes on unchanged from just behind the surface. The hit returned keeps `t` along
     /// `ray`.
+    #[cold]
     #[inline(never)]
     fn through_masks(&self, ray: &Ray) -> Option<SurfaceInteraction> {
         let mut si = self.intersect_surface(ray)?;
