@@ -121,11 +121,14 @@ impl CoatingTable {
 /// the direction, the normal, the Fresnel factor of `eta` at it, the cosine of the refracted
 /// direction (opposite in sign to `wi·n`) and `η_t/η_i`.
 fn mean_over_normals(m: &Microfacet, mu: f32, eta: f32, g: impl Fn(Vec3, Vec3, f32, f32, f32) -> f32) -> f32 {
-    let nodes = gauss_legendre(if eta > 1.0 { 32 } else { 128 });
+    // the rules, computed once (their roots by Newton's method cost more than the integrals)
+    static RULES: std::sync::OnceLock<[Vec<(f64, f64)>; 2]> = std::sync::OnceLock::new();
+    let rules = RULES.get_or_init(|| [gauss_legendre(32), gauss_legendre(128)]);
+    let nodes = &rules[if eta > 1.0 { 0 } else { 1 }];
     let wi = Vec3::new((1.0 - mu * mu).max(0.0).sqrt(), 0.0, mu);
     let mut sum = 0.0f64;
-    for &(xa, wa) in &nodes {
-        for &(xb, wb) in &nodes {
+    for &(xa, wa) in nodes {
+        for &(xb, wb) in nodes {
             let u = Vec2::new((0.5 * xa + 0.5) as f32, (0.5 * xb + 0.5) as f32);
             let n = match m.distribution {
                 Distribution::Ggx => ggx_visible_concentric(m.alpha_u, wi, u),
