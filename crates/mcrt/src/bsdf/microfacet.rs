@@ -218,6 +218,23 @@ impl Microfacet {
         Vec3::new(self.alpha_u * n.x, self.alpha_v * n.y, n.z.max(0.0)).normalize()
     }
 
+    /// `f(i, j, n)` for the visible Beckmann normal `n` that [`Self::sample`] gives for the
+    /// numbers `(xs[i], ys[j])`, bit for bit, with one slope inversion per `x` and one per
+    /// `y` (the slopes of the unit-roughness configuration are independent): for tables
+    /// integrated over the square.
+    pub fn beckmann_visible_grid(&self, wo: Vec3, xs: &[f32], ys: &[f32], mut f: impl FnMut(usize, usize, Vec3)) {
+        let v = Vec3::new(self.alpha_u * wo.x, self.alpha_v * wo.y, wo.z).normalize();
+        let sin_t = (v.x * v.x + v.y * v.y).sqrt();
+        let (cos_p, sin_p) = if sin_t > 0.0 { (v.x / sin_t, v.y / sin_t) } else { (1.0, 0.0) };
+        let sy: Vec<f32> = ys.iter().map(|&y| erfinv_f32(2.0 * y - 1.0)).collect();
+        for (i, &x) in xs.iter().enumerate() {
+            let sx = if sin_t > 0.0 { beckmann_visible_slope(v.z / sin_t, x) } else { erfinv_f32(2.0 * x - 1.0) };
+            for (j, &sy) in sy.iter().enumerate() {
+                f(i, j, self.unstretch(cos_p * sx - sin_p * sy, sin_p * sx + cos_p * sy));
+            }
+        }
+    }
+
     /// Beckmann's visible slopes in the unit-roughness configuration, turned to the azimuth
     /// of the stretched `wo` and unstretched (module docs).
     fn sample_beckmann_visible(&self, wo: Vec3, u: Vec2) -> Vec3 {
@@ -367,6 +384,24 @@ mod tests {
                         }
                     }
                 }
+            }
+        }
+    }
+
+    #[test]
+    fn the_beckmann_grid_is_the_sampler_at_every_pair() {
+        let xs = [0.001f32, 0.2, 0.5, 0.77, 0.999];
+        let ys = [0.003f32, 0.4, 0.61, 0.95];
+        for (au, av) in [(0.05f32, 0.05f32), (0.3, 0.3), (0.2, 0.6), (1.2, 1.2)] {
+            let m = Microfacet { distribution: Distribution::Beckmann, alpha_u: au, alpha_v: av, sample_visible: true };
+            for wo in [Vec3::Z, Vec3::new(0.6, 0.0, 0.8), Vec3::new(-0.3, 0.5, 0.2).normalize(), Vec3::new(0.999, 0.0, 0.01).normalize()] {
+                let mut seen = 0;
+                m.beckmann_visible_grid(wo, &xs, &ys, |i, j, n| {
+                    let expected = m.sample(wo, Vec2::new(xs[i], ys[j]));
+                    assert_eq!(n.to_array().map(f32::to_bits), expected.to_array().map(f32::to_bits), "{au} {av} {wo:?} ({i}, {j})");
+                    seen += 1;
+                });
+                assert_eq!(seen, xs.len() * ys.len());
             }
         }
     }

@@ -127,17 +127,21 @@ fn mean_over_normals(m: &Microfacet, mu: f32, eta: f32, g: impl Fn(Vec3, Vec3, f
     let nodes = &rules[if eta > 1.0 { 0 } else { 1 }];
     let wi = Vec3::new((1.0 - mu * mu).max(0.0).sqrt(), 0.0, mu);
     let mut sum = 0.0f64;
-    for &(xa, wa) in nodes {
-        for &(xb, wb) in nodes {
-            let u = Vec2::new((0.5 * xa + 0.5) as f32, (0.5 * xb + 0.5) as f32);
-            let n = match m.distribution {
-                Distribution::Ggx => ggx_visible_concentric(m.alpha_u, wi, u),
-                Distribution::Beckmann => m.sample(wi, u),
-            };
-            let c = wi.dot(n);
-            let (f, cos_t) = fresnel_dielectric(c.max(0.0), eta);
-            sum += (wa * wb * 0.25) * g(wi, n, f, -cos_t, 1.0 / eta) as f64;
+    let mut add = |i: usize, j: usize, n: Vec3| {
+        let c = wi.dot(n);
+        let (f, cos_t) = fresnel_dielectric(c.max(0.0), eta);
+        sum += (nodes[i].1 * nodes[j].1 * 0.25) * g(wi, n, f, -cos_t, 1.0 / eta) as f64;
+    };
+    let us: Vec<f32> = nodes.iter().map(|&(x, _)| (0.5 * x + 0.5) as f32).collect();
+    match m.distribution {
+        Distribution::Ggx => {
+            for (i, &ua) in us.iter().enumerate() {
+                for (j, &ub) in us.iter().enumerate() {
+                    add(i, j, ggx_visible_concentric(m.alpha_u, wi, Vec2::new(ua, ub)));
+                }
+            }
         }
+        Distribution::Beckmann => m.beckmann_visible_grid(wi, &us, &us, add),
     }
     sum as f32
 }
