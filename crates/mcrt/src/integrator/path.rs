@@ -233,7 +233,7 @@ impl PathIntegrator {
             };
             vertex += 1;
             sampler.start_vertex(vertex as u32);
-            obs.vertex(vertex, &si);
+            obs.vertex(vertex, si);
             let wo_world = -ray.d;
             if o.max_depth >= 0 && vertex >= o.max_depth {
                 obs.end("max_depth reached");
@@ -246,7 +246,7 @@ impl PathIntegrator {
             let (u_lobe, u) = lighting::bsdf_numbers(bsdf, sampler);
             let bs = bsdf.sample(wo, u_lobe, u);
             if o.lighting != Lighting::Implicit && !bsdf.is_delta() {
-                l += beta * self.sample_light(scene, &si, bsdf, wo, sampler, stats, obs);
+                l += beta * self.sample_light(scene, si, bsdf, wo, sampler, stats, obs);
             }
             let roulette = o.rr != RrMode::Off && vertex >= o.rr_depth;
             let mut q = 1.0f32;
