@@ -2,7 +2,7 @@
 //!
 //! - [`toml`](self::toml): the TOML scene format into a [`super::desc::SceneDesc`];
 //! - [`xml`]: Mitsuba 3's XML scene format into the same description;
-//! - [`obj`]: Wavefront OBJ meshes (through `tobj`);
+//! - [`obj`]: Wavefront OBJ meshes, counted and parsed in parallel pieces of whole lines;
 //! - [`ply`]: Stanford PLY meshes, ASCII and binary, plain or gzip-compressed;
 //! - [`serialized`]: Mitsuba's compressed binary meshes;
 //! - [`budget`]: the memory a mesh of known counts takes, checked before it is allocated.
