@@ -448,10 +448,10 @@ struct Tally {
 /// The form of a vertex reference, and whether it repeats one index without a sign; only
 /// what bounds the vertices (a malformed reference is found by the parse).
 fn reference_form(a: &str) -> (u8, bool) {
-    let (_, [v, vt, vn]) = parts(a);
+    let (_, [v, vt, vn]) = parts(a.as_bytes());
     let form = 1 << (!vt.is_empty() as u8 + 2 * !vn.is_empty() as u8);
-    let same = |p: &str| p.is_empty() || p == v;
-    (form, !v.starts_with('-') && same(vt) && same(vn))
+    let same = |p: &[u8]| p.is_empty() || p == v;
+    (form, !v.starts_with(b"-") && same(vt) && same(vn))
 }
 
 /// The count of one piece: the first word of each line, and the words of the faces. It
@@ -466,16 +466,16 @@ fn tally(piece: &[u8]) -> Tally {
         if line.as_bytes().contains(&b'#') {
             t.trailing_comments += 1;
         }
-        match tag {
-            "v" => {
+        match tag.as_bytes() {
+            b"v" => {
                 t.positions += 1;
                 if words.count() == 6 {
                     t.colours += 1;
                 }
             }
-            "vt" => t.tex_coords += 1,
-            "vn" => t.normals += 1,
-            "f" | "l" => {
+            b"vt" => t.tex_coords += 1,
+            b"vn" => t.normals += 1,
+            b"f" | b"l" => {
                 let mut n = 0;
                 let mut face = Object::EMPTY;
                 for a in words {
@@ -495,7 +495,7 @@ fn tally(piece: &[u8]) -> Tally {
                     }
                 }
             }
-            "o" | "g" => {
+            b"o" | b"g" => {
                 let o = std::mem::replace(&mut object, Object::EMPTY);
                 if continued {
                     t.first_end = Some((o, t.positions));
@@ -621,8 +621,8 @@ fn parse_piece(piece: &[u8], s: &Start, lim: &Limits, mut out: Option<&mut Out>)
     each_line(piece, s.lines, lim.line, |line, text, ascii| {
         let mut words = Words::new(text, ascii);
         let Some(tag) = words.next() else { return Ok(()) };
-        match tag {
-            "v" => {
+        match tag.as_bytes() {
+            b"v" => {
                 let mut p = [0.0f32; 3];
                 let mut found = 0;
                 let mut fourth = "";
@@ -666,35 +666,35 @@ fn parse_piece(piece: &[u8], s: &Start, lim: &Limits, mut out: Option<&mut Out>)
                     ));
                 }
             }
-            "vt" => {
+            b"vt" => {
                 let t = numbers::<2>(&mut words, "vt", line)?;
                 if let Some(o) = out.as_deref_mut() {
                     *slot(o.tex_coords, c.tex_coords - s.tex_coords, line)? = t;
                 }
                 c.tex_coords += 1;
             }
-            "vn" => {
+            b"vn" => {
                 let n = numbers::<3>(&mut words, "vn", line)?;
                 if let Some(o) = out.as_deref_mut() {
                     *slot(o.normals, c.normals - s.normals, line)? = n;
                 }
                 c.normals += 1;
             }
-            "o" | "g" => {
+            b"o" | b"g" => {
                 if let Some(o) = out.as_deref_mut() {
                     if o.object_ends.last() != Some(&c.corners) {
                         o.object_ends.push(c.corners);
                     }
                 }
             }
-            "usemtl" => {
+            b"usemtl" => {
                 // the material's name: the rest of the line after its first space
                 let before_comment = text.split('#').next().unwrap_or("");
                 if before_comment.split_once(' ').is_none_or(|(_, name)| name.trim().is_empty()) {
                     return Err((line, "usemtl", "a material name is missing".into()));
                 }
             }
-            "f" | "l" => {
+            b"f" | b"l" => {
                 let field = if tag == "f" { "f" } else { "l" };
                 let defined = [c.positions, c.tex_coords, c.normals];
                 face.clear();
@@ -747,13 +747,13 @@ fn parse_piece(piece: &[u8], s: &Start, lim: &Limits, mut out: Option<&mut Out>)
 /// given.
 fn reference(a: &str, defined: [u64; 3]) -> Result<[u32; 3], String> {
     let mut named = [NONE; 3];
-    let (n, split) = parts(a);
+    let (n, split) = parts(a.as_bytes());
     for (k, &part) in split.iter().enumerate().take(n) {
         if part.is_empty() && k > 0 {
             continue;
         }
         let count = defined[k] as i64;
-        let Some(idx) = integer(part.as_bytes()) else {
+        let Some(idx) = integer(part) else {
             return Err(format!("`{a}` is not a vertex reference"));
         };
         let resolved = if idx < 0 { count.saturating_add(idx).saturating_add(1) } else { idx };
@@ -771,21 +771,22 @@ fn reference(a: &str, defined: [u64; 3]) -> Result<[u32; 3], String> {
 
 /// The parts of `a` between its slashes: how many there are (4 for four or more) and the
 /// first three (empty where there are fewer).
-fn parts(a: &str) -> (usize, [&str; 3]) {
-    let mut out = [""; 3];
-    let (mut k, mut start) = (0, 0);
-    for (i, &c) in a.as_bytes().iter().enumerate() {
-        if c == b'/' {
-            if k == 2 {
-                out[2] = a.get(start..i).unwrap_or("");
-                return (4, out);
+fn parts(a: &[u8]) -> (usize, [&[u8]; 3]) {
+    let mut out: [&[u8]; 3] = [&[]; 3];
+    let mut rest = a;
+    for (k, part) in out.iter_mut().enumerate() {
+        match rest.iter().position(|&c| c == b'/') {
+            Some(i) => {
+                *part = &rest[..i];
+                rest = &rest[i + 1..];
             }
-            out[k] = a.get(start..i).unwrap_or("");
-            (k, start) = (k + 1, i + 1);
+            None => {
+                *part = rest;
+                return (k + 1, out);
+            }
         }
     }
-    out[k] = a.get(start..).unwrap_or("");
-    (k + 1, out)
+    (4, out)
 }
 
 /// A decimal integer as `i64::from_str` reads it (a sign, then at least one digit); `None`

@@ -177,7 +177,8 @@ fn pieces_are_whole_lines() {
 /// `text` with the first `from` made `to`.
 fn replaced(text: &str, from: &str, to: &[u8]) -> Vec<u8> {
     let at = text.find(from).unwrap();
-    [text[..at].as_bytes(), to, text[at + from.len()..].as_bytes()].concat()
+    let b = text.as_bytes();
+    [&b[..at], to, &b[at + from.len()..]].concat()
 }
 
 #[test]
@@ -285,8 +286,14 @@ fn integers_and_references_read_as_the_standard_library_reads_them() {
     ] {
         assert_eq!(integer(s.as_bytes()), s.parse::<i64>().ok(), "{s:?}");
     }
+    let parts = |a: &'static str| {
+        let (n, p) = parts(a.as_bytes());
+        (n, p.map(|p| std::str::from_utf8(p).unwrap()))
+    };
     assert_eq!(parts("1"), (1, ["1", "", ""]));
     assert_eq!(parts("1//3"), (3, ["1", "", "3"]));
+    assert_eq!(parts("1/2/3"), (3, ["1", "2", "3"]));
+    assert_eq!(parts("1/2/3/"), (4, ["1", "2", "3"]));
     assert_eq!(parts("1/2/3/4/5"), (4, ["1", "2", "3"]));
     assert_eq!(parts("/"), (2, ["", "", ""]));
     // the parts are checked in order, and a fourth one after the first three
