@@ -58,7 +58,7 @@ pub struct ObjCounts {
     pub trailing_comments: u64,
     /// `v` statements (vertex positions).
     pub positions: u64,
-    /// `v` statements that also give a colour (six numbers).
+    /// `v` statements that also give a colour (six numbers), counted by the check.
     pub colours: u64,
     /// `vt` statements.
     pub tex_coords: u64,
@@ -246,7 +246,7 @@ fn load_text(text: &[u8], shown: &str, opt: MeshOptions, memory: Option<Option<u
         return Err(Error::scene(shown, 1, "obj", "the counts pass the limits"));
     }
     let parsed = parse_pieces(&pieces, &tallies, &starts, &counts).map_err(|e| at_line(shown, e))?;
-    if counts.colours > 0 {
+    if parsed.colours > 0 {
         check_colours(text, shown)?;
     }
     build_mesh(parsed, counts.triangles, opt, shown)
@@ -257,8 +257,8 @@ fn load_text(text: &[u8], shown: &str, opt: MeshOptions, memory: Option<Option<u
 fn check_within(text: &[u8], shown: &str, lim: &Limits, size: usize) -> Result<ObjCounts, Error> {
     let pieces = pieces(text, size);
     let tallies: Vec<Tally> = pieces.par_iter().map(|p| tally(p)).collect();
-    let (counts, starts) = totals(&tallies);
-    check_pieces(&pieces, &starts, lim).map_err(|e| at_line(shown, e))?;
+    let (mut counts, starts) = totals(&tallies);
+    counts.colours = check_pieces(&pieces, &starts, lim).map_err(|e| at_line(shown, e))?;
     Ok(counts)
 }
 
@@ -322,6 +322,14 @@ impl<'a> Words<'a> {
             Words::Ascii { line, at: 0 }
         } else {
             Words::Any(line.split('#').next().unwrap_or("").split_whitespace())
+        }
+    }
+
+    /// The rest of an ASCII line, after the words read so far.
+    fn rest(&self) -> Option<&'a [u8]> {
+        match self {
+            Words::Ascii { line, at } => line.as_bytes().get(*at..),
+            Words::Any(_) => None,
         }
     }
 }
@@ -428,7 +436,6 @@ struct Tally {
     lines: u64,
     trailing_comments: u64,
     positions: u64,
-    colours: u64,
     tex_coords: u64,
     normals: u64,
     faces: u64,
@@ -454,6 +461,42 @@ fn reference_form(a: &str) -> (u8, bool) {
     (form, !v.starts_with(b"-") && same(vt) && same(vn))
 }
 
+/// The references of a face on an ASCII line (`rest`, after its keyword), in one pass over
+/// its bytes: how many there are, and their forms as [`reference_form`] finds them.
+fn face_forms(rest: &[u8]) -> (u64, Object) {
+    let mut face = Object::EMPTY;
+    let mut n = 0;
+    let mut i = 0;
+    loop {
+        while i < rest.len() && CLASS[rest[i] as usize] == SPACE {
+            i += 1;
+        }
+        if i == rest.len() || CLASS[rest[i] as usize] == COMMENT {
+            return (n, face);
+        }
+        let start = i;
+        let (mut slashes, mut cut) = (0, [0; 2]);
+        while i < rest.len() && CLASS[rest[i] as usize] == 0 {
+            if rest[i] == b'/' {
+                if slashes < 2 {
+                    cut[slashes] = i;
+                }
+                slashes += 1;
+            }
+            i += 1;
+        }
+        let [v, vt, vn]: [&[u8]; 3] = match slashes {
+            0 => [&rest[start..i], &[], &[]],
+            1 => [&rest[start..cut[0]], &rest[cut[0] + 1..i], &[]],
+            _ => [&rest[start..cut[0]], &rest[cut[0] + 1..cut[1]], &rest[cut[1] + 1..i]],
+        };
+        face.forms |= 1 << (!vt.is_empty() as u8 + 2 * !vn.is_empty() as u8);
+        let same = |p: &[u8]| p.is_empty() || p == v;
+        face.one_index &= slashes <= 2 && !v.starts_with(b"-") && same(vt) && same(vn);
+        n += 1;
+    }
+}
+
 /// The count of one piece: the first word of each line, and the words of the faces. It
 /// stops at a line that is not UTF-8 (where the parse stops too).
 fn tally(piece: &[u8]) -> Tally {
@@ -467,23 +510,24 @@ fn tally(piece: &[u8]) -> Tally {
             t.trailing_comments += 1;
         }
         match tag.as_bytes() {
-            b"v" => {
-                t.positions += 1;
-                if words.count() == 6 {
-                    t.colours += 1;
-                }
-            }
+            b"v" => t.positions += 1,
             b"vt" => t.tex_coords += 1,
             b"vn" => t.normals += 1,
             b"f" | b"l" => {
-                let mut n = 0;
-                let mut face = Object::EMPTY;
-                for a in words {
-                    let (form, one) = reference_form(a);
-                    face.forms |= form;
-                    face.one_index &= one;
-                    n += 1;
-                }
+                let (n, mut face) = match words.rest() {
+                    Some(rest) => face_forms(rest),
+                    None => {
+                        let mut face = Object::EMPTY;
+                        let mut n = 0;
+                        for a in words {
+                            let (form, one) = reference_form(a);
+                            face.forms |= form;
+                            face.one_index &= one;
+                            n += 1;
+                        }
+                        (n, face)
+                    }
+                };
                 if n >= 3 {
                     face.corners = n;
                     object = object.join(face);
@@ -553,7 +597,6 @@ fn totals(tallies: &[Tally]) -> (ObjCounts, Vec<Start>) {
         c.lines += t.lines;
         c.trailing_comments += t.trailing_comments;
         c.positions += t.positions;
-        c.colours += t.colours;
         c.tex_coords += t.tex_coords;
         c.normals += t.normals;
         c.faces += t.faces;
@@ -614,9 +657,11 @@ fn numbers<const N: usize>(words: &mut Words, what: &'static str, line: usize) -
 }
 
 /// Checks every statement of one piece, which starts at `s`, and with `out` writes what
-/// they give; the first error, or a count over its limit, stops it.
-fn parse_piece(piece: &[u8], s: &Start, lim: &Limits, mut out: Option<&mut Out>) -> Result<(), LineError> {
+/// they give; the first error, or a count over its limit, stops it. Gives the number of
+/// `v` statements with a colour.
+fn parse_piece(piece: &[u8], s: &Start, lim: &Limits, mut out: Option<&mut Out>) -> Result<u64, LineError> {
     let mut c = *s;
+    let mut colours = 0;
     let mut face: Vec<[u32; 3]> = Vec::new();
     each_line(piece, s.lines, lim.line, |line, text, ascii| {
         let mut words = Words::new(text, ascii);
@@ -636,7 +681,8 @@ fn parse_piece(piece: &[u8], s: &Start, lim: &Limits, mut out: Option<&mut Out>)
                 }
                 match found {
                     0..=2 => return Err((line, "v", format!("expected 3 numbers, found {found}"))),
-                    3 | 6 => {}
+                    3 => {}
+                    6 => colours += 1,
                     // a weight that divides the position
                     4 => {
                         let w = finite(fourth, "v", line)?;
@@ -738,7 +784,8 @@ fn parse_piece(piece: &[u8], s: &Start, lim: &Limits, mut out: Option<&mut Out>)
             _ => {}
         }
         Ok(())
-    })
+    })?;
+    Ok(colours)
 }
 
 /// One vertex reference of a face, `v`, `v/vt`, `v//vn` or `v/vt/vn`, checked against the
@@ -816,12 +863,10 @@ fn integer(s: &[u8]) -> Option<i64> {
     }
 }
 
-/// Checks the pieces, each from its start; the first error in the file.
-fn check_pieces(pieces: &[&[u8]], starts: &[Start], lim: &Limits) -> Result<(), LineError> {
-    match pieces.par_iter().zip(starts).map(|(p, s)| parse_piece(p, s, lim, None)).find_first(|r| r.is_err()) {
-        Some(e) => e,
-        None => Ok(()),
-    }
+/// Checks the pieces, each from its start: the first error in the file, or the number of
+/// `v` statements with a colour.
+fn check_pieces(pieces: &[&[u8]], starts: &[Start], lim: &Limits) -> Result<u64, LineError> {
+    pieces.par_iter().zip(starts).map(|(p, s)| parse_piece(p, s, lim, None)).collect::<Vec<_>>().into_iter().sum()
 }
 
 /// What the parse of a file gives, before its corners are made vertices.
@@ -833,6 +878,8 @@ struct Parsed {
     object_ends: Vec<u64>,
     every_tex_coord: bool,
     every_normal: bool,
+    /// `v` statements with a colour.
+    colours: u64,
 }
 
 /// Parses the pieces, each into its share of arrays of the counted sizes.
@@ -842,6 +889,7 @@ fn parse_pieces(pieces: &[&[u8]], tallies: &[Tally], starts: &[Start], c: &ObjCo
     let mut normals = vec![[0.0f32; 3]; c.normals as usize];
     let mut corners = vec![[0u32; 3]; c.corners as usize];
     let mut outs = Vec::with_capacity(pieces.len());
+    let colours;
     {
         let (mut p, mut t, mut n, mut k) = (&mut positions[..], &mut tex_coords[..], &mut normals[..], &mut corners[..]);
         for tl in tallies {
@@ -860,21 +908,19 @@ fn parse_pieces(pieces: &[&[u8]], tallies: &[Tally], starts: &[Start], c: &ObjCo
                 every_normal: true,
             });
         }
-        let first_error = pieces
+        let results: Vec<_> = pieces
             .par_iter()
             .zip(starts)
             .zip(outs.par_iter_mut())
             .map(|((piece, s), out)| parse_piece(piece, s, &LIMITS, Some(out)))
-            .find_first(|r| r.is_err());
-        if let Some(e) = first_error {
-            e?;
-        }
+            .collect();
+        colours = results.into_iter().sum::<Result<u64, _>>()?;
     }
     let object_ends = outs.iter().flat_map(|o| o.object_ends.iter().copied()).collect();
     let every_tex_coord = outs.iter().all(|o| o.every_tex_coord);
     let every_normal = outs.iter().all(|o| o.every_normal);
     drop(outs);
-    Ok(Parsed { positions, tex_coords, normals, corners, object_ends, every_tex_coord, every_normal })
+    Ok(Parsed { positions, tex_coords, normals, corners, object_ends, every_tex_coord, every_normal, colours })
 }
 
 // a vertex's key: the object (fewer than 2^36, one per line at most), the position index
@@ -911,7 +957,7 @@ impl std::hash::Hasher for KeyHasher {
 /// the order the faces first use them, and the faces fanned (`a b c d` makes `a b c` and
 /// `a c d`).
 fn build_mesh(parsed: Parsed, triangles: u64, opt: MeshOptions, shown: &str) -> Result<Mesh, Error> {
-    let Parsed { positions, tex_coords, normals, mut corners, object_ends, every_tex_coord, every_normal } = parsed;
+    let Parsed { positions, tex_coords, normals, mut corners, object_ends, every_tex_coord, every_normal, .. } = parsed;
     // the vertex made first of each position in the object, if any; the indices of each
     // vertex go to the front of `corners` (never past the corner being read)
     let mut first_of = vec![u32::MAX; positions.len()];
@@ -1061,6 +1107,7 @@ fn check_stream(read: &mut impl Read, shown: &str, lim: &Limits, block: u64) -> 
     let mut buf = Vec::new();
     let mut tallies = Vec::new();
     let mut at = Start::default();
+    let mut colours = 0;
     loop {
         let n = read.by_ref().take(block.max(1)).read_to_end(&mut buf).map_err(io)?;
         let end = if n == 0 {
@@ -1075,7 +1122,7 @@ fn check_stream(read: &mut impl Read, shown: &str, lim: &Limits, block: u64) -> 
         };
         let piece = &buf[..end];
         let t = tally(piece);
-        parse_piece(piece, &at, lim, None).map_err(|e| at_line(shown, e))?;
+        colours += parse_piece(piece, &at, lim, None).map_err(|e| at_line(shown, e))?;
         at.lines += t.lines;
         at.positions += t.positions;
         at.tex_coords += t.tex_coords;
@@ -1086,7 +1133,7 @@ fn check_stream(read: &mut impl Read, shown: &str, lim: &Limits, block: u64) -> 
         tallies.push(t);
         buf.drain(..end);
         if n == 0 {
-            return Ok(totals(&tallies).0);
+            return Ok(ObjCounts { colours, ..totals(&tallies).0 });
         }
     }
 }
