@@ -126,9 +126,31 @@ pub fn load_obj_with(path: &Path, shown: &str, opt: MeshOptions, max_memory: Opt
         // more memory came free in the meantime
         file.seek(SeekFrom::Start(0)).map_err(io)?;
     }
-    let mut text = Vec::with_capacity(len as usize);
-    file.read_to_end(&mut text).map_err(io)?;
+    let text = read_file(&mut file, len).map_err(io)?;
     load_text(&text, shown, opt, Some(max_memory), piece_size(text.len()))
+}
+
+/// The bytes of a file of `len` bytes (and any that were added since its size was taken).
+/// On Unix they are read in blocks on the threads of the pool, which share the copy out of
+/// the page cache and the first touch of each page of the buffer.
+fn read_file(file: &mut std::fs::File, len: u64) -> std::io::Result<Vec<u8>> {
+    #[cfg(unix)]
+    {
+        use std::os::unix::fs::FileExt;
+        const BLOCK: usize = 8 << 20;
+        let mut text = vec![0u8; len as usize];
+        let f: &std::fs::File = file;
+        text.par_chunks_mut(BLOCK).enumerate().try_for_each(|(i, block)| f.read_exact_at(block, (i * BLOCK) as u64))?;
+        file.seek(SeekFrom::Start(len))?;
+        file.read_to_end(&mut text)?;
+        Ok(text)
+    }
+    #[cfg(not(unix))]
+    {
+        let mut text = Vec::with_capacity(len as usize);
+        file.read_to_end(&mut text)?;
+        Ok(text)
+    }
 }
 
 /// [`load_obj`] of the text of an OBJ file held in memory; `shown` names it in messages. The
