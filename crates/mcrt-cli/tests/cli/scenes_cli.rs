@@ -28,3 +28,16 @@ fn a_new_builtin_renders_by_name() {
     assert!(out.status.success(), "mcrt render veach-mis failed: {}", String::from_utf8_lossy(&out.stderr));
     assert!(dir.path().join("v.png").is_file(), "no v.png written");
 }
+
+/// A reader that stops early (`mcrt scenes | head -1`) closes the pipe: `mcrt` ends quietly
+/// with success, not with an internal error. The pipe's read end is closed before `mcrt`
+/// starts, so its first write always fails.
+#[test]
+fn a_closed_stdout_ends_quietly() {
+    let (reader, writer) = std::io::pipe().expect("pipe");
+    drop(reader);
+    let out = Command::new(env!("CARGO_BIN_EXE_mcrt")).arg("scenes").stdout(writer).output().expect("run mcrt scenes");
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(stderr.is_empty(), "mcrt wrote to stderr: {stderr}");
+    assert_eq!(out.status.code(), Some(0), "exit status {:?}", out.status);
+}
