@@ -3,8 +3,8 @@
 //! primitive test = 1; in a node of triangles only, `N` counts packets of four, each at
 //! `PACKET_COST`), a leaf when no split is cheaper than testing the node's primitives (at
 //! most [`MAX_LEAF`]). The top levels are built in parallel (rayon), the subtrees serially,
-//! into a depth-first array (first child of node `i` at `i + 1`), which
-//! [`super::wide`] then collapses into 8-wide nodes.
+//! into a depth-first array (first child of node `i` at `i + 1`), each subtree straight into
+//! its own range of it, which [`super::wide`] then collapses into 8-wide nodes.
 //!
 //! Per node, one pass over its references bins all three axes at once (SIMD boxes, two sets
 //! of bins taking every other reference), the sweep skips empty bins, and the partition
@@ -30,9 +30,11 @@ pub const MAX_SAH_DEPTH: usize = 96;
 const PARALLEL_MIN: usize = 32 * 1024;
 
 /// A node: the box corners as two 16-byte rows, each with one `u32` in its fourth lane
-/// (`min` carries the offset, `max` the count), so a box loads as two SIMD vectors.
+/// (`min` carries the offset, `max` the count), so a box loads as two SIMD vectors. Aligned
+/// to 16 bytes, no more, so that a zeroed node array comes from `calloc` (see
+/// [`zeroed_nodes`]).
 #[derive(Clone, Copy, Debug, Default)]
-#[repr(C, align(32))]
+#[repr(C, align(16))]
 pub struct Node {
     /// `min.xyz`, then the offset: leaf = first primitive, interior = second child.
     lo: [f32; 4],
@@ -90,7 +92,7 @@ const INDEX_TAG: u32 = 1 << 30;
 /// The bit of a primitive that leaves hold in packets of four (a triangle).
 const PACKABLE: u32 = 1 << 29;
 /// Indices from here on would reach the packable bit.
-const MAX_INDEX: u32 = PACKABLE;
+pub const MAX_INDEX: u32 = PACKABLE;
 
 impl BuildRef {
     pub fn new(b: &Aabb, index: u32, packable: bool) -> Self {
@@ -341,108 +343,118 @@ fn split(refs: &mut [BuildRef], b: &Bounds, depth: usize) -> Split {
     Split::At(i, sides)
 }
 
+/// The nodes a serial build writes, in depth-first order, into a range of the node array.
+struct Out<'a> {
+    /// The range (of as many nodes as a subtree over its references can take).
+    nodes: &'a mut [Node],
+    /// Nodes written so far.
+    len: usize,
+    /// The index of `nodes[0]` in the whole array.
+    base: usize,
+    /// Interior nodes written so far.
+    interior: usize,
+}
+
 /// Builds the subtree over `refs` (which start at primitive `first`, with bounds `b`)
-/// serially, appending its nodes to `nodes`; interior offsets are indices into `nodes`.
-fn build_into(nodes: &mut Vec<Node>, refs: &mut [BuildRef], b: &Bounds, first: usize, depth: usize) {
-    let me = nodes.len();
+/// serially, appending its nodes to `out`; interior offsets are indices into the whole
+/// array.
+fn build_into(out: &mut Out, refs: &mut [BuildRef], b: &Bounds, first: usize, depth: usize) {
+    let me = out.len;
     let mut node = Node::default();
     node.set_bounds(&b.boxes());
-    nodes.push(node);
+    out.nodes[me] = node;
+    out.len += 1;
     match split(refs, b, depth) {
-        Split::Leaf => nodes[me].set_leaf(first, refs.len()),
+        Split::Leaf => out.nodes[me].set_leaf(first, refs.len()),
         Split::At(mid, sides) => {
             let (l, r) = refs.split_at_mut(mid);
-            build_into(nodes, l, &sides[0], first, depth + 1);
-            let second = nodes.len();
-            nodes[me].set_interior(second);
-            build_into(nodes, r, &sides[1], first + mid, depth + 1);
+            build_into(out, l, &sides[0], first, depth + 1);
+            let second = out.base + out.len;
+            out.nodes[me].set_interior(second);
+            out.interior += 1;
+            build_into(out, r, &sides[1], first + mid, depth + 1);
         }
+    }
+}
+
+/// A binary tree in a depth-first node array: node 0 is the root, the first child of an
+/// interior node follows it and the second is at its offset. A subtree over `m` references
+/// has a range of `2m - 1` nodes (as many as it can take: every leaf holds one reference or
+/// more), and the subtrees built on different threads leave the ends of their ranges
+/// unused: nodes that nothing points to, zeroed, whose pages are never touched.
+pub struct BinaryTree {
+    pub nodes: Vec<Node>,
+    /// Interior nodes, a bound on the wide nodes of the collapsed tree.
+    pub interior: usize,
+}
+
+/// `len` zeroed nodes. With the alignment of a node no more than `malloc`'s, the global
+/// allocator asks `calloc` for them, which takes a large block fresh from the system,
+/// already zero, without writing it: its pages take memory only once a node is written
+/// there. (A stricter alignment would make the allocator clear the block itself, touching
+/// every page of it.)
+fn zeroed_nodes(len: usize) -> Vec<Node> {
+    const { assert!(std::mem::align_of::<Node>() <= 16) };
+    let layout = std::alloc::Layout::array::<Node>(len).expect("a node array within the address space");
+    if layout.size() == 0 {
+        return Vec::new();
+    }
+    // SAFETY: the layout is not empty; the allocation has the size and alignment of `len`
+    // nodes, as `Vec` itself would allocate them, and all-zero bits are a valid `Node`
+    // (its default: zero floats), so every one of the `len` elements is initialised
+    unsafe {
+        let p = std::alloc::alloc_zeroed(layout) as *mut Node;
+        if p.is_null() {
+            std::alloc::handle_alloc_error(layout);
+        }
+        Vec::from_raw_parts(p, len, len)
     }
 }
 
 /// Builds the tree over `refs` (the whole primitive array, in any order, which it
-/// reorders): the depth-first node array with node 0 the root.
-pub fn build_tree(refs: &mut [BuildRef]) -> Vec<Node> {
+/// reorders). Every subtree, those built in parallel too, writes its nodes straight into its
+/// range of the one node array, so no node is copied.
+pub fn build_tree(refs: &mut [BuildRef]) -> BinaryTree {
+    if refs.is_empty() {
+        return BinaryTree { nodes: Vec::new(), interior: 0 };
+    }
     let b = Bounds::of(refs);
-    let mut pieces = Vec::new();
-    build_par(refs, &b, 0, 0, &mut pieces);
-    // where each piece starts in the final array, then one pass that places the pieces and
-    // turns their offsets into indices of that array
-    let mut starts = Vec::with_capacity(pieces.len());
-    let mut total = 0;
-    for p in &pieces {
-        starts.push(total);
-        total += match p {
-            Piece::Top { .. } => 1,
-            Piece::Sub(v) => v.len(),
-        };
-    }
-    let mut nodes = Vec::with_capacity(total);
-    for (p, &start) in pieces.into_iter().zip(&starts) {
-        match p {
-            Piece::Top { mut node, right } => {
-                node.set_interior(starts[right]);
-                nodes.push(node);
-            }
-            Piece::Sub(v) => nodes.extend(v.into_iter().map(|mut n| {
-                if n.count() == 0 {
-                    n.set_interior(n.offset() as usize + start);
-                }
-                n
-            })),
-        }
-    }
-    nodes
+    let mut nodes = zeroed_nodes(2 * refs.len() - 1);
+    let interior = build_par(refs, &b, 0, 0, &mut nodes, 0);
+    BinaryTree { nodes, interior }
 }
 
-/// A part of the depth-first node array, made by one task of the parallel build.
-enum Piece {
-    /// A node of the top levels, built in parallel: its first child is the next piece, its
-    /// second child the first node of piece `right`.
-    Top { node: Node, right: usize },
-    /// A subtree built serially; interior offsets count from its first node.
-    Sub(Vec<Node>),
-}
-
-/// Builds the subtree over `refs` (bounds `b`, starting at primitive `first`), the two
-/// halves of large nodes in parallel, appending its pieces in depth-first order to `out`
-/// (piece indices count from `out`'s start).
-fn build_par(refs: &mut [BuildRef], b: &Bounds, first: usize, depth: usize, out: &mut Vec<Piece>) {
+/// Builds the subtree over `refs` (bounds `b`, starting at primitive `first`) into `nodes`,
+/// its range of `2 refs.len() - 1` nodes, which starts at index `base` of the whole array;
+/// the two halves of large nodes in parallel. Returns the number of interior nodes.
+fn build_par(refs: &mut [BuildRef], b: &Bounds, first: usize, depth: usize, nodes: &mut [Node], base: usize) -> usize {
+    debug_assert_eq!(nodes.len(), 2 * refs.len() - 1);
     if refs.len() < PARALLEL_MIN {
-        // a binary tree over at most n leaves has fewer than 2n nodes
-        let mut nodes = Vec::with_capacity(2 * refs.len());
-        build_into(&mut nodes, refs, b, first, depth);
-        out.push(Piece::Sub(nodes));
-        return;
+        let mut out = Out { nodes, len: 0, base, interior: 0 };
+        build_into(&mut out, refs, b, first, depth);
+        return out.interior;
     }
     let mut node = Node::default();
     node.set_bounds(&b.boxes());
     match split(refs, b, depth) {
         Split::Leaf => {
             node.set_leaf(first, refs.len());
-            out.push(Piece::Sub(vec![node]));
+            nodes[0] = node;
+            0
         }
         Split::At(mid, sides) => {
             let (l, r) = refs.split_at_mut(mid);
-            let (mut left, mut right) = (Vec::new(), Vec::new());
-            rayon::join(
-                || build_par(l, &sides[0], first, depth + 1, &mut left),
-                || build_par(r, &sides[1], first + mid, depth + 1, &mut right),
+            // the left subtree right after this node, the right one after the left's range
+            let (top, rest) = nodes.split_at_mut(1);
+            let (left, right) = rest.split_at_mut(2 * mid - 1);
+            let second = base + 2 * mid;
+            node.set_interior(second);
+            top[0] = node;
+            let (a, c) = rayon::join(
+                || build_par(l, &sides[0], first, depth + 1, left, base + 1),
+                || build_par(r, &sides[1], first + mid, depth + 1, right, second),
             );
-            let me = out.len();
-            let shift = |v: &mut Vec<Piece>, base: usize| {
-                for p in v.iter_mut() {
-                    if let Piece::Top { right, .. } = p {
-                        *right += base;
-                    }
-                }
-            };
-            shift(&mut left, me + 1);
-            let second = me + 1 + left.len();
-            shift(&mut right, second);
-            out.push(Piece::Top { node, right: second });
-            out.append(&mut left);
-            out.append(&mut right);
+            1 + a + c
         }
     }
 }
@@ -464,6 +476,53 @@ mod tests {
             assert_eq!(c.w, 0.0);
             assert!(r.lo.w.is_normal() && r.hi.w.is_normal());
         }
+    }
+
+    /// The tree over many references (the top levels built in parallel) in its one array:
+    /// every node reached from the root once, the leaves covering the primitives in order,
+    /// the interior count right, and the nodes nothing reaches still zero.
+    #[test]
+    fn subtrees_fill_their_ranges_of_one_array() {
+        let n = 5 * PARALLEL_MIN + 17;
+        let mut s = 1u64;
+        let mut f = || {
+            s = s.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+            (s >> 40) as f32 / (1u64 << 24) as f32
+        };
+        let mut refs: Vec<BuildRef> = (0..n as u32)
+            .map(|i| {
+                let c = Vec3::new(f(), f(), f()) * 100.0;
+                let h = Vec3::new(f(), f(), f());
+                BuildRef::new(&Aabb { min: c - h, max: c + h }, i, i % 5 != 0)
+            })
+            .collect();
+        let tree = build_tree(&mut refs);
+        assert_eq!(tree.nodes.len(), 2 * n - 1);
+        let mut seen = vec![false; tree.nodes.len()];
+        let (mut next_first, mut interior) = (0usize, 0usize);
+        let mut stack = vec![0usize];
+        while let Some(i) = stack.pop() {
+            assert!(!seen[i], "node {i} reached twice");
+            seen[i] = true;
+            let node = &tree.nodes[i];
+            if node.count() > 0 {
+                assert_eq!(node.offset() as usize, next_first, "leaves in depth-first order of their primitives");
+                next_first += node.count() as usize;
+            } else {
+                interior += 1;
+                assert!(node.offset() as usize > i + 1);
+                // the first child is visited first
+                stack.push(node.offset() as usize);
+                stack.push(i + 1);
+            }
+        }
+        assert_eq!(next_first, n, "every primitive in a leaf");
+        assert_eq!(interior, tree.interior);
+        let unused = tree.nodes.iter().zip(&seen).filter(|(_, &s)| !s);
+        assert!(unused.clone().count() > 0);
+        assert!(unused.map(|(n, _)| n).all(|n| n.lo == [0.0; 4] && n.hi == [0.0; 4]), "unreached nodes stay zero");
+        let wide = super::super::wide::collapse(&tree.nodes, tree.interior);
+        assert!(wide.len() <= tree.interior, "no more wide nodes than the capacity reserved for them");
     }
 
     #[test]

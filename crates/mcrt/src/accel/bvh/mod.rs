@@ -124,8 +124,8 @@ impl<P: Primitive> Bvh<P> {
         // and whether it is a triangle (read here in order, not from the primitives at random)
         let tri: Vec<bool> = refs.iter().map(BuildRef::packable).collect();
         drop(refs);
-        let bounds = binary[0].aabb();
-        let mut nodes = wide::collapse(&binary);
+        let bounds = binary.nodes[0].aabb();
+        let mut nodes = wide::collapse(&binary.nodes, binary.interior);
         drop(binary);
         // (with the build's arrays gone, the packets and the primitives take less than the
         // build did)

@@ -58,11 +58,12 @@ impl WideNode {
     }
 }
 
-/// Collapses a depth-first binary tree into wide nodes; node 0 is the root.
-pub fn collapse(bin: &[Node]) -> Vec<WideNode> {
-    // a binary tree of n nodes has (n - 1) / 2 interior nodes, an upper bound of the wide
-    // count, so `out` never reallocates after the advice
-    let mut out = Vec::with_capacity(bin.len() / 2 + 1);
+/// Collapses a depth-first binary tree ([`super::build::BinaryTree`]: node 0 the root, with
+/// `interior` interior nodes) into wide nodes.
+pub fn collapse(bin: &[Node], interior: usize) -> Vec<WideNode> {
+    // each wide node takes at least one interior node of its own (one node for a tree that
+    // is a single leaf), so `out` never reallocates after the advice
+    let mut out = Vec::with_capacity(interior.max(1));
     super::advise_huge_pages(&out);
     if bin.is_empty() {
         return out;
@@ -77,6 +78,7 @@ pub fn collapse(bin: &[Node]) -> Vec<WideNode> {
         return out;
     }
     collapse_node(bin, 0, &mut out);
+    debug_assert!(out.len() <= interior, "more wide nodes than binary interior ones");
     out
 }
 
