@@ -7,9 +7,9 @@
 
 use anyhow::Result;
 use clap::Args;
-use mcrt::accel::{Accel, Bvh, TraversalCounts};
-use mcrt::geometry::{Prim, Triangle};
-use mcrt::math::{Ray, Vec3};
+use mcrt::accel::{Accel, Bvh, Part, TraversalCounts};
+use mcrt::geometry::{Mesh, Prim};
+use mcrt::math::{PackedVec3, Ray, Vec3};
 use mcrt::Error;
 use rayon::prelude::*;
 use std::io::Write;
@@ -59,7 +59,8 @@ fn f32s(b: &[u8]) -> impl Iterator<Item = f32> + '_ {
     b.chunks_exact(4).map(|c| f32::from_le_bytes(c.try_into().expect("4 bytes")))
 }
 
-pub fn read_mesh(path: &Path) -> Result<Vec<Prim>, Error> {
+/// The mesh (its triangle `i` is the primitive `mesh.triangle(i, 0)`).
+pub fn read_mesh(path: &Path) -> Result<Mesh, Error> {
     let data = std::fs::read(path).map_err(|e| Error::Io { path: path.display().to_string(), reason: e.to_string() })?;
     let [_, nv, nt, _] = read_header(path, &data, b"RBMESH1\0")?;
     let (nv, nt) = (nv as usize, nt as usize);
@@ -67,18 +68,26 @@ pub fn read_mesh(path: &Path) -> Result<Vec<Prim>, Error> {
     if data.len() != need {
         return Err(bad(path, "size", format!("{nv} vertices and {nt} triangles need {need} bytes, the file has {}", data.len())));
     }
-    let v: Vec<Vec3> = f32s(&data[24..24 + 12 * nv]).collect::<Vec<_>>().chunks_exact(3).map(|c| Vec3::new(c[0], c[1], c[2])).collect();
+    let positions: Vec<PackedVec3> = data[24..24 + 12 * nv]
+        .chunks_exact(12)
+        .map(|c| {
+            let mut f = f32s(c);
+            let mut next = || f.next().expect("3 floats");
+            PackedVec3::new(next(), next(), next())
+        })
+        .collect();
     let idx = &data[24 + 12 * nv..];
-    let mut prims = Vec::with_capacity(nt);
+    let mut indices = Vec::with_capacity(nt);
     for (i, t) in idx.chunks_exact(12).enumerate() {
-        let k = |j: usize| u32::from_le_bytes(t[4 * j..4 * j + 4].try_into().expect("4 bytes")) as usize;
+        let k = |j: usize| u32::from_le_bytes(t[4 * j..4 * j + 4].try_into().expect("4 bytes"));
         let (a, b, c) = (k(0), k(1), k(2));
-        if a >= nv || b >= nv || c >= nv {
+        if a as usize >= nv || b as usize >= nv || c as usize >= nv {
             return Err(bad(path, &format!("triangle {i}"), format!("vertex index out of range ({a}, {b}, {c}; {nv} vertices)")));
         }
-        prims.push(Prim::Triangle(Triangle::new(v[a], v[b], v[c], 0, i as u32)));
+        indices.push([a, b, c]);
     }
-    Ok(prims)
+    drop(data);
+    Ok(Mesh { positions, indices, normals: None, uvs: None })
 }
 
 pub fn read_rays(path: &Path) -> Result<Vec<Ray>, Error> {
@@ -128,18 +137,21 @@ pub fn run(a: RaybenchArgs) -> Result<()> {
         crate::render::check_outputs_raw(h)?;
     }
     mcrt::render::check_threads(a.threads)?;
-    let prims = read_mesh(&a.mesh)?;
+    let mesh = read_mesh(&a.mesh)?;
     if !a.rays.is_file() {
         return Err(Error::Io { path: a.rays.display().to_string(), reason: "no such file".into() }.into());
     }
     let pool = rayon::ThreadPoolBuilder::new().num_threads(a.threads).build()?;
     let threads = pool.current_num_threads();
-    let ntris = prims.len();
+    let ntris = mesh.indices.len();
     let (bvh, build_ms) = pool.install(|| {
         let t0 = Instant::now();
-        let bvh = Bvh::build(prims);
+        // the triangles made from the mesh as the build reads them, as a scene's are
+        let bvh: Bvh<Prim> = Bvh::build_parts(vec![Part::Mesh { mesh: &mesh, shape: 0 }]);
         (bvh, t0.elapsed().as_secs_f64() * 1e3)
     });
+    // the packets hold all the tracing needs
+    drop(mesh);
     // read after the build, so the build's peak memory does not include the rays
     let rays = read_rays(&a.rays)?;
     let mut times = Vec::new();

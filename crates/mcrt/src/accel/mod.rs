@@ -8,7 +8,7 @@ pub mod bvh;
 mod instance;
 
 pub use brute::BruteForce;
-pub use bvh::{Bvh, BvhStats, PrimRef, TraversalCounts};
+pub use bvh::{Bvh, BvhStats, Part, PrimRef, TraversalCounts};
 pub use instance::Instance;
 
 use crate::geometry::PrimHit;

@@ -118,6 +118,12 @@ pub enum Prim {
     Cylinder(Box<Cylinder>),
 }
 
+impl From<Triangle> for Prim {
+    fn from(t: Triangle) -> Self {
+        Prim::Triangle(t)
+    }
+}
+
 impl Prim {
     /// Index of the scene shape this primitive belongs to.
     #[inline]

@@ -16,9 +16,9 @@
 //! from inside, aimed at vertices and shared edges, with finite `t_max`, with `t_min > 0`,
 //! with unnormalised directions, and along the axes (zero and negative-zero components).
 
-use mcrt::accel::{Accel, BruteForce, Bvh, PrimRef};
-use mcrt::geometry::{Planar, PlanarKind, Prim, Primitive, RayPre, Sphere, Triangle};
-use mcrt::math::{Aabb, Ray, Transform, Vec3};
+use mcrt::accel::{Accel, BruteForce, Bvh, Part, PrimRef};
+use mcrt::geometry::{Mesh, Planar, PlanarKind, Prim, Primitive, RayPre, Sphere, Triangle};
+use mcrt::math::{Aabb, PackedVec3, Ray, Transform, Vec3};
 use testkit::SplitMix64;
 
 /// Relative tolerance on `t` within which two hits count as a tie.
@@ -587,4 +587,75 @@ fn cube_faces_match_the_triangle_cube() {
     }
     assert!(hits > n / 2, "only {hits} of {n} rays hit the cube");
     assert!(ties * 1000 < hits, "{ties} of {hits} hits on an edge");
+}
+
+/// A jittered grid of `n x n` quads as an indexed mesh, two triangles a quad.
+fn grid_mesh(g: &mut Gen, n: usize, half: f32) -> Mesh {
+    let origin = g.point(half * 0.5);
+    let (u, v) = (g.unit(), g.unit());
+    let step = 2.0 * half / n as f32;
+    let positions = (0..(n + 1) * (n + 1))
+        .map(|k| {
+            let (i, j) = ((k % (n + 1)) as f32, (k / (n + 1)) as f32);
+            PackedVec3::from(origin + u * (i * step) + v * (j * step) + g.unit() * (0.3 * step))
+        })
+        .collect();
+    let mut indices = Vec::new();
+    for j in 0..n as u32 {
+        for i in 0..n as u32 {
+            let at = |a: u32, b: u32| b * (n as u32 + 1) + a;
+            indices.push([at(i, j), at(i + 1, j), at(i + 1, j + 1)]);
+            indices.push([at(i, j), at(i + 1, j + 1), at(i, j + 1)]);
+        }
+    }
+    Mesh { positions, indices, normals: None, uvs: None }
+}
+
+/// A BVH built from parts, whole primitives and indexed meshes in any order (empty ones
+/// too), is that of the same primitives made into one array: the same tree, the same
+/// primitives under the same names (mesh triangles kept whole in leaves shared with other
+/// primitives included), and the same hits, bit for bit.
+#[test]
+fn parts_build_the_tree_of_the_whole_array() {
+    let mut g = Gen::new(90);
+    // a mesh large enough for the parallel build, one among the other primitives, one empty
+    let big = grid_mesh(&mut g, 150, 10.0);
+    let small = grid_mesh(&mut g, 6, 10.0);
+    let empty = Mesh::default();
+    let (a, b) = (g.mixed(3000), g.mixed(200));
+    let whole: Vec<Prim> = a
+        .iter()
+        .cloned()
+        .chain((0..big.indices.len()).map(|i| Prim::Triangle(big.triangle(i, 7))))
+        .chain(b.iter().cloned())
+        .chain((0..small.indices.len()).map(|i| Prim::Triangle(small.triangle(i, 8))))
+        .collect();
+    let parts = vec![
+        Part::Prims(a),
+        Part::Mesh { mesh: &big, shape: 7 },
+        Part::Prims(Vec::new()),
+        Part::Mesh { mesh: &empty, shape: 9 },
+        Part::Prims(b),
+        Part::Mesh { mesh: &small, shape: 8 },
+    ];
+    let rs = rays(&mut g, &whole, 20_000);
+    let from_parts = Bvh::build_parts(parts);
+    let from_array = Bvh::build(whole);
+    assert_eq!(from_parts.stats(), from_array.stats());
+    let shown = |bvh: &Bvh<Prim>| bvh.primitives().map(|p| format!("{:?}", owned(p))).collect::<Vec<_>>();
+    let (p, q) = (shown(&from_parts), shown(&from_array));
+    assert_eq!(p, q, "the same primitives in the same order");
+    let kept = from_parts.primitives().filter(|p| matches!(p, PrimRef::Other(Prim::Triangle(_)))).count();
+    assert!(kept > 0, "some triangles share leaves with other primitives: the test would be weak");
+    let mut hits = 0;
+    for r in &rs {
+        let (h, k) = (from_parts.intersect(r), from_array.intersect(r));
+        assert_eq!(h, k);
+        if let Some(h) = h {
+            hits += 1;
+            assert_eq!(format!("{:?}", owned(from_parts.primitive(h.prim))), format!("{:?}", owned(from_array.primitive(h.prim))));
+        }
+        assert_eq!(from_parts.occluded(r), from_array.occluded(r));
+    }
+    assert!(hits * 4 >= rs.len(), "only {hits} of {} rays hit", rs.len());
 }

@@ -19,7 +19,7 @@ pub mod tri4;
 pub mod wide;
 
 use super::{Accel, Hit};
-use crate::geometry::{PrimHit, Primitive, RayPre, Triangle};
+use crate::geometry::{Mesh, PrimHit, Primitive, RayPre, Triangle};
 use crate::math::{Aabb, Ray};
 use build::{build_tree, BuildRef};
 use glam::Vec4;
@@ -112,12 +112,25 @@ impl<P: Primitive> Bvh<P> {
     /// Builds the hierarchy over `prims`: triangles go into packets (see [`PrimRef`]), the
     /// others are kept whole, in a new order.
     pub fn build(prims: Vec<P>) -> Self {
-        use rayon::prelude::*;
-        if prims.is_empty() {
-            return Bvh { nodes: Vec::new(), prims, packets: Vec::new(), bounds: Aabb::EMPTY };
+        Self::build_from(prims)
+    }
+
+    /// Builds the hierarchy over the primitives of `parts`, in order, as [`Bvh::build`] does
+    /// over them made into one array (the same tree and the same primitive names): the
+    /// triangles of a mesh are read from the mesh where the build needs them, never made
+    /// into an array of whole triangles.
+    pub fn build_parts(parts: Vec<Part<'_, P>>) -> Self
+    where
+        P: Clone + From<Triangle>,
+    {
+        Self::build_from(Parts::new(parts))
+    }
+
+    fn build_from<I: Input<P>>(input: I) -> Self {
+        if input.len() == 0 {
+            return Bvh { nodes: Vec::new(), prims: Vec::new(), packets: Vec::new(), bounds: Aabb::EMPTY };
         }
-        let mut refs: Vec<BuildRef> =
-            prims.par_iter().enumerate().map(|(i, p)| BuildRef::new(&p.bounds(), i as u32, p.triangle().is_some())).collect();
+        let mut refs = input.refs();
         let binary = build_tree(&mut refs);
         // position i of the final order holds primitive order[i]
         let order: Vec<u32> = refs.iter().map(|r| r.index()).collect();
@@ -129,7 +142,7 @@ impl<P: Primitive> Bvh<P> {
         drop(binary);
         // (with the build's arrays gone, the packets and the primitives take less than the
         // build did)
-        let (prims, packets) = pack_leaves(&mut nodes, prims, &order, &tri);
+        let (prims, packets) = pack_leaves(&mut nodes, input, &order, &tri);
         let bvh = Bvh { nodes, prims, packets, bounds };
         // the traversal stack holds at most WIDTH - 1 pending entries per level, plus one
         assert!(bvh.stats().max_depth * (WIDTH - 1) < STACK, "BVH deeper than the traversal stack allows");
@@ -343,7 +356,7 @@ impl<P: Primitive> Bvh<P> {
 /// keeps the primitives of the other leaves whole in a new array, and points the leaves at
 /// them. Leaf ranges count in the build's order: position `j` is primitive `order[j]`, a
 /// triangle when `tri[j]`.
-fn pack_leaves<P: Primitive>(nodes: &mut [WideNode], prims: Vec<P>, order: &[u32], tri: &[bool]) -> (Vec<P>, Vec<Tri4>) {
+fn pack_leaves<P, I: Input<P>>(nodes: &mut [WideNode], input: I, order: &[u32], tri: &[bool]) -> (Vec<P>, Vec<Tri4>) {
     use rayon::prelude::*;
     // the leaves in node order, as (node, lane)
     let leaves: Vec<(usize, usize)> =
@@ -376,11 +389,11 @@ fn pack_leaves<P: Primitive>(nodes: &mut [WideNode], prims: Vec<P>, order: &[u32
             return;
         }
         for (j, chunk) in range(l).chunks(4).enumerate() {
-            let tri = |o: u32| prims[o as usize].triangle().expect("a packed leaf holds only triangles");
-            let mut tris = [tri(chunk[0]); 4];
-            for (t, &o) in tris.iter_mut().zip(chunk) {
-                *t = tri(o);
+            let mut tris = [input.triangle(chunk[0]); 4];
+            for (t, &o) in tris.iter_mut().zip(chunk).skip(1) {
+                *t = input.triangle(o);
             }
+            let tris = tris.each_ref();
             // SAFETY: the leaves' packet ranges `start..start + ⌈n/4⌉` are disjoint and
             // together make up `0..n_packets`, within the capacity: each slot is written once
             unsafe { out.at(start + j).write(Tri4::new(&tris[..chunk.len()])) };
@@ -398,7 +411,119 @@ fn pack_leaves<P: Primitive>(nodes: &mut [WideNode], prims: Vec<P>, order: &[u32
         }
         n.child[k] = start as u32;
     }
-    (gather(prims, &kept_order), packets)
+    (input.pick(&kept_order), packets)
+}
+
+/// A part of the input of [`Bvh::build_parts`].
+pub enum Part<'a, P> {
+    /// Primitives given whole.
+    Prims(Vec<P>),
+    /// The triangles of a mesh: its triangle `i` is the primitive `mesh.triangle(i, shape)`.
+    Mesh { mesh: &'a Mesh, shape: u32 },
+}
+
+/// What a build reads of its input, whose primitives it names by their place in it.
+trait Input<P>: Sync {
+    fn len(&self) -> usize;
+    /// The reference of every primitive, in order.
+    fn refs(&self) -> Vec<BuildRef>;
+    /// Primitive `i`, which is a triangle.
+    fn triangle(&self, i: u32) -> Triangle;
+    /// The primitives `pick` names, in its order (distinct indices); the others are dropped.
+    fn pick(self, pick: &[u32]) -> Vec<P>;
+}
+
+impl<P: Primitive> Input<P> for Vec<P> {
+    fn len(&self) -> usize {
+        self.as_slice().len()
+    }
+
+    fn refs(&self) -> Vec<BuildRef> {
+        use rayon::prelude::*;
+        self.par_iter().enumerate().map(|(i, p)| BuildRef::new(&p.bounds(), i as u32, p.triangle().is_some())).collect()
+    }
+
+    #[inline(always)]
+    fn triangle(&self, i: u32) -> Triangle {
+        *self[i as usize].triangle().expect("a packed leaf holds only triangles")
+    }
+
+    fn pick(self, pick: &[u32]) -> Vec<P> {
+        gather(self, pick)
+    }
+}
+
+/// The parts of an input, with where each starts in it (the empty parts left out).
+struct Parts<'a, P> {
+    parts: Vec<Part<'a, P>>,
+    starts: Vec<u32>,
+    len: usize,
+}
+
+impl<'a, P: Primitive> Parts<'a, P> {
+    fn new(parts: Vec<Part<'a, P>>) -> Self {
+        let count = |p: &Part<'a, P>| match p {
+            Part::Prims(v) => v.len(),
+            Part::Mesh { mesh, .. } => mesh.indices.len(),
+        };
+        let parts: Vec<_> = parts.into_iter().filter(|p| count(p) > 0).collect();
+        let mut starts = Vec::with_capacity(parts.len());
+        let mut len = 0usize;
+        for p in &parts {
+            starts.push(len as u32);
+            len += count(p);
+            assert!(len <= build::MAX_INDEX as usize, "more primitives than a BVH holds");
+        }
+        Parts { parts, starts, len }
+    }
+
+    /// The part of primitive `i`, and its index in that part.
+    #[inline(always)]
+    fn locate(&self, i: u32) -> (&Part<'a, P>, usize) {
+        let k = self.starts.partition_point(|&s| s <= i) - 1;
+        (&self.parts[k], (i - self.starts[k]) as usize)
+    }
+}
+
+impl<P: Primitive + Clone + From<Triangle>> Input<P> for Parts<'_, P> {
+    fn len(&self) -> usize {
+        self.len
+    }
+
+    fn refs(&self) -> Vec<BuildRef> {
+        use rayon::prelude::*;
+        let mut refs = Vec::with_capacity(self.len);
+        for (p, &start) in self.parts.iter().zip(&self.starts) {
+            match p {
+                Part::Prims(v) => refs.par_extend(
+                    v.par_iter().enumerate().map(|(i, p)| BuildRef::new(&p.bounds(), start + i as u32, p.triangle().is_some())),
+                ),
+                Part::Mesh { mesh, shape } => refs.par_extend(
+                    (0..mesh.indices.len())
+                        .into_par_iter()
+                        .map(|i| BuildRef::new(&mesh.triangle(i, *shape).bounds(), start + i as u32, true)),
+                ),
+            }
+        }
+        refs
+    }
+
+    #[inline(always)]
+    fn triangle(&self, i: u32) -> Triangle {
+        match self.locate(i) {
+            (Part::Mesh { mesh, shape }, j) => mesh.triangle(j, *shape),
+            (Part::Prims(v), j) => *v[j].triangle().expect("a packed leaf holds only triangles"),
+        }
+    }
+
+    fn pick(self, pick: &[u32]) -> Vec<P> {
+        pick.iter()
+            .map(|&i| match self.locate(i) {
+                (Part::Mesh { mesh, shape }, j) => P::from(mesh.triangle(j, *shape)),
+                (Part::Prims(v), j) => v[j].clone(),
+            })
+            .collect()
+    }
 }
 
 /// A pointer into the spare capacity of a vector, shared by the tasks that fill it.

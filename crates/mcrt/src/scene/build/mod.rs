@@ -139,7 +139,7 @@ pub fn build(d: SceneDesc, src: &Source, opt: &LoadOptions) -> Result<Scene, Err
     let default_material = materials.len() as u32;
     materials.push(Material::constant(Bsdf::Diffuse(Diffuse { reflectance: Rgb::splat(0.5) })));
 
-    let mut prims: Vec<Prim> = Vec::new();
+    let mut prims = PrimList::default();
     let mut b = Shapes {
         shapes: Vec::with_capacity(d.shapes.len()),
         meshes: Vec::new(),
@@ -175,16 +175,16 @@ pub fn build(d: SceneDesc, src: &Source, opt: &LoadOptions) -> Result<Scene, Err
             Some((v, at)) => return Err(at.error(format!("invalid type: {}, expected an array of shape tables", v.describe()))),
             None => return Err(g.origin.error("a shape group needs `shapes`")),
         };
-        let mut group_prims = Vec::new();
+        let mut group_prims = PrimList::default();
         for (j, it, at) in list {
             let Value::Table(t) = &it.value else { return Err(param::element(at, j, it).error("expected a shape table")) };
             let obj = Object::from_entries(t.clone(), param::element(at, j, it))?;
             b.add(&obj, &mut group_prims, true)?;
         }
-        if group_prims.is_empty() {
+        if group_prims.len == 0 {
             return Err(g.origin.error(format!("shape group `{name}` has no shapes")));
         }
-        groups.insert(name, (gi as u32, Arc::new(Bvh::build(group_prims))));
+        groups.insert(name, (gi as u32, Arc::new(Bvh::build_parts(group_prims.parts(&b.meshes)))));
     }
     let mut instances = Vec::with_capacity(pending.len());
     for (name, to_world, at) in pending {
@@ -213,10 +213,7 @@ pub fn build(d: SceneDesc, src: &Source, opt: &LoadOptions) -> Result<Scene, Err
         None => None,
     };
 
-    let mut bounds = Aabb::EMPTY;
-    for p in &prims {
-        bounds = bounds.union(&crate::geometry::Primitive::bounds(p));
-    }
+    let mut bounds = prims.bounds(&meshes);
     for i in &instances {
         bounds = bounds.union(&i.bounds);
     }
@@ -230,7 +227,7 @@ pub fn build(d: SceneDesc, src: &Source, opt: &LoadOptions) -> Result<Scene, Err
     }
     let selectors =
         [LightSelector::new(&lights, LightSelection::Uniform, radius), LightSelector::new(&lights, LightSelection::Power, radius)];
-    let accel = Bvh::build(prims);
+    let accel = Bvh::build_parts(prims.parts(&meshes));
     let instances = (!instances.is_empty()).then(|| Bvh::build(instances));
     let masked = materials.iter().any(|m| m.opacity.is_some());
     // eight bytes per word, folded in place (no copy of the text)
@@ -267,6 +264,73 @@ pub fn build(d: SceneDesc, src: &Source, opt: &LoadOptions) -> Result<Scene, Err
     })
 }
 
+/// The primitives of the scene or of a shape group, in the order of their shapes: those
+/// given whole, and the meshes (by their place in [`Shapes::meshes`]) whose triangles the
+/// BVH build reads from the mesh itself.
+#[derive(Default)]
+struct PrimList {
+    parts: Vec<ListPart>,
+    /// Primitives in all.
+    len: usize,
+}
+
+enum ListPart {
+    Prims(Vec<Prim>),
+    /// The triangles of mesh `mesh` (`mesh.triangle(i, shape)`).
+    Mesh {
+        mesh: usize,
+        shape: u32,
+    },
+}
+
+impl PrimList {
+    fn push(&mut self, prims: Vec<Prim>) {
+        if prims.is_empty() {
+            return;
+        }
+        self.len += prims.len();
+        match self.parts.last_mut() {
+            Some(ListPart::Prims(v)) => v.extend(prims),
+            _ => self.parts.push(ListPart::Prims(prims)),
+        }
+    }
+
+    fn push_mesh(&mut self, mesh: usize, shape: u32, triangles: usize) {
+        if triangles > 0 {
+            self.len += triangles;
+            self.parts.push(ListPart::Mesh { mesh, shape });
+        }
+    }
+
+    /// The parts of a BVH build, with the meshes in `meshes`.
+    fn parts(self, meshes: &[crate::geometry::Mesh]) -> Vec<crate::accel::Part<'_, Prim>> {
+        use crate::accel::Part;
+        self.parts
+            .into_iter()
+            .map(|p| match p {
+                ListPart::Prims(v) => Part::Prims(v),
+                ListPart::Mesh { mesh, shape } => Part::Mesh { mesh: &meshes[mesh], shape },
+            })
+            .collect()
+    }
+
+    /// The union of the primitives' boxes, taken in order.
+    fn bounds(&self, meshes: &[crate::geometry::Mesh]) -> Aabb {
+        use crate::geometry::Primitive;
+        let mut bounds = Aabb::EMPTY;
+        for p in &self.parts {
+            match p {
+                ListPart::Prims(v) => v.iter().for_each(|p| bounds = bounds.union(&p.bounds())),
+                ListPart::Mesh { mesh, shape } => {
+                    let m = &meshes[*mesh];
+                    (0..m.indices.len()).for_each(|i| bounds = bounds.union(&m.triangle(i, *shape).bounds()));
+                }
+            }
+        }
+        bounds
+    }
+}
+
 /// The shapes built so far and what they refer to.
 struct Shapes<'a> {
     shapes: Vec<ShapeInfo>,
@@ -291,7 +355,7 @@ impl Shapes<'_> {
     /// others); an instance is returned instead, to be placed once the groups are built.
     /// `in_group`: the shape belongs to a shape group, which may hold neither emitters nor
     /// instances (as in Mitsuba).
-    fn add(&mut self, obj: &Object, prims: &mut Vec<Prim>, in_group: bool) -> Result<Option<(String, Transform, Origin)>, Error> {
+    fn add(&mut self, obj: &Object, prims: &mut PrimList, in_group: bool) -> Result<Option<(String, Transform, Origin)>, Error> {
         let i = self.shapes.len();
         self.geo.shape = i as u32;
         let (a, g) = shape::shape(obj, &mut self.geo)?;
@@ -351,7 +415,7 @@ impl Shapes<'_> {
             tangent_frame: self.tangent_frame[material as usize],
             in_group,
         };
-        prims.extend(g.prims);
+        prims.push(g.prims);
         if a.given("emitter").is_some() && self.transparent[material as usize] {
             return a.err("material", "an emitter's material must be opaque (not a mask or null)");
         }
@@ -360,7 +424,11 @@ impl Shapes<'_> {
                 return Err(e.origin.error("a shape in a shape group cannot emit (instanced emitters are not supported, as in Mitsuba)"))
             }
             Some(e) => {
-                let mut host = shape::Host { area: Some(g.area), shape: self.geo.shape, flip: info.flip };
+                let area = match &g.mesh {
+                    Some(m) => shape::mesh_area(m, self.geo.shape),
+                    None => g.area,
+                };
+                let mut host = shape::Host { area: Some(area), shape: self.geo.shape, flip: info.flip };
                 let mut light = shape::emitter(e, &mut host)?;
                 if let Some(p) = e.param("radiance").filter(|p| matches!(p.value, Value::Table(_))) {
                     let Value::Table(t) = &p.value else { unreachable!() };
@@ -391,6 +459,7 @@ impl Shapes<'_> {
             if m.normals.is_some() || (m.uvs.is_some() && info.uses_uv) {
                 info.mesh = Some(self.meshes.len() as u32);
             }
+            prims.push_mesh(self.meshes.len(), self.geo.shape, m.indices.len());
             self.meshes.push(m);
         }
         if let Some(light) = emitter {
@@ -398,7 +467,7 @@ impl Shapes<'_> {
             self.lights.push(Light::Area(light));
         }
         self.shapes.push(info);
-        if prims.len() > MAX_TRIANGLES {
+        if prims.len > MAX_TRIANGLES {
             return Err(obj.origin.error(format!("the scene has more than {MAX_TRIANGLES} primitives")));
         }
         Ok(None)

@@ -50,8 +50,9 @@ pub struct Geo {
 
 /// The geometry of one shape, oriented.
 pub struct Geometry {
+    /// The primitives, but for those of the mesh (its triangles).
     pub prims: Vec<Prim>,
-    /// What an emitter on the shape samples.
+    /// What an emitter on the shape samples (for a mesh, made by [`mesh_area`] instead).
     pub area: AreaShape,
     pub mesh: Option<Mesh>,
     /// The orientation is applied where the surface is shaded (spheres), not in the prims.
@@ -262,7 +263,9 @@ fn inline_mesh(a: &Args, g: &mut Geo) -> Result<Geometry, Error> {
     Ok(mesh_geometry(Mesh { positions, indices, normals, uvs: None }.transformed(&g.to_world), g))
 }
 
-/// A mesh's triangles, wound (and its shading normals turned) the way the shape faces.
+/// A mesh wound (and its shading normals turned) the way the shape faces. Its triangles
+/// (`mesh.triangle(i, shape)`) are its primitives, which the scene's BVH reads from the
+/// mesh; what an emitter on it samples is made by [`mesh_area`], for an emitter only.
 fn mesh_geometry(mut mesh: Mesh, g: &Geo) -> Geometry {
     if g.flip {
         mesh.indices.iter_mut().for_each(|ix| ix.swap(1, 2));
@@ -270,12 +273,17 @@ fn mesh_geometry(mut mesh: Mesh, g: &Geo) -> Geometry {
             ns.iter_mut().for_each(|v| *v = -*v);
         }
     }
-    let triangles: Vec<_> = (0..mesh.indices.len()).map(|i| mesh.triangle(i, g.shape)).collect();
+    let none = AreaShape::Mesh { triangles: Vec::new(), by_area: None };
+    Geometry { prims: Vec::new(), area: none, mesh: Some(mesh), flip_at_hit: false, instance: None }
+}
+
+/// What an emitter on the mesh of shape `shape` samples: its triangles, by area.
+pub fn mesh_area(mesh: &Mesh, shape: u32) -> AreaShape {
+    let triangles: Vec<_> = (0..mesh.indices.len()).map(|i| mesh.triangle(i, shape)).collect();
     let areas: Vec<f32> = triangles.iter().map(|t| t.area()).collect();
-    let prims = triangles.iter().map(|t| Prim::Triangle(*t)).collect();
     // None for an all-degenerate mesh: zero area, which the emitter check rejects
     let by_area = Distribution1D::new(&areas);
-    Geometry { prims, area: AreaShape::Mesh { triangles, by_area }, mesh: Some(mesh), flip_at_hit: false, instance: None }
+    AreaShape::Mesh { triangles, by_area }
 }
 
 /// The shape `obj` describes, with its arguments (for the common parameters).
