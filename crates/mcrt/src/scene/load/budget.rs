@@ -19,21 +19,35 @@ pub struct MeshCounts {
 /// Bytes that loading a mesh of these counts takes at its peak, with `held` bytes of file
 /// data in memory while it is decoded: the data and the mesh's arrays (`geometry::Mesh`:
 /// 12 bytes a position or normal, 8 a UV pair, 12 a triangle; 4 an attribute value), then
-/// in the scene each triangle in the shape's list, its weight in the area distribution, its
-/// primitive and the BVH build (a reference and up to four nodes per primitive), as
-/// `obj::mesh_memory_bytes` counts them.
+/// in the scene the mesh and [`scene_bytes_per_triangle`] for each triangle.
 pub fn mesh_bytes(c: &MeshCounts, held: u64) -> u64 {
-    use crate::accel::bvh::build::{BuildRef, Node};
-    use crate::geometry::{Prim, Triangle};
-    use std::mem::size_of;
     let vertex = 12 + if c.normals { 12 } else { 0 } + if c.uvs { 8 } else { 0 };
     let mesh = (vertex as u64).saturating_mul(c.vertices).saturating_add(c.triangles.saturating_mul(12));
     let mesh = mesh.saturating_add(c.attribute_values.saturating_mul(4));
-    let bvh_build = size_of::<BuildRef>() as u64 + 4 * size_of::<Node>() as u64 + 4;
-    let per_triangle = size_of::<Triangle>() as u64 + 12 + size_of::<Prim>() as u64 + bvh_build;
     let decode = held.saturating_add(mesh);
-    let scene = mesh.saturating_add(per_triangle.saturating_mul(c.triangles));
+    let scene = mesh.saturating_add(scene_bytes_per_triangle().saturating_mul(c.triangles));
     decode.max(scene)
+}
+
+/// Bytes a triangle of a mesh takes in the scene at the peak, besides the mesh's own arrays
+/// (which the BVH build reads its triangles from): on an emitting mesh, the triangle in the
+/// emitter's list and its weight in the area distribution (12 bytes); then the larger of
+/// the two stages of the BVH build:
+///
+/// - the binary tree: the triangle's reference, up to two binary nodes (a tree over `n`
+///   references has fewer than `2n`), and its place in the final order (5 bytes);
+/// - the packing into leaves, by then without the references and the binary nodes: the
+///   finished BVH (packets and wide nodes, 55 to 64 bytes a triangle on the meshes of
+///   docs/benchmarks.md), the order, and the list of leaves (25 bytes a leaf, at most one
+///   leaf a triangle).
+pub fn scene_bytes_per_triangle() -> u64 {
+    use crate::accel::bvh::build::{BuildRef, Node};
+    use crate::geometry::Triangle;
+    use std::mem::size_of;
+    let emitter = size_of::<Triangle>() as u64 + 12;
+    let tree = size_of::<BuildRef>() as u64 + 2 * size_of::<Node>() as u64 + 5;
+    let packing = 64 + 5 + 25;
+    emitter + tree.max(packing)
 }
 
 /// The memory a loader may take: `max_memory` (`--max-memory`), or with `None` the memory
@@ -99,6 +113,16 @@ mod tests {
         assert!(mesh_bytes(&base, 1 << 40) > 1 << 40);
         let huge = MeshCounts { vertices: u64::MAX, triangles: u64::MAX, normals: true, uvs: true, attribute_values: u64::MAX };
         assert_eq!(mesh_bytes(&huge, u64::MAX), u64::MAX, "saturates instead of overflowing");
+    }
+
+    #[test]
+    fn counts_the_larger_stage_of_the_bvh_build() {
+        // an emitter's triangle (44 + 12), then the reference (32), two binary nodes (64)
+        // and the order (5) of the tree stage, more than the packing's 64 + 5 + 25
+        assert_eq!(scene_bytes_per_triangle(), 44 + 12 + 32 + 64 + 5);
+        let c = MeshCounts { vertices: 4_000_000, triangles: 8_000_000, normals: true, ..Default::default() };
+        let mesh = 24 * 4_000_000 + 12 * 8_000_000;
+        assert_eq!(mesh_bytes(&c, 0), mesh + 157 * 8_000_000);
     }
 
     #[test]
