@@ -139,6 +139,7 @@ impl Mesh {
         (Vec3::from(n[i0]) * b0 + Vec3::from(n[i1]) * b1 + Vec3::from(n[i2]) * b2).try_normalize()
     }
 
+    #[inline]
     pub fn triangle(&self, i: usize, shape: u32) -> Triangle {
         let [a, b, c] = self.indices[i];
         Triangle::new(self.position(a), self.position(b), self.position(c), shape, i as u32)

@@ -498,11 +498,11 @@ impl<P: Primitive + Clone + From<Triangle>> Input<P> for Parts<'_, P> {
                 Part::Prims(v) => refs.par_extend(
                     v.par_iter().enumerate().map(|(i, p)| BuildRef::new(&p.bounds(), start + i as u32, p.triangle().is_some())),
                 ),
-                Part::Mesh { mesh, shape } => refs.par_extend(
-                    (0..mesh.indices.len())
-                        .into_par_iter()
-                        .map(|i| BuildRef::new(&mesh.triangle(i, *shape).bounds(), start + i as u32, true)),
-                ),
+                // the box of `mesh.triangle(i, shape)`, as `Triangle::bounds` makes it
+                Part::Mesh { mesh, .. } => refs.par_extend(mesh.indices.par_iter().enumerate().map(|(i, ix)| {
+                    let [a, b, c] = ix.map(|k| mesh.position(k));
+                    BuildRef::new(&Aabb { min: a.min(b).min(c), max: a.max(b).max(c) }, start + i as u32, true)
+                })),
             }
         }
         refs
