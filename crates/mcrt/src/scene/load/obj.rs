@@ -186,9 +186,6 @@ pub fn count_obj_bytes(text: &[u8], shown: &str) -> Result<ObjCounts, Error> {
 /// The vertices are the bound [`ObjCounts::vertices`] and the BVH's nodes as many as a
 /// build can make, so the estimate errs on the large side.
 pub fn mesh_memory_bytes(c: &ObjCounts, file_len: u64) -> u64 {
-    use crate::accel::bvh::build::{BuildRef, Node};
-    use crate::geometry::{Prim, Triangle};
-    use std::mem::size_of;
     let vertices = c.vertices;
     let tris = c.triangles;
     let if_any = |n: u64, bytes: u64| if n > 0 { bytes } else { 0 };
@@ -198,9 +195,7 @@ pub fn mesh_memory_bytes(c: &ObjCounts, file_len: u64) -> u64 {
     let vertex_table = 4 * c.positions + 40 * vertices;
     let ours = our_vertex * vertices + 12 * tris;
     let parse = file_len + statements + vertex_table + ours;
-    let bvh_build = size_of::<BuildRef>() as u64 + 4 * size_of::<Node>() as u64 + 4;
-    let per_triangle = size_of::<Triangle>() as u64 + 12 + size_of::<Prim>() as u64 + bvh_build;
-    let scene = ours + per_triangle * tris;
+    let scene = ours + budget::scene_bytes_per_triangle() * tris;
     parse.max(scene)
 }
 

@@ -107,10 +107,12 @@ fn memory_is_checked_before_parsing() {
     assert!(e.starts_with("m.obj:1: obj: a mesh of 5 triangles (3 `v` lines, 2 faces with 9 corners"), "{e}");
     assert!(e.ends_with("allowed (--max-memory)"), "{e}");
     assert_eq!(load_obj_within(&p, "m.obj", Some(need)).unwrap().indices.len(), 5);
-    // a mesh of 64 Mi triangles that share their vertices needs more than 15 GB
+    // a mesh of 64 Mi triangles that share their vertices needs what the scene's stages
+    // take for each triangle beside the mesh, more than 10 GB
     let big =
         ObjCounts { positions: 32 << 20, faces: 64 << 20, corners: 3 << 26, vertices: 32 << 20, triangles: 64 << 20, ..Default::default() };
-    assert!(mesh_memory_bytes(&big, 2 << 30) > 15_000_000_000);
+    let need = mesh_memory_bytes(&big, 2 << 30);
+    assert!(need >= (64u64 << 20) * crate::scene::load::budget::scene_bytes_per_triangle() && need > 10_000_000_000, "{need}");
 }
 
 #[test]
