@@ -137,7 +137,7 @@ impl Blend {
     fn choose(&self, uv: Vec2, wo_z: f32, u: f32, flip: bool) -> (&Material, bool) {
         let w = self.weight.eval_1(uv).clamp(0.0, 1.0);
         let (next, u) = if u < w { (&self.second, u / w) } else { (&self.first, (u - w) / (1.0 - w)) };
-        let (leaf, again) = next.facing(uv, wo_z, u.min(ONE_BELOW));
+        let (leaf, again) = next.facing(uv, wo_z, u.min(crate::math::ONE_BELOW));
         (leaf, flip != again)
     }
 }
@@ -266,9 +266,6 @@ impl Material {
         b
     }
 }
-
-/// The largest `f32` below 1.
-const ONE_BELOW: f32 = 1.0 - f32::EPSILON / 2.0;
 
 #[cfg(test)]
 mod tests {

@@ -241,7 +241,7 @@ fn resample_light(
         } else {
             u_pick = (u_pick - p) / (1.0 - p);
         }
-        u_pick = u_pick.min(ONE_BELOW);
+        u_pick = u_pick.min(crate::math::ONE_BELOW);
     }
     let (ds, wi, f, target) = kept?;
     if target <= 0.0 {
@@ -249,9 +249,6 @@ fn resample_light(
     }
     Some((ds, wi, f, target / w_sum))
 }
-
-/// The largest `f32` below 1.
-const ONE_BELOW: f32 = 1.0 - f32::EPSILON / 2.0;
 
 /// What a ray found where it ended: emitted radiance towards the ray's origin, and the
 /// light it belongs to (`None` for no emission).

@@ -27,6 +27,9 @@ pub use transform::Transform;
 /// Relative offset used to move ray origins off surfaces (scaled by the magnitude of the point).
 pub const RAY_EPS: f32 = 1e-4;
 
+/// The largest `f32` below 1: where a number in `[0, 1)` is clamped.
+pub const ONE_BELOW: f32 = 1.0 - f32::EPSILON / 2.0;
+
 /// Offsets a surface point along the geometric normal `n`, to the side of `w`, so that a ray
 /// leaving it does not hit the surface it starts on. The offset grows with the coordinates'
 /// magnitude, since f32 rounding error does too.

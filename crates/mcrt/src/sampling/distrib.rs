@@ -67,7 +67,7 @@ impl Distribution1D {
             lo += 1;
         }
         let w = self.cdf[lo + 1] - self.cdf[lo];
-        let ur = if w > 0.0 { (((target - self.cdf[lo]) / w) as f32).clamp(0.0, 1.0 - f32::EPSILON / 2.0) } else { 0.0 };
+        let ur = if w > 0.0 { (((target - self.cdf[lo]) / w) as f32).clamp(0.0, crate::math::ONE_BELOW) } else { 0.0 };
         (lo, self.pmf[lo], ur)
     }
 }

@@ -17,7 +17,7 @@ pub fn sample_1d(rng: &mut Pcg32, index: u32, spp: u32, key: u64) -> f32 {
         return j;
     }
     let s = permute(index, spp, key);
-    ((s as f32 + j) / spp as f32).min(1.0 - f32::EPSILON / 2.0)
+    ((s as f32 + j) / spp as f32).min(crate::math::ONE_BELOW)
 }
 
 /// Sample `index` of the 2D pattern keyed by `key`: jittered in cell `π(index)` of the
@@ -32,7 +32,7 @@ pub fn sample_2d(rng: &mut Pcg32, index: u32, spp: u32, side: u32, key: u64) -> 
     let s = permute(index, spp, key);
     let (sx, sy) = (s % side, s / side);
     let inv = 1.0 / side as f32;
-    (((sx as f32 + jx) * inv).min(1.0 - f32::EPSILON / 2.0), ((sy as f32 + jy) * inv).min(1.0 - f32::EPSILON / 2.0))
+    (((sx as f32 + jx) * inv).min(crate::math::ONE_BELOW), ((sy as f32 + jy) * inv).min(crate::math::ONE_BELOW))
 }
 
 /// A pseudo-random permutation of `0..n` evaluated at `i`: a keyed bijection on the smallest

@@ -586,6 +586,21 @@ struct Start {
     triangles: u64,
 }
 
+impl Start {
+    /// Where the piece after one that starts here and tallies `t` starts.
+    fn after(self, t: &Tally) -> Start {
+        Start {
+            lines: self.lines + t.lines,
+            positions: self.positions + t.positions,
+            tex_coords: self.tex_coords + t.tex_coords,
+            normals: self.normals + t.normals,
+            faces: self.faces + t.faces,
+            corners: self.corners + t.corners,
+            triangles: self.triangles + t.triangles,
+        }
+    }
+}
+
 /// The counts of a file from those of its pieces, and where each piece starts.
 fn totals(tallies: &[Tally]) -> (ObjCounts, Vec<Start>) {
     let mut c = ObjCounts::default();
@@ -1140,13 +1155,7 @@ fn check_stream(read: &mut impl Read, shown: &str, lim: &Limits, block: u64) -> 
         let piece = &buf[..end];
         let t = tally(piece);
         colours += parse_piece(piece, &at, lim, None).map_err(|e| at_line(shown, e))?;
-        at.lines += t.lines;
-        at.positions += t.positions;
-        at.tex_coords += t.tex_coords;
-        at.normals += t.normals;
-        at.faces += t.faces;
-        at.corners += t.corners;
-        at.triangles += t.triangles;
+        at = at.after(&t);
         tallies.push(t);
         buf.drain(..end);
         if n == 0 {
