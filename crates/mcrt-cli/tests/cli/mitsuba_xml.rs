@@ -76,7 +76,7 @@ fn lenient_renders_what_it_can_and_warns_once_per_plugin() {
     let more = r#"<bsdf type="measured" id="p"/>
     <bsdf type="measured" id="q"/>
     <emitter type="directionalarea"/>
-    <bsdf type="diffuse" id="v"><texture type="mesh_attribute" name="reflectance"><string name="name" value="vertex_color"/></texture></bsdf>
+    <bsdf type="diffuse" id="v"><texture type="volume" name="reflectance"/></bsdf>
 "#;
     d.write("s.xml", scene(more));
     d.fails(&["render", "s.xml", "-o", "a.exr"], &["s.xml:20", "measured", "not supported", "diffuse, conductor"]);
@@ -183,4 +183,12 @@ fn cylinders_and_textured_emitters_convert_bit_for_bit() {
     let toml = converts_bit_for_bit(&d, "emitters.xml", &["tiles.png", "uvsphere.obj"]);
     // every emitter's radiance is a texture, written as a table of its own
     assert_eq!(toml.matches("[shapes.emitter.radiance]").count(), 4, "{toml}");
+}
+
+#[test]
+fn mesh_attribute_textures_convert_bit_for_bit() {
+    let d = Dir::new();
+    let toml = converts_bit_for_bit(&d, "attributes.xml", &["attributes.ply"]);
+    assert_eq!(toml.matches("type = \"mesh_attribute\"").count(), 3, "{toml}");
+    assert!(toml.contains("name = \"vertex_q\"") && toml.contains("scale = 0.9"), "{toml}");
 }

@@ -16,8 +16,7 @@
 //!   (pbrt-v4's stochastic alpha). Mitsuba's `null` is opacity 0.
 
 use super::{Bsdf, NormalMap, NormalSource, RoughConductor, RoughDielectric};
-use crate::math::Vec2;
-use crate::texture::Texture;
+use crate::texture::{TexPoint, Texture};
 
 /// A parameter of a model that a texture may drive.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -54,37 +53,37 @@ impl Slot {
     /// Sets the parameter of `b` to the texture's value at `uv`. (A slot the model does not
     /// have is left alone: the scene builder only pairs slots with their models.)
     #[inline]
-    fn apply(self, b: &mut Bsdf, t: &Texture, uv: Vec2) {
+    fn apply(self, b: &mut Bsdf, t: &Texture, at: TexPoint) {
         match (self, b) {
-            (Slot::Reflectance, Bsdf::Diffuse(d)) => d.reflectance = t.eval(uv),
-            (Slot::Kd, Bsdf::Phong(p)) => p.kd = t.eval(uv),
-            (Slot::Ks, Bsdf::Phong(p)) => p.ks = t.eval(uv),
-            (Slot::SpecularReflectance, Bsdf::Dielectric(d)) => d.specular_reflectance = t.eval(uv),
-            (Slot::SpecularReflectance, Bsdf::Conductor(c)) => c.specular_reflectance = t.eval(uv),
-            (Slot::SpecularReflectance, Bsdf::RoughConductor(c)) => c.specular_reflectance = t.eval(uv),
-            (Slot::SpecularTransmittance, Bsdf::Dielectric(d)) => d.specular_transmittance = t.eval(uv),
-            (Slot::DiffuseReflectance, Bsdf::Plastic(d)) => d.diffuse_reflectance = t.eval(uv),
-            (Slot::DiffuseReflectance, Bsdf::RoughPlastic(d)) => d.diffuse_reflectance = t.eval(uv),
-            (Slot::SpecularReflectance, Bsdf::Plastic(d)) => d.specular_reflectance = t.eval(uv),
-            (Slot::SpecularReflectance, Bsdf::RoughPlastic(d)) => d.specular_reflectance = t.eval(uv),
-            (Slot::SpecularReflectance, Bsdf::ThinDielectric(d)) => d.specular_reflectance = t.eval(uv),
-            (Slot::SpecularTransmittance, Bsdf::ThinDielectric(d)) => d.specular_transmittance = t.eval(uv),
-            (Slot::SpecularReflectance, Bsdf::RoughDielectric(d)) => d.specular_reflectance = t.eval(uv),
-            (Slot::SpecularTransmittance, Bsdf::RoughDielectric(d)) => d.specular_transmittance = t.eval(uv),
+            (Slot::Reflectance, Bsdf::Diffuse(d)) => d.reflectance = t.eval(at),
+            (Slot::Kd, Bsdf::Phong(p)) => p.kd = t.eval(at),
+            (Slot::Ks, Bsdf::Phong(p)) => p.ks = t.eval(at),
+            (Slot::SpecularReflectance, Bsdf::Dielectric(d)) => d.specular_reflectance = t.eval(at),
+            (Slot::SpecularReflectance, Bsdf::Conductor(c)) => c.specular_reflectance = t.eval(at),
+            (Slot::SpecularReflectance, Bsdf::RoughConductor(c)) => c.specular_reflectance = t.eval(at),
+            (Slot::SpecularTransmittance, Bsdf::Dielectric(d)) => d.specular_transmittance = t.eval(at),
+            (Slot::DiffuseReflectance, Bsdf::Plastic(d)) => d.diffuse_reflectance = t.eval(at),
+            (Slot::DiffuseReflectance, Bsdf::RoughPlastic(d)) => d.diffuse_reflectance = t.eval(at),
+            (Slot::SpecularReflectance, Bsdf::Plastic(d)) => d.specular_reflectance = t.eval(at),
+            (Slot::SpecularReflectance, Bsdf::RoughPlastic(d)) => d.specular_reflectance = t.eval(at),
+            (Slot::SpecularReflectance, Bsdf::ThinDielectric(d)) => d.specular_reflectance = t.eval(at),
+            (Slot::SpecularTransmittance, Bsdf::ThinDielectric(d)) => d.specular_transmittance = t.eval(at),
+            (Slot::SpecularReflectance, Bsdf::RoughDielectric(d)) => d.specular_reflectance = t.eval(at),
+            (Slot::SpecularTransmittance, Bsdf::RoughDielectric(d)) => d.specular_transmittance = t.eval(at),
             (Slot::Alpha | Slot::AlphaU | Slot::AlphaV, Bsdf::RoughConductor(RoughConductor { microfacet, .. }))
             | (Slot::Alpha | Slot::AlphaU | Slot::AlphaV, Bsdf::RoughDielectric(RoughDielectric { microfacet, .. })) => {
-                let a = t.eval_1(uv);
+                let a = t.eval_1(at);
                 match self {
                     Slot::Alpha => (microfacet.alpha_u, microfacet.alpha_v) = (a, a),
                     Slot::AlphaU => microfacet.alpha_u = a,
                     _ => microfacet.alpha_v = a,
                 }
             }
-            (Slot::BaseColor, Bsdf::Principled(p)) => p.base_color = t.eval(uv),
-            (Slot::BaseColor, Bsdf::PrincipledThin(p)) => p.base_color = t.eval(uv),
-            (Slot::Roughness, Bsdf::Principled(p)) => p.roughness = t.eval_1(uv),
-            (Slot::Roughness, Bsdf::PrincipledThin(p)) => p.roughness = t.eval_1(uv),
-            (Slot::Metallic, Bsdf::Principled(p)) => p.metallic = t.eval_1(uv),
+            (Slot::BaseColor, Bsdf::Principled(p)) => p.base_color = t.eval(at),
+            (Slot::BaseColor, Bsdf::PrincipledThin(p)) => p.base_color = t.eval(at),
+            (Slot::Roughness, Bsdf::Principled(p)) => p.roughness = t.eval_1(at),
+            (Slot::Roughness, Bsdf::PrincipledThin(p)) => p.roughness = t.eval_1(at),
+            (Slot::Metallic, Bsdf::Principled(p)) => p.metallic = t.eval_1(at),
             _ => {}
         }
     }
@@ -134,10 +133,10 @@ impl Blend {
     /// The material the blend's choice `u` takes at `uv` (module docs), for a viewer on the
     /// side `wo_z` of the surface as already turned (`flip`).
     #[inline(never)]
-    fn choose(&self, uv: Vec2, wo_z: f32, u: f32, flip: bool) -> (&Material, bool) {
-        let w = self.weight.eval_1(uv).clamp(0.0, 1.0);
+    fn choose(&self, at: TexPoint, wo_z: f32, u: f32, flip: bool) -> (&Material, bool) {
+        let w = self.weight.eval_1(at).clamp(0.0, 1.0);
         let (next, u) = if u < w { (&self.second, u / w) } else { (&self.first, (u - w) / (1.0 - w)) };
-        let (leaf, again) = next.facing(uv, wo_z, u.min(crate::math::ONE_BELOW));
+        let (leaf, again) = next.facing(at, wo_z, u.min(crate::math::ONE_BELOW));
         (leaf, flip != again)
     }
 }
@@ -157,16 +156,18 @@ impl Material {
     /// to the viewer), and whether the surface must be turned over for it (two-sided
     /// materials seen from behind). `u ∈ [0, 1)` chooses between the materials of a blend.
     #[inline]
-    pub fn bsdf_facing(&self, uv: Vec2, wo_z: f32, u: f32) -> (Bsdf, bool) {
-        let (m, flip) = self.facing(uv, wo_z, u);
-        (m.bsdf_at(uv), flip)
+    pub fn bsdf_facing(&self, at: impl Into<TexPoint>, wo_z: f32, u: f32) -> (Bsdf, bool) {
+        let at = at.into();
+        let (m, flip) = self.facing(at, wo_z, u);
+        (m.bsdf_at(at), flip)
     }
 
     /// The material that scatters at `uv` for a viewer on the side `wo_z` gives, and whether
     /// the surface must be turned over for it: the material itself, its back, or the one
     /// of a blend that `u ∈ [0, 1)` chooses.
     #[inline(always)]
-    pub fn facing(&self, uv: Vec2, wo_z: f32, u: f32) -> (&Material, bool) {
+    pub fn facing(&self, at: impl Into<TexPoint>, wo_z: f32, u: f32) -> (&Material, bool) {
+        let at = at.into();
         let behind = wo_z < 0.0;
         let (m, flip) = match &self.sides {
             Sides::Both if behind => (self, true),
@@ -175,7 +176,7 @@ impl Material {
         };
         match &m.blend {
             None => (m, flip),
-            Some(b) => b.choose(uv, if flip { -wo_z } else { wo_z }, u, flip),
+            Some(b) => b.choose(at, if flip { -wo_z } else { wo_z }, u, flip),
         }
     }
 
@@ -183,16 +184,17 @@ impl Material {
     /// probabilities (one material with probability 1 when there is no blend), each as
     /// [`bsdf_facing`](Self::bsdf_facing) gives it. The expected value of a blend's BSDF is
     /// the sum of these, weighted.
-    pub fn choices(&self, uv: Vec2, wo_z: f32) -> Vec<(f32, Bsdf, bool)> {
+    pub fn choices(&self, at: impl Into<TexPoint>, wo_z: f32) -> Vec<(f32, Bsdf, bool)> {
+        let at = at.into();
         let (m, flip) = match &self.sides {
             Sides::Both if wo_z < 0.0 => (self, true),
             Sides::Back(back) if wo_z < 0.0 => (&**back, true),
             _ => (self, false),
         };
-        let Some(b) = &m.blend else { return vec![(1.0, m.bsdf_at(uv), flip)] };
-        let w = b.weight.eval_1(uv).clamp(0.0, 1.0);
+        let Some(b) = &m.blend else { return vec![(1.0, m.bsdf_at(at), flip)] };
+        let w = b.weight.eval_1(at).clamp(0.0, 1.0);
         let z = if flip { -wo_z } else { wo_z };
-        let scaled = |m: &Material, p: f32| m.choices(uv, z).into_iter().map(move |(q, bsdf, f)| (p * q, bsdf, flip != f));
+        let scaled = |m: &Material, p: f32| m.choices(at, z).into_iter().map(move |(q, bsdf, f)| (p * q, bsdf, flip != f));
         scaled(&b.first, 1.0 - w).chain(scaled(&b.second, w)).filter(|c| c.0 > 0.0).collect()
     }
 
@@ -205,8 +207,9 @@ impl Material {
 
     /// The probability that a ray stops at `uv` (1 for an opaque material).
     #[inline]
-    pub fn opacity_at(&self, uv: Vec2) -> f32 {
-        self.opacity.as_ref().map_or(1.0, |t| t.eval_1(uv).clamp(0.0, 1.0))
+    pub fn opacity_at(&self, at: impl Into<TexPoint>) -> f32 {
+        let at = at.into();
+        self.opacity.as_ref().map_or(1.0, |t| t.eval_1(at).clamp(0.0, 1.0))
     }
 
     /// Whether a texture drives any parameter, on either side or in either material of a
@@ -221,6 +224,17 @@ impl Material {
                 NormalSource::Map(t) | NormalSource::Bump { height: t, .. } => !matches!(t, Texture::Constant(_)),
             })
             || matches!(&self.sides, Sides::Back(b) if b.is_textured())
+    }
+
+    /// Whether a texture of the material reads mesh attributes (`mesh_attribute`), on either
+    /// side or in either material of a blend.
+    pub fn reads_attributes(&self) -> bool {
+        let reads = |t: &Texture| matches!(t, Texture::Attribute(_));
+        let own = match &self.blend {
+            Some(b) => reads(&b.weight) || b.first.reads_attributes() || b.second.reads_attributes(),
+            None => self.textures.iter().any(|(_, t)| reads(t)),
+        };
+        own || self.opacity.as_ref().is_some_and(reads) || matches!(&self.sides, Sides::Back(b) if b.reads_attributes())
     }
 
     /// Whether the material depends on the direction of the surface's tangents: roughness
@@ -246,22 +260,23 @@ impl Material {
         own || matches!(&self.sides, Sides::Back(b) if b.needs_tangent_frame())
     }
 
-    /// The BSDF at a point with texture coordinates `uv`. (The untextured case inlined: it
+    /// The BSDF at a point (its texture coordinates, or a [`TexPoint`]). (The untextured case inlined: it
     /// is a copy into the caller's slot.)
     #[inline(always)]
-    pub fn bsdf_at(&self, uv: Vec2) -> Bsdf {
+    pub fn bsdf_at(&self, at: impl Into<TexPoint>) -> Bsdf {
+        let at = at.into();
         if self.textures.is_empty() {
             self.bsdf
         } else {
-            self.textured_bsdf_at(uv)
+            self.textured_bsdf_at(at)
         }
     }
 
     #[inline(never)]
-    fn textured_bsdf_at(&self, uv: Vec2) -> Bsdf {
+    fn textured_bsdf_at(&self, at: TexPoint) -> Bsdf {
         let mut b = self.bsdf;
         for (slot, t) in &self.textures {
-            slot.apply(&mut b, t, uv);
+            slot.apply(&mut b, t, at);
         }
         b
     }
@@ -271,7 +286,7 @@ impl Material {
 mod tests {
     use super::*;
     use crate::bsdf::{Diffuse, Distribution, Microfacet, Principled, PrincipledThin, RoughConductor};
-    use crate::math::Rgb;
+    use crate::math::{Rgb, Vec2};
     use crate::texture::{Checkerboard, UvTransform};
 
     #[test]

@@ -26,6 +26,7 @@ use crate::geometry::{Mesh, Prim, SurfaceInteraction, Triangle};
 use crate::light::{Light, LightSelection, LightSelector};
 use crate::math::{offset_origin, Aabb, Frame, Ray, Rgb, Vec2, Vec3};
 use crate::sampling::SamplerKind;
+use crate::texture::{MeshPoint, TexPoint};
 pub use integrator_spec::IntegratorSpec;
 
 /// What a shape refers to besides its primitives.
@@ -55,6 +56,9 @@ pub struct ShapeInfo {
     pub tangent_frame: bool,
     /// Whether the shape belongs to a shape group (its hits come through instances).
     pub in_group: bool,
+    /// Whether the shape's material reads attributes of its mesh (`mesh_attribute`): its
+    /// textures are then looked up at the point of the mesh ([`Scene::tex_point`]).
+    pub attributes: bool,
 }
 
 /// A scene ready to render.
@@ -132,7 +136,40 @@ impl Scene {
     pub fn bsdf(&self, si: &SurfaceInteraction) -> Bsdf {
         let material = &self.materials[self.shapes[si.shape as usize].material as usize];
         let u = if material.blends() { choice(si.p, si.frame.n) } else { 0.0 };
-        material.bsdf_facing(si.uv, 1.0, u).0
+        material.bsdf_facing(self.tex_point(si), 1.0, u).0
+    }
+
+    /// Where the textures of the hit `si` are looked up: its texture coordinates, and on a
+    /// mesh whose material reads the mesh's attributes, the point of the mesh.
+    #[inline(always)]
+    pub fn tex_point(&self, si: &SurfaceInteraction) -> TexPoint {
+        if self.shapes[si.shape as usize].attributes {
+            self.mesh_point(si)
+        } else {
+            TexPoint { uv: si.uv, mesh: None }
+        }
+    }
+
+    /// [`Scene::tex_point`] on a mesh: the hit's triangle, its vertices, and the barycentric
+    /// weights of the hit point (found from the point, as Mitsuba does).
+    #[inline(never)]
+    fn mesh_point(&self, si: &SurfaceInteraction) -> TexPoint {
+        let info = &self.shapes[si.shape as usize];
+        let index = match self.accel.primitive(si.prim) {
+            PrimRef::Triangle(t) => Some(t.index),
+            PrimRef::Other(Prim::Triangle(t)) => Some(t.index),
+            _ => None,
+        };
+        let (Some(m), Some(index)) = (info.mesh, index) else { return TexPoint { uv: si.uv, mesh: None } };
+        let mesh = &self.meshes[m as usize];
+        let corners = mesh.indices[index as usize];
+        let [a, b, c] = corners.map(|k| mesh.position(k));
+        let (e1, e2, e) = (b - a, c - a, si.p - a);
+        let (d00, d01, d11) = (e1.dot(e1), e1.dot(e2), e2.dot(e2));
+        let (d20, d21) = (e.dot(e1), e.dot(e2));
+        let det = d00 * d11 - d01 * d01;
+        let (b1, b2) = if det > 0.0 { ((d11 * d20 - d01 * d21) / det, (d00 * d21 - d01 * d20) / det) } else { (0.0, 0.0) };
+        TexPoint { uv: si.uv, mesh: Some(MeshPoint { triangle: index, corners, bary: [1.0 - b1 - b2, b1, b2] }) }
     }
 
     /// The BSDF at a hit for a viewer in the direction `wo_world`, and that direction in the
@@ -149,7 +186,8 @@ impl Scene {
         let mut wo = si.frame.to_local(wo_world);
         // the hash only where a blend has a choice to make
         let u = if material.blends() { choice(si.p, wo_world) } else { 0.0 };
-        let (leaf, flip) = material.facing(si.uv, wo.z, u);
+        let at = self.tex_point(si);
+        let (leaf, flip) = material.facing(at, wo.z, u);
         if flip {
             wo.z = -wo.z;
         }
@@ -157,7 +195,7 @@ impl Scene {
         if flip {
             si.frame.n = -si.frame.n;
         }
-        (SurfaceBsdf { bsdf: leaf.bsdf_at(si.uv), tilt }, wo)
+        (SurfaceBsdf { bsdf: leaf.bsdf_at(at), tilt }, wo)
     }
 
     /// The tilt of a normal or bump map at the hit `si` (its frame not yet turned over) for
@@ -275,7 +313,7 @@ impl Scene {
         // coincident surfaces)
         for _ in 0..MAX_LAYERS {
             let material = &self.materials[self.shapes[si.shape as usize].material as usize];
-            let opacity = material.opacity_at(si.uv);
+            let opacity = material.opacity_at(self.tex_point(&si));
             if opacity >= 1.0 || (opacity > 0.0 && choice(si.p, rest.d) < opacity) {
                 si.t += t0;
                 return Some(si);

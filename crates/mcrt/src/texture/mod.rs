@@ -7,6 +7,8 @@
 //!   files are sRGB-decoded to linear unless `raw`; `filter` nearest or bilinear, `wrap`
 //!   repeat, mirror or clamp; `uv = (0, 0)` is the image's top-left corner.
 //! - [`Checkerboard`]: `color0` where `frac(u) > ½` and `frac(v) > ½` agree, else `color1`.
+//! - [`AttributeTexture`] (`mesh_attribute`): a named per-vertex or per-face quantity of the
+//!   mesh, looked up at the point of the mesh rather than at `uv` ([`TexPoint`]).
 //!
 //! A scalar parameter (a roughness) reads a texture's luminance ([`Texture::eval_1`]).
 //!
@@ -20,9 +22,11 @@
 //! reflectance = { type = "checkerboard", color0 = 0.8, color1 = 0.2, to_uv = [{ scale = [8, 8, 1] }] }
 //! ```
 
+mod attribute;
 mod bitmap;
 mod checkerboard;
 
+pub use attribute::{AttributeTexture, MeshPoint, TexPoint};
 pub use bitmap::{decode_image, image_size, Bitmap, TexelFilter, Texels, Wrap};
 pub use checkerboard::Checkerboard;
 
@@ -58,26 +62,32 @@ pub enum Texture {
     Constant(Rgb),
     Bitmap(Bitmap),
     Checkerboard(Checkerboard),
+    Attribute(AttributeTexture),
 }
 
 impl Texture {
-    /// The colour at texture coordinates `uv`.
+    /// The colour at `at`: texture coordinates (a `Vec2`), or a [`TexPoint`] that also
+    /// says where on a mesh the point is.
     #[inline]
-    pub fn eval(&self, uv: Vec2) -> Rgb {
+    pub fn eval(&self, at: impl Into<TexPoint>) -> Rgb {
+        let at = at.into();
         match self {
             Texture::Constant(c) => *c,
-            Texture::Bitmap(b) => b.eval(uv),
-            Texture::Checkerboard(c) => c.eval(uv),
+            Texture::Bitmap(b) => b.eval(at.uv),
+            Texture::Checkerboard(c) => c.eval(at.uv),
+            Texture::Attribute(a) => a.eval(&at),
         }
     }
 
     /// The scalar at `uv`: the colour's luminance (Rec. 709 weights, as Mitsuba's bitmap);
     /// for a checkerboard, Mitsuba's scalar ([`Checkerboard::eval_1`]).
     #[inline]
-    pub fn eval_1(&self, uv: Vec2) -> f32 {
+    pub fn eval_1(&self, at: impl Into<TexPoint>) -> f32 {
+        let at = at.into();
         match self {
-            Texture::Checkerboard(c) => c.eval_1(uv),
-            t => t.eval(uv).luminance(),
+            Texture::Checkerboard(c) => c.eval_1(at.uv),
+            Texture::Attribute(a) => a.eval_1(&at),
+            t => t.eval(at).luminance(),
         }
     }
 
@@ -99,6 +109,7 @@ impl Texture {
         match self {
             Texture::Constant(c) => (c.r.min(c.g).min(c.b), c.max_component()),
             Texture::Bitmap(b) => b.texels.range(),
+            Texture::Attribute(a) => a.range(),
             Texture::Checkerboard(c) => {
                 let lo = |x: Rgb| x.r.min(x.g).min(x.b);
                 (lo(c.color0).min(lo(c.color1)), c.color0.max_component().max(c.color1.max_component()))
@@ -112,6 +123,7 @@ impl Texture {
         match self {
             Texture::Constant(c) => *c,
             Texture::Bitmap(b) => b.texels.max_rgb(),
+            Texture::Attribute(a) => a.max_rgb(),
             Texture::Checkerboard(c) => m(c.color0, c.color1),
         }
     }
@@ -121,6 +133,7 @@ impl Texture {
         match self {
             Texture::Constant(c) => (c.luminance(), c.luminance()),
             Texture::Bitmap(b) => b.texels.range_1(),
+            Texture::Attribute(a) => a.range_1(),
             Texture::Checkerboard(c) => {
                 let (a, b) = c.scalars();
                 (a.min(b), a.max(b))
@@ -134,6 +147,7 @@ impl Texture {
         match self {
             Texture::Constant(c) => *c,
             Texture::Bitmap(b) => b.texels.mean(),
+            Texture::Attribute(a) => a.mean(),
             Texture::Checkerboard(c) => (c.color0 + c.color1) * 0.5,
         }
     }
@@ -142,6 +156,7 @@ impl Texture {
     pub fn bytes(&self) -> usize {
         match self {
             Texture::Bitmap(b) => b.texels.bytes(),
+            Texture::Attribute(a) => a.bytes(),
             _ => 0,
         }
     }
@@ -152,6 +167,7 @@ impl Texture {
             Texture::Constant(_) => "constant",
             Texture::Bitmap(_) => "bitmap",
             Texture::Checkerboard(_) => "checkerboard",
+            Texture::Attribute(_) => "mesh_attribute",
         }
     }
 }

@@ -176,3 +176,8 @@ fn principled_metal_clearcoat_glass_sheen_and_a_thin_sheet_match_mitsuba() {
 fn projectors_by_fov_and_focal_length_and_a_textured_spot_match_mitsuba() {
     check("projectors");
 }
+
+#[test]
+fn mesh_attributes_as_a_colour_a_blend_weight_and_a_face_grey_match_mitsuba() {
+    check("attributes");
+}

@@ -174,3 +174,95 @@ fn a_textured_light_samples_the_radiance_its_surface_shows() {
         assert!(checked > 300, "{s}: only {checked} samples checked");
     }
 }
+
+/// A square of two triangles in the plane z = 0, `[-1, 1]²`, as an ASCII PLY: vertex colours
+/// (red, green, blue, white at the corners), a one-component vertex quantity `q_x` and a
+/// per-face `weight_x`, all under Mitsuba's names (`vertex_color`, `vertex_q`,
+/// `face_weight`).
+const ATTRIBUTE_SQUARE: &str = "ply\nformat ascii 1.0\nelement vertex 4\nproperty float x\nproperty float y\nproperty float z\n\
+property uchar red\nproperty uchar green\nproperty uchar blue\nproperty float q_x\nelement face 2\n\
+property list uchar int vertex_indices\nproperty float weight_x\nend_header\n\
+-1 -1 0 1 0 0 0.1\n1 -1 0 0 1 0 0.5\n1 1 0 0 0 1 0.9\n-1 1 0 1 1 1 0.3\n3 0 1 2 0.2\n3 0 2 3 0.8\n";
+
+/// The value at `(x, y)` of the square of [`ATTRIBUTE_SQUARE`] of a vertex quantity `v` (one
+/// value per vertex), interpolated linearly over the triangle the point lies in; and the
+/// face's index.
+fn on_square(v: [f32; 4], x: f32, y: f32) -> (f32, usize) {
+    // triangle 0 = (v0, v1, v2) below the diagonal y = x, triangle 1 = (v0, v2, v3) above;
+    // the barycentrics of the plane's affine coordinates written out by hand
+    let (s, t) = ((x + 1.0) / 2.0, (y + 1.0) / 2.0);
+    if t <= s {
+        ((1.0 - s) * v[0] + (s - t) * v[1] + t * v[2], 0)
+    } else {
+        ((1.0 - t) * v[0] + s * v[2] + (t - s) * v[3], 1)
+    }
+}
+
+/// `mesh_attribute` textures (as Mitsuba's): a vertex attribute interpolated across each
+/// triangle by the hit's barycentrics, a face attribute constant on its triangle, one
+/// component read as a grey and times `scale`; the values checked against the plane's
+/// affine interpolation written out by hand, at points spread over both triangles.
+#[test]
+fn mesh_attributes_are_read_where_the_ray_hits_the_mesh() {
+    let dir = tempfile::tempdir().unwrap();
+    std::fs::write(dir.path().join("sq.ply"), ATTRIBUTE_SQUARE).unwrap();
+    let scene = |reflectance: &str| {
+        let body = format!("[materials.m]\ntype = \"diffuse\"\nreflectance = {reflectance}\n[[shapes]]\ntype = \"ply\"\nfile = \"sq.ply\"\nmaterial = \"m\"\n");
+        build(dir.path(), &body).unwrap_or_else(|e| panic!("{e}"))
+    };
+    let colour = scene("{ type = \"mesh_attribute\", name = \"vertex_color\" }");
+    let grey = scene("{ type = \"mesh_attribute\", name = \"vertex_q\", scale = 0.5 }");
+    let face = scene("{ type = \"mesh_attribute\", name = \"face_weight\" }");
+    let reflectance = |s: &mcrt::Scene, x: f32, y: f32| {
+        let si = s.intersect(&Ray::new(Vec3::new(x, y, 5.0), -Vec3::Z)).expect("the square is hit");
+        s.bsdf(&si).reflectance()
+    };
+    let mut seen = [0; 2];
+    for i in 0..15 {
+        for j in 0..15 {
+            let (x, y) = (-0.93 + 0.13 * i as f32, -0.91 + 0.13 * j as f32);
+            let (r, tri) = on_square([1.0, 0.0, 0.0, 1.0], x, y);
+            let (g, _) = on_square([0.0, 1.0, 0.0, 1.0], x, y);
+            let (b, _) = on_square([0.0, 0.0, 1.0, 1.0], x, y);
+            let (q, _) = on_square([0.1, 0.5, 0.9, 0.3], x, y);
+            seen[tri] += 1;
+            let close = |got: Rgb, want: Rgb| (got.to_array().iter().zip(want.to_array())).all(|(a, b)| (a - b).abs() < 1e-5);
+            let got = reflectance(&colour, x, y);
+            assert!(close(got, Rgb::new(r, g, b)), "vertex_color at ({x}, {y}): {got:?}, want {:?}", (r, g, b));
+            let got = reflectance(&grey, x, y);
+            assert!(close(got, Rgb::splat(0.5 * q)), "vertex_q at ({x}, {y}): {got:?}, want {}", 0.5 * q);
+            assert_eq!(reflectance(&face, x, y), Rgb::splat([0.2, 0.8][tri]), "face_weight at ({x}, {y})");
+        }
+    }
+    assert!(seen[0] > 90 && seen[1] > 90, "both triangles are sampled: {seen:?}");
+}
+
+/// A `mesh_attribute` texture refused where it cannot be read, on one line naming the file,
+/// the line and the field: an attribute the mesh lacks (with those it has), a name without
+/// `vertex_`/`face_`, a shape that is no mesh, a colour where a scalar is read, a bump map.
+#[test]
+fn mesh_attributes_are_refused_where_they_cannot_be_read() {
+    let dir = tempfile::tempdir().unwrap();
+    std::fs::write(dir.path().join("sq.ply"), ATTRIBUTE_SQUARE).unwrap();
+    let ply = "[[shapes]]\ntype = \"ply\"\nfile = \"sq.ply\"\nmaterial = \"m\"\n";
+    let sphere = "[[shapes]]\ntype = \"sphere\"\nmaterial = \"m\"\n";
+    let cases = [
+        (
+            "type = \"diffuse\"\nreflectance = { type = \"mesh_attribute\", name = \"vertex_colour\" }",
+            ply,
+            &["no attribute `vertex_colour`", "vertex_color", "face_weight", "sq.ply"][..],
+        ),
+        ("type = \"diffuse\"\nreflectance = { type = \"mesh_attribute\", name = \"color\" }", ply, &["starts with `vertex_` or `face_`"]),
+        ("type = \"diffuse\"\nreflectance = { type = \"mesh_attribute\", name = \"vertex_color\" }", sphere, &["only a mesh has"]),
+        ("type = \"roughconductor\"\nalpha = { type = \"mesh_attribute\", name = \"vertex_color\" }", ply, &["one component, not 3"]),
+        (
+            "type = \"bumpmap\"\nheight = { type = \"mesh_attribute\", name = \"vertex_q\" }\nbsdf = { type = \"diffuse\" }",
+            ply,
+            &["cannot read a mesh_attribute"],
+        ),
+    ];
+    for (material, shape, needles) in cases {
+        let e = build(dir.path(), &format!("[materials.m]\n{material}\n{shape}")).err().unwrap_or_else(|| panic!("{material}: accepted"));
+        assert!(needles.iter().all(|n| e.contains(n)) && e.contains("t.toml:") && !e.contains('\n'), "{material}: {e}");
+    }
+}

@@ -366,6 +366,7 @@ pub const MATERIALS: &[KindDef<Material, TexCx>] = &[
                 Some(o) => texture(o, cx)?,
                 None => Texture::Constant(a.rgb("normalmap")),
             };
+            no_attribute(a, "normalmap", &texture)?;
             tilted(a, m, NormalSource::Map(texture))
         },
     },
@@ -381,6 +382,7 @@ pub const MATERIALS: &[KindDef<Material, TexCx>] = &[
         build: |a, cx| {
             let m = material(a.object("bsdf").expect("a required parameter"), cx)?;
             let height = scalar_texture(a, "height", cx)?;
+            no_attribute(a, "height", &height)?;
             tilted(a, m, NormalSource::Bump { height, scale: a.float("scale") })
         },
     },
@@ -416,8 +418,32 @@ fn with_normal_map(mut m: Material, map: &NormalMap) -> Option<Material> {
 /// A scalar parameter that may be a texture, as a texture (a number as a constant one).
 fn scalar_texture(a: &Args, name: &str, cx: &mut TexCx) -> Result<Texture, Error> {
     match a.object(name) {
-        Some(o) => texture(o, cx),
+        Some(o) => {
+            let t = texture(o, cx)?;
+            scalar_attribute(a, name, &t)?;
+            Ok(t)
+        }
         None => Ok(Texture::Constant(Rgb::splat(a.float(name)))),
+    }
+}
+
+/// Refuses a `mesh_attribute` texture of three components for the scalar parameter `name`
+/// (as Mitsuba: a colour is no number).
+fn scalar_attribute(a: &Args, name: &str, t: &Texture) -> Result<(), Error> {
+    match t {
+        Texture::Attribute(x) if x.dim() != 1 => {
+            a.err(name, format!("a scalar parameter reads a mesh attribute of one component, not {}", x.dim()))
+        }
+        _ => Ok(()),
+    }
+}
+
+/// Refuses a `mesh_attribute` texture for a normal or bump map, which reads its texture
+/// around the point in texture coordinates.
+fn no_attribute(a: &Args, name: &str, t: &Texture) -> Result<(), Error> {
+    match t {
+        Texture::Attribute(_) => a.err(name, "a normal or bump map cannot read a mesh_attribute texture"),
+        _ => Ok(()),
     }
 }
 
@@ -466,6 +492,7 @@ impl<'a, 'b> Textured<'a, 'b> {
     /// after checking that the rule holds for all of them.
     fn scalar(&mut self, name: &str, slot: Slot, rule: Rule) -> Result<f32, Error> {
         let Some(t) = self.texture(name)? else { return Ok(self.a.float(name)) };
+        scalar_attribute(self.a, name, &t)?;
         let (lo, hi) = t.range_1();
         if !((rule.ok)(lo) && (rule.ok)(hi)) {
             return self.a.err(name, format!("a {} texture whose luminance spans [{lo}, {hi}]: {}", t.kind(), rule.rule));

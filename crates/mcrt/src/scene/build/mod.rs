@@ -132,10 +132,16 @@ pub fn build(d: SceneDesc, src: &Source, opt: &LoadOptions) -> Result<Scene, Err
     let mut materials = Vec::with_capacity(d.materials.len() + 1);
     let mut by_name: BTreeMap<&str, u32> = BTreeMap::new();
     let mut textures = texture::TexCx::new(src.dir.clone(), opt.max_memory, d.files.clone());
+    // whether each material reads mesh attributes (then built again for each of its shapes)
+    let mut deferred = Vec::with_capacity(d.materials.len() + 1);
     for m in &d.materials {
         by_name.insert(m.id.as_deref().unwrap_or_default(), materials.len() as u32);
+        textures.attributes = texture::AttributeSource::Deferred { used: false };
         materials.push(material::material(m, &mut textures)?);
+        deferred.push(matches!(textures.attributes, texture::AttributeSource::Deferred { used: true }));
     }
+    textures.attributes = texture::AttributeSource::Refused;
+    deferred.push(false);
     let default_material = materials.len() as u32;
     materials.push(Material::constant(Bsdf::Diffuse(Diffuse { reflectance: Rgb::splat(0.5) })));
 
@@ -154,9 +160,9 @@ pub fn build(d: SceneDesc, src: &Source, opt: &LoadOptions) -> Result<Scene, Err
         },
         by_name: &by_name,
         default_material,
-        textured: materials.iter().map(|m| m.is_textured()).collect(),
-        tangent_frame: materials.iter().map(|m| m.needs_tangent_frame()).collect(),
-        transparent: materials.iter().map(|m| m.opacity.is_some()).collect(),
+        material_descs: &d.materials,
+        deferred,
+        materials,
         textures,
     };
     // instances wait for their groups: (group name, placement, the instance's arguments' place)
@@ -198,7 +204,12 @@ pub fn build(d: SceneDesc, src: &Source, opt: &LoadOptions) -> Result<Scene, Err
     if instances.len() > MAX_TRIANGLES {
         return Err(Error::Invalid(format!("the scene has more than {MAX_TRIANGLES} instances")));
     }
-    let Shapes { shapes, meshes, mut lights, geo, mut textures, .. } = b;
+    let Shapes { shapes, meshes, mut lights, geo, mut textures, mut materials, deferred, .. } = b;
+    // a material that reads mesh attributes was built again for each of its shapes: the
+    // stand-in built from its description alone is no shape's, and keeps no textures
+    for (m, _) in materials.iter_mut().zip(&deferred).filter(|(_, &d)| d) {
+        *m = Material::constant(m.bsdf);
+    }
     for l in &d.lights {
         lights.push(light::light(l, &mut textures)?);
     }
@@ -339,18 +350,40 @@ struct Shapes<'a> {
     geo: shape::Geo,
     by_name: &'a BTreeMap<&'a str, u32>,
     default_material: u32,
-    /// Whether material `k` reads a texture (so its shapes need texture coordinates).
-    textured: Vec<bool>,
-    /// By material: anisotropic roughness or a normal map (its shapes' hits get Mitsuba's
-    /// tangent frames).
-    tangent_frame: Vec<bool>,
-    /// By material: partly transparent (a mask or `null`).
-    transparent: Vec<bool>,
+    /// The materials: those of the description, in order, then the default one, then those
+    /// built for a shape.
+    materials: Vec<Material>,
+    /// The description's materials.
+    material_descs: &'a [Object],
+    /// By material of the description: whether it reads mesh attributes, so that each shape
+    /// that uses it gets it built again for its mesh.
+    deferred: Vec<bool>,
     /// For textured emitters (the materials' textures are built before the shapes).
     textures: texture::TexCx,
 }
 
 impl Shapes<'_> {
+    /// Material `k` of the description, which reads mesh attributes, built for the shape
+    /// of arguments `a` and geometry `g`: its index.
+    fn material_for(&mut self, k: u32, a: &param::Args, g: &shape::Geometry, in_group: bool) -> Result<u32, Error> {
+        let name = self.material_descs[k as usize].id.as_deref().unwrap_or_default();
+        if in_group {
+            return a.err("material", format!("material `{name}` reads mesh attributes, which a shape in a shape group cannot give"));
+        }
+        if g.mesh.is_none() {
+            return a.err("material", format!("material `{name}` reads mesh attributes, which only a mesh has (ply, serialized)"));
+        }
+        let shown = match self.geo.files.last() {
+            Some(f) if g.attributes.is_some() || a.given("file").is_some() => format!("the mesh `{}`", f.display()),
+            _ => "the mesh".to_string(),
+        };
+        self.textures.attributes = texture::AttributeSource::Mesh { attributes: g.attributes.clone(), shown };
+        let m = material::material(&self.material_descs[k as usize], &mut self.textures);
+        self.textures.attributes = texture::AttributeSource::Refused;
+        self.materials.push(m?);
+        Ok(self.materials.len() as u32 - 1)
+    }
+
     /// Builds the shape `obj` into `prims` (and its info, mesh and emitter beside the
     /// others); an instance is returned instead, to be placed once the groups are built.
     /// `in_group`: the shape belongs to a shape group, which may hold neither emitters nor
@@ -383,6 +416,7 @@ impl Shapes<'_> {
                 flip: false,
                 tangent_frame: false,
                 in_group: false,
+                attributes: false,
             });
             return Ok(Some((group, to_world, a.origin("group"))));
         }
@@ -397,6 +431,11 @@ impl Shapes<'_> {
                 }
             },
         };
+        let material = if self.deferred.get(material as usize).copied().unwrap_or(false) {
+            self.material_for(material, &a, &g, in_group)?
+        } else {
+            material
+        };
         let mut info = ShapeInfo {
             name: a.str("name").map_or_else(|| format!("shape{i}"), str::to_string),
             material,
@@ -410,13 +449,14 @@ impl Shapes<'_> {
                 }
                 _ => glam::Mat3::IDENTITY,
             },
-            uses_uv: self.textured[material as usize],
+            uses_uv: self.materials[material as usize].is_textured(),
             flip: g.flip_at_hit,
-            tangent_frame: self.tangent_frame[material as usize],
+            tangent_frame: self.materials[material as usize].needs_tangent_frame(),
             in_group,
+            attributes: self.materials[material as usize].reads_attributes(),
         };
         prims.push(g.prims);
-        if a.given("emitter").is_some() && self.transparent[material as usize] {
+        if a.given("emitter").is_some() && self.materials[material as usize].opacity.is_some() {
             return a.err("material", "an emitter's material must be opaque (not a mask or null)");
         }
         let emitter = match a.object("emitter") {
@@ -456,7 +496,7 @@ impl Shapes<'_> {
             None => None,
         };
         if let Some(m) = g.mesh {
-            if m.normals.is_some() || (m.uvs.is_some() && info.uses_uv) {
+            if m.normals.is_some() || (m.uvs.is_some() && info.uses_uv) || info.attributes {
                 info.mesh = Some(self.meshes.len() as u32);
             }
             prims.push_mesh(self.meshes.len(), self.geo.shape, m.indices.len());

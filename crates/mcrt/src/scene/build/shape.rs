@@ -16,7 +16,7 @@
 use super::param::{build_one, find_kind, Args, Default::*, KindDef, Param, Ty, POSITIVE};
 use super::MAX_TRIANGLES;
 use crate::error::Error;
-use crate::geometry::{Cylinder, Mesh, Planar, PlanarKind, Prim, Sphere};
+use crate::geometry::{Cylinder, Mesh, MeshAttributes, Planar, PlanarKind, Prim, Sphere};
 use crate::light::{AreaLight, AreaShape};
 use crate::math::{PackedVec3, Transform, Vec3};
 use crate::sampling::Distribution1D;
@@ -25,6 +25,7 @@ use crate::scene::load::obj::load_obj_with;
 use crate::scene::load::ply::{load_ply, MeshOptions};
 use crate::scene::load::serialized::load_serialized;
 use std::path::PathBuf;
+use std::sync::Arc;
 
 /// What every shape takes besides the parameters of its kind.
 pub const COMMON: &[Param] = &[
@@ -59,6 +60,9 @@ pub struct Geometry {
     pub flip_at_hit: bool,
     /// For an instance: the name of its shape group (and no primitives of its own).
     pub instance: Option<String>,
+    /// The named attributes read beside a mesh (a PLY file's vertex colours, …), for the
+    /// `mesh_attribute` textures of its material.
+    pub attributes: Option<Arc<MeshAttributes>>,
 }
 
 /// Every kind of shape.
@@ -71,7 +75,14 @@ pub const SHAPES: &[KindDef<Geometry, Geo>] = &[
         params: &[Param::new("group", Ty::Ref, Required)],
         build: |a, _| {
             let none = AreaShape::Mesh { triangles: Vec::new(), by_area: None };
-            Ok(Geometry { prims: Vec::new(), area: none, mesh: None, flip_at_hit: false, instance: a.str("group").map(str::to_string) })
+            Ok(Geometry {
+                prims: Vec::new(),
+                area: none,
+                mesh: None,
+                flip_at_hit: false,
+                instance: a.str("group").map(str::to_string),
+                attributes: None,
+            })
         },
     },
     KindDef {
@@ -134,7 +145,14 @@ fn planar(a: &Args, g: &mut Geo, kind: PlanarKind) -> Result<Geometry, Error> {
     if g.flip {
         p.flip();
     }
-    Ok(Geometry { prims: vec![Prim::Planar(Box::new(p))], area: AreaShape::Planar(p), mesh: None, flip_at_hit: false, instance: None })
+    Ok(Geometry {
+        prims: vec![Prim::Planar(Box::new(p))],
+        area: AreaShape::Planar(p),
+        mesh: None,
+        flip_at_hit: false,
+        instance: None,
+        attributes: None,
+    })
 }
 
 /// Six parallelograms: the surface of Mitsuba's twelve-triangle cube, with half the
@@ -159,7 +177,7 @@ fn cube(a: &Args, g: &mut Geo) -> Result<Geometry, Error> {
         return a.err("to_world", "the transform gives the cube no finite area");
     };
     let prims = faces.iter().map(|f| Prim::Planar(Box::new(*f))).collect();
-    Ok(Geometry { prims, area: AreaShape::Faces { faces, by_area }, mesh: None, flip_at_hit: false, instance: None })
+    Ok(Geometry { prims, area: AreaShape::Faces { faces, by_area }, mesh: None, flip_at_hit: false, instance: None, attributes: None })
 }
 
 fn sphere(a: &Args, g: &mut Geo) -> Result<Geometry, Error> {
@@ -167,7 +185,14 @@ fn sphere(a: &Args, g: &mut Geo) -> Result<Geometry, Error> {
         return a.err("to_world", "a sphere's transform must be a similarity (rotation, uniform scale, translation)");
     };
     let s = Sphere { center: g.to_world.point(a.vec3("center")), radius: a.float("radius") * scale, shape: g.shape };
-    Ok(Geometry { prims: vec![Prim::Sphere(s)], area: AreaShape::Sphere(s), mesh: None, flip_at_hit: g.flip, instance: None })
+    Ok(Geometry {
+        prims: vec![Prim::Sphere(s)],
+        area: AreaShape::Sphere(s),
+        mesh: None,
+        flip_at_hit: g.flip,
+        instance: None,
+        attributes: None,
+    })
 }
 
 /// Mitsuba's cylinder: the unit tube about local z from 0 to 1, placed by `p0`, `p1` and
@@ -187,7 +212,14 @@ fn cylinder(a: &Args, g: &mut Geo) -> Result<Geometry, Error> {
         return a.err("to_world", "a cylinder's transform must keep its section a circle (no shear, no unequal scale across the axis)");
     }
     let c = Cylinder { base: t.point(p0), axis: axis.normalize(), x: x / rx, y: y / ry, length: axis.length(), radius: rx, shape: g.shape };
-    Ok(Geometry { prims: vec![Prim::Cylinder(Box::new(c))], area: AreaShape::Cylinder(c), mesh: None, flip_at_hit: g.flip, instance: None })
+    Ok(Geometry {
+        prims: vec![Prim::Cylinder(Box::new(c))],
+        area: AreaShape::Cylinder(c),
+        mesh: None,
+        flip_at_hit: g.flip,
+        instance: None,
+        attributes: None,
+    })
 }
 
 /// The path of the shape's `file`, which must exist.
@@ -227,18 +259,24 @@ fn obj(a: &Args, g: &mut Geo) -> Result<Geometry, Error> {
     file_mesh(a, g, path, mesh)
 }
 
-/// A PLY mesh; its named attributes are read and counted but not kept yet (no texture
-/// reads them).
+/// A PLY mesh, with its named attributes.
 fn ply(a: &Args, g: &mut Geo) -> Result<Geometry, Error> {
     let (path, shown) = mesh_file(a, g)?;
     let loaded = load_ply(&path, &shown, mesh_options(a), g.max_memory)?;
-    file_mesh(a, g, path, loaded.mesh)
+    with_attributes(file_mesh(a, g, path, loaded.mesh)?, loaded.attributes)
 }
 
+/// A serialized mesh, with its vertex colours as an attribute.
 fn serialized(a: &Args, g: &mut Geo) -> Result<Geometry, Error> {
     let (path, shown) = mesh_file(a, g)?;
     let loaded = load_serialized(&path, &shown, a.int("shape_index") as u32, mesh_options(a), g.max_memory)?;
-    file_mesh(a, g, path, loaded.mesh)
+    with_attributes(file_mesh(a, g, path, loaded.mesh)?, loaded.attributes)
+}
+
+/// `geo` keeping `attributes` (none for an empty list).
+fn with_attributes(mut geo: Geometry, attributes: MeshAttributes) -> Result<Geometry, Error> {
+    geo.attributes = (!attributes.list.is_empty()).then(|| Arc::new(attributes));
+    Ok(geo)
 }
 
 fn inline_mesh(a: &Args, g: &mut Geo) -> Result<Geometry, Error> {
@@ -274,7 +312,7 @@ fn mesh_geometry(mut mesh: Mesh, g: &Geo) -> Geometry {
         }
     }
     let none = AreaShape::Mesh { triangles: Vec::new(), by_area: None };
-    Geometry { prims: Vec::new(), area: none, mesh: Some(mesh), flip_at_hit: false, instance: None }
+    Geometry { prims: Vec::new(), area: none, mesh: Some(mesh), flip_at_hit: false, instance: None, attributes: None }
 }
 
 /// What an emitter on the mesh of shape `shape` samples: its triangles, by area.

@@ -218,8 +218,17 @@ impl<'r> Mapper<'r> {
                     }
                 }
             }
+            "mesh_attribute" => {
+                let Some((name, line)) = p.string("name")? else {
+                    return Err(p.err(o.line, "name", format!("{} needs the `name` of the attribute", o.shown())));
+                };
+                put(&mut entries, "name", Value::Str(name), line);
+                if let Some(n) = p.get("scale") {
+                    put(&mut entries, "scale", p.value(n)?, n.line);
+                }
+            }
             k => {
-                let why = format!("texture `{k}` is not supported yet; supported: bitmap, checkerboard");
+                let why = format!("texture `{k}` is not supported yet; supported: bitmap, checkerboard, mesh_attribute");
                 if !self.lenient {
                     return Err(self.unsupported(o, field, &why));
                 }
