@@ -521,8 +521,17 @@ mod tests {
         let unused = tree.nodes.iter().zip(&seen).filter(|(_, &s)| !s);
         assert!(unused.clone().count() > 0);
         assert!(unused.map(|(n, _)| n).all(|n| n.lo == [0.0; 4] && n.hi == [0.0; 4]), "unreached nodes stay zero");
-        let wide = super::super::wide::collapse(&tree.nodes, tree.interior);
+        let (wide, depth) = super::super::wide::collapse(&tree.nodes, tree.interior);
         assert!(wide.len() <= tree.interior, "no more wide nodes than the capacity reserved for them");
+        // the depth the collapse reports is that of its wide tree, walked here
+        let mut deepest = 0;
+        let mut stack = vec![(0usize, 1usize)];
+        while let Some((i, d)) = stack.pop() {
+            deepest = deepest.max(d);
+            let n = &wide[i];
+            stack.extend((0..super::super::wide::WIDTH).filter(|&k| n.used(k) && n.count[k] == 0).map(|k| (n.child[k] as usize, d + 1)));
+        }
+        assert!(depth == deepest && depth > 2, "collapse says depth {depth}, the tree has {deepest}");
     }
 
     #[test]

@@ -130,23 +130,23 @@ impl<P: Primitive> Bvh<P> {
         if input.len() == 0 {
             return Bvh { nodes: Vec::new(), prims: Vec::new(), packets: Vec::new(), bounds: Aabb::EMPTY };
         }
+        use rayon::prelude::*;
         let mut refs = input.refs();
         let binary = build_tree(&mut refs);
         // position i of the final order holds primitive order[i]
-        let order: Vec<u32> = refs.iter().map(|r| r.index()).collect();
+        let order: Vec<u32> = refs.par_iter().map(|r| r.index()).collect();
         // and whether it is a triangle (read here in order, not from the primitives at random)
-        let tri: Vec<bool> = refs.iter().map(BuildRef::packable).collect();
+        let tri: Vec<bool> = refs.par_iter().map(BuildRef::packable).collect();
         drop(refs);
         let bounds = binary.nodes[0].aabb();
-        let mut nodes = wide::collapse(&binary.nodes, binary.interior);
+        let (mut nodes, depth) = wide::collapse(&binary.nodes, binary.interior);
         drop(binary);
         // (with the build's arrays gone, the packets and the primitives take less than the
         // build did)
         let (prims, packets) = pack_leaves(&mut nodes, input, &order, &tri);
-        let bvh = Bvh { nodes, prims, packets, bounds };
         // the traversal stack holds at most WIDTH - 1 pending entries per level, plus one
-        assert!(bvh.stats().max_depth * (WIDTH - 1) < STACK, "BVH deeper than the traversal stack allows");
-        bvh
+        assert!(depth * (WIDTH - 1) < STACK, "BVH deeper than the traversal stack allows");
+        Bvh { nodes, prims, packets, bounds }
     }
 
     /// The primitive [`Hit::prim`] names.

@@ -59,14 +59,15 @@ impl WideNode {
 }
 
 /// Collapses a depth-first binary tree ([`super::build::BinaryTree`]: node 0 the root, with
-/// `interior` interior nodes) into wide nodes.
-pub fn collapse(bin: &[Node], interior: usize) -> Vec<WideNode> {
+/// `interior` interior nodes) into wide nodes; with the depth of the wide tree (its levels
+/// of nodes).
+pub fn collapse(bin: &[Node], interior: usize) -> (Vec<WideNode>, usize) {
     // each wide node takes at least one interior node of its own (one node for a tree that
     // is a single leaf), so `out` never reallocates after the advice
     let mut out = Vec::with_capacity(interior.max(1));
     super::advise_huge_pages(&out);
     if bin.is_empty() {
-        return out;
+        return (out, 0);
     }
     if bin[0].count() > 0 {
         // the whole tree is one leaf
@@ -75,14 +76,18 @@ pub fn collapse(bin: &[Node], interior: usize) -> Vec<WideNode> {
         n.child[0] = bin[0].offset();
         n.count[0] = bin[0].count();
         out.push(n);
-        return out;
+        return (out, 1);
     }
-    collapse_node(bin, 0, &mut out);
+    let mut depth = 0;
+    collapse_node(bin, 0, &mut out, 1, &mut depth);
     debug_assert!(out.len() <= interior, "more wide nodes than binary interior ones");
-    out
+    (out, depth)
 }
 
-fn collapse_node(bin: &[Node], i: usize, out: &mut Vec<WideNode>) -> u32 {
+/// Collapses the subtree of binary node `i` into `out`, a node at level `level` (the root's
+/// is 1), raising `depth` to the deepest level reached; the index of its wide node.
+fn collapse_node(bin: &[Node], i: usize, out: &mut Vec<WideNode>, level: usize, depth: &mut usize) -> u32 {
+    *depth = (*depth).max(level);
     let children_of = |i: usize| [i + 1, bin[i].offset() as usize];
     // the children in a fixed array (no allocation per node), with the area of each interior
     // one (a leaf's is -1: never chosen to open)
@@ -116,7 +121,7 @@ fn collapse_node(bin: &[Node], i: usize, out: &mut Vec<WideNode>) -> u32 {
             out[me].child[k] = bin[c].offset();
             out[me].count[k] = bin[c].count();
         } else {
-            let idx = collapse_node(bin, c, out);
+            let idx = collapse_node(bin, c, out, level + 1, depth);
             out[me].child[k] = idx;
             out[me].count[k] = 0;
         }
