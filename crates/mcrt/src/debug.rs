@@ -7,7 +7,7 @@
 //! so the render's code is the same as without the hooks; `--debug-sample` passes a
 //! [`PathPrinter`].
 
-use crate::bsdf::BsdfSample;
+use crate::bsdf::{BsdfSample, SurfaceBsdf};
 use crate::error::{Error, Setting};
 use crate::geometry::SurfaceInteraction;
 use crate::integrator::lighting::{DirectSample, Emission};
@@ -62,6 +62,17 @@ impl PathObserver for PathPrinter<'_> {
         self.flush();
     }
 
+    fn scattering(&mut self, bsdf: &SurfaceBsdf, wo: Vec3, turned: bool) {
+        let _ = writeln!(
+            self.out,
+            "  bsdf: {:?}{}{}, viewer (local) = {}",
+            bsdf.bsdf,
+            if bsdf.tilt.is_some() { ", tilted by a normal or bump map" } else { "" },
+            if turned { ", two-sided and seen from behind: the frame turned over" } else { "" },
+            v3(wo)
+        );
+    }
+
     fn emission(&mut self, e: &Emission, weight: f32, beta: Rgb) {
         let c = beta * e.le * weight;
         self.total += c;
@@ -104,8 +115,9 @@ impl PathObserver for PathPrinter<'_> {
         self.beta = beta;
         let _ = writeln!(
             self.out,
-            "  bsdf sample: direction (local) = {}, f = {}, pdf = {:?}{}, weight f cos / pdf = {}, eta = {:?}, \
+            "  bsdf sample: lobe {:?}, direction (local) = {}, f = {}, pdf = {:?}{}, weight f cos / pdf = {}, eta = {:?}, \
              roulette q = {:?}, throughput = {}",
+            bs.lobe,
             v3(bs.wi),
             rgb(bs.f),
             bs.pdf,

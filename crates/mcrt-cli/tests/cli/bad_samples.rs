@@ -144,9 +144,16 @@ fn summary_names_bad_samples_and_debug_sample_shows_the_path() {
     let spec = format!("{x},{y},{i}");
     let text = dir.ok(&["render", "hot.toml", "--spp", "16", "--debug-sample", &spec]);
     assert!(text.starts_with(&format!("sample {i} of pixel ({x}, {y}) of cornell, seed 0, independent sampler\n")), "{text}");
-    for needle in
-        ["camera ray", "vertex 1: shape", "emission of light 0", "bsdf sample: direction", "pdf = ", "roulette q = ", "path ends: "]
-    {
+    for needle in [
+        "camera ray",
+        "vertex 1: shape",
+        "emission of light 0",
+        "  bsdf: Diffuse(",
+        "bsdf sample: lobe Diffuse, direction",
+        "pdf = ",
+        "roulette q = ",
+        "path ends: ",
+    ] {
         assert!(text.contains(needle), "`{needle}` in\n{text}");
     }
     assert!(text.contains("light sample: "), "{text}");

@@ -53,37 +53,37 @@ impl Slot {
     /// Sets the parameter of `b` to the texture's value at `uv`. (A slot the model does not
     /// have is left alone: the scene builder only pairs slots with their models.)
     #[inline]
-    fn apply(self, b: &mut Bsdf, t: &Texture, at: TexPoint) {
+    fn apply(self, b: &mut Bsdf, t: &Texture, at: &TexPoint) {
         match (self, b) {
-            (Slot::Reflectance, Bsdf::Diffuse(d)) => d.reflectance = t.eval(at),
-            (Slot::Kd, Bsdf::Phong(p)) => p.kd = t.eval(at),
-            (Slot::Ks, Bsdf::Phong(p)) => p.ks = t.eval(at),
-            (Slot::SpecularReflectance, Bsdf::Dielectric(d)) => d.specular_reflectance = t.eval(at),
-            (Slot::SpecularReflectance, Bsdf::Conductor(c)) => c.specular_reflectance = t.eval(at),
-            (Slot::SpecularReflectance, Bsdf::RoughConductor(c)) => c.specular_reflectance = t.eval(at),
-            (Slot::SpecularTransmittance, Bsdf::Dielectric(d)) => d.specular_transmittance = t.eval(at),
-            (Slot::DiffuseReflectance, Bsdf::Plastic(d)) => d.diffuse_reflectance = t.eval(at),
-            (Slot::DiffuseReflectance, Bsdf::RoughPlastic(d)) => d.diffuse_reflectance = t.eval(at),
-            (Slot::SpecularReflectance, Bsdf::Plastic(d)) => d.specular_reflectance = t.eval(at),
-            (Slot::SpecularReflectance, Bsdf::RoughPlastic(d)) => d.specular_reflectance = t.eval(at),
-            (Slot::SpecularReflectance, Bsdf::ThinDielectric(d)) => d.specular_reflectance = t.eval(at),
-            (Slot::SpecularTransmittance, Bsdf::ThinDielectric(d)) => d.specular_transmittance = t.eval(at),
-            (Slot::SpecularReflectance, Bsdf::RoughDielectric(d)) => d.specular_reflectance = t.eval(at),
-            (Slot::SpecularTransmittance, Bsdf::RoughDielectric(d)) => d.specular_transmittance = t.eval(at),
+            (Slot::Reflectance, Bsdf::Diffuse(d)) => d.reflectance = t.eval(*at),
+            (Slot::Kd, Bsdf::Phong(p)) => p.kd = t.eval(*at),
+            (Slot::Ks, Bsdf::Phong(p)) => p.ks = t.eval(*at),
+            (Slot::SpecularReflectance, Bsdf::Dielectric(d)) => d.specular_reflectance = t.eval(*at),
+            (Slot::SpecularReflectance, Bsdf::Conductor(c)) => c.specular_reflectance = t.eval(*at),
+            (Slot::SpecularReflectance, Bsdf::RoughConductor(c)) => c.specular_reflectance = t.eval(*at),
+            (Slot::SpecularTransmittance, Bsdf::Dielectric(d)) => d.specular_transmittance = t.eval(*at),
+            (Slot::DiffuseReflectance, Bsdf::Plastic(d)) => d.diffuse_reflectance = t.eval(*at),
+            (Slot::DiffuseReflectance, Bsdf::RoughPlastic(d)) => d.diffuse_reflectance = t.eval(*at),
+            (Slot::SpecularReflectance, Bsdf::Plastic(d)) => d.specular_reflectance = t.eval(*at),
+            (Slot::SpecularReflectance, Bsdf::RoughPlastic(d)) => d.specular_reflectance = t.eval(*at),
+            (Slot::SpecularReflectance, Bsdf::ThinDielectric(d)) => d.specular_reflectance = t.eval(*at),
+            (Slot::SpecularTransmittance, Bsdf::ThinDielectric(d)) => d.specular_transmittance = t.eval(*at),
+            (Slot::SpecularReflectance, Bsdf::RoughDielectric(d)) => d.specular_reflectance = t.eval(*at),
+            (Slot::SpecularTransmittance, Bsdf::RoughDielectric(d)) => d.specular_transmittance = t.eval(*at),
             (Slot::Alpha | Slot::AlphaU | Slot::AlphaV, Bsdf::RoughConductor(RoughConductor { microfacet, .. }))
             | (Slot::Alpha | Slot::AlphaU | Slot::AlphaV, Bsdf::RoughDielectric(RoughDielectric { microfacet, .. })) => {
-                let a = t.eval_1(at);
+                let a = t.eval_1(*at);
                 match self {
                     Slot::Alpha => (microfacet.alpha_u, microfacet.alpha_v) = (a, a),
                     Slot::AlphaU => microfacet.alpha_u = a,
                     _ => microfacet.alpha_v = a,
                 }
             }
-            (Slot::BaseColor, Bsdf::Principled(p)) => p.base_color = t.eval(at),
-            (Slot::BaseColor, Bsdf::PrincipledThin(p)) => p.base_color = t.eval(at),
-            (Slot::Roughness, Bsdf::Principled(p)) => p.roughness = t.eval_1(at),
-            (Slot::Roughness, Bsdf::PrincipledThin(p)) => p.roughness = t.eval_1(at),
-            (Slot::Metallic, Bsdf::Principled(p)) => p.metallic = t.eval_1(at),
+            (Slot::BaseColor, Bsdf::Principled(p)) => p.base_color = t.eval(*at),
+            (Slot::BaseColor, Bsdf::PrincipledThin(p)) => p.base_color = t.eval(*at),
+            (Slot::Roughness, Bsdf::Principled(p)) => p.roughness = t.eval_1(*at),
+            (Slot::Roughness, Bsdf::PrincipledThin(p)) => p.roughness = t.eval_1(*at),
+            (Slot::Metallic, Bsdf::Principled(p)) => p.metallic = t.eval_1(*at),
             _ => {}
         }
     }
@@ -133,8 +133,8 @@ impl Blend {
     /// The material the blend's choice `u` takes at `uv` (module docs), for a viewer on the
     /// side `wo_z` of the surface as already turned (`flip`).
     #[inline(never)]
-    fn choose(&self, at: TexPoint, wo_z: f32, u: f32, flip: bool) -> (&Material, bool) {
-        let w = self.weight.eval_1(at).clamp(0.0, 1.0);
+    fn choose(&self, at: &TexPoint, wo_z: f32, u: f32, flip: bool) -> (&Material, bool) {
+        let w = self.weight.eval_1(*at).clamp(0.0, 1.0);
         let (next, u) = if u < w { (&self.second, u / w) } else { (&self.first, (u - w) / (1.0 - w)) };
         let (leaf, again) = next.facing(at, wo_z, u.min(crate::math::ONE_BELOW));
         (leaf, flip != again)
@@ -156,8 +156,7 @@ impl Material {
     /// to the viewer), and whether the surface must be turned over for it (two-sided
     /// materials seen from behind). `u ∈ [0, 1)` chooses between the materials of a blend.
     #[inline]
-    pub fn bsdf_facing(&self, at: impl Into<TexPoint>, wo_z: f32, u: f32) -> (Bsdf, bool) {
-        let at = at.into();
+    pub fn bsdf_facing(&self, at: &TexPoint, wo_z: f32, u: f32) -> (Bsdf, bool) {
         let (m, flip) = self.facing(at, wo_z, u);
         (m.bsdf_at(at), flip)
     }
@@ -166,8 +165,7 @@ impl Material {
     /// the surface must be turned over for it: the material itself, its back, or the one
     /// of a blend that `u ∈ [0, 1)` chooses.
     #[inline(always)]
-    pub fn facing(&self, at: impl Into<TexPoint>, wo_z: f32, u: f32) -> (&Material, bool) {
-        let at = at.into();
+    pub fn facing(&self, at: &TexPoint, wo_z: f32, u: f32) -> (&Material, bool) {
         let behind = wo_z < 0.0;
         let (m, flip) = match &self.sides {
             Sides::Both if behind => (self, true),
@@ -191,7 +189,7 @@ impl Material {
             Sides::Back(back) if wo_z < 0.0 => (&**back, true),
             _ => (self, false),
         };
-        let Some(b) = &m.blend else { return vec![(1.0, m.bsdf_at(at), flip)] };
+        let Some(b) = &m.blend else { return vec![(1.0, m.bsdf_at(&at), flip)] };
         let w = b.weight.eval_1(at).clamp(0.0, 1.0);
         let z = if flip { -wo_z } else { wo_z };
         let scaled = |m: &Material, p: f32| m.choices(at, z).into_iter().map(move |(q, bsdf, f)| (p * q, bsdf, flip != f));
@@ -263,8 +261,7 @@ impl Material {
     /// The BSDF at a point (its texture coordinates, or a [`TexPoint`]). (The untextured case inlined: it
     /// is a copy into the caller's slot.)
     #[inline(always)]
-    pub fn bsdf_at(&self, at: impl Into<TexPoint>) -> Bsdf {
-        let at = at.into();
+    pub fn bsdf_at(&self, at: &TexPoint) -> Bsdf {
         if self.textures.is_empty() {
             self.bsdf
         } else {
@@ -273,7 +270,7 @@ impl Material {
     }
 
     #[inline(never)]
-    fn textured_bsdf_at(&self, at: TexPoint) -> Bsdf {
+    fn textured_bsdf_at(&self, at: &TexPoint) -> Bsdf {
         let mut b = self.bsdf;
         for (slot, t) in &self.textures {
             slot.apply(&mut b, t, at);
@@ -298,17 +295,17 @@ mod tests {
             textures: vec![(Slot::Reflectance, check.clone())],
             ..Material::constant(Bsdf::Diffuse(Diffuse { reflectance: Rgb::BLACK }))
         };
-        assert_eq!(m.bsdf_at(Vec2::new(0.1, 0.1)), Bsdf::Diffuse(Diffuse { reflectance: Rgb::splat(0.8) }));
-        assert_eq!(m.bsdf_at(Vec2::new(0.6, 0.1)), Bsdf::Diffuse(Diffuse { reflectance: Rgb::new(0.1, 0.2, 0.3) }));
+        assert_eq!(m.bsdf_at(&Vec2::new(0.1, 0.1).into()), Bsdf::Diffuse(Diffuse { reflectance: Rgb::splat(0.8) }));
+        assert_eq!(m.bsdf_at(&Vec2::new(0.6, 0.1).into()), Bsdf::Diffuse(Diffuse { reflectance: Rgb::new(0.1, 0.2, 0.3) }));
         let rough =
             RoughConductor { microfacet: Microfacet::isotropic(Distribution::Ggx, 0.3), ior: None, specular_reflectance: Rgb::splat(0.9) };
         let m = Material { textures: vec![(Slot::Alpha, check)], ..Material::constant(Bsdf::RoughConductor(rough)) };
-        let Bsdf::RoughConductor(r) = m.bsdf_at(Vec2::new(0.6, 0.1)) else { panic!() };
+        let Bsdf::RoughConductor(r) = m.bsdf_at(&Vec2::new(0.6, 0.1).into()) else { panic!() };
         assert_eq!(r.specular_reflectance, Rgb::splat(0.9));
         // a scalar checkerboard takes Mitsuba's swapped square: color0's mean where the colour is color1
         assert!((r.microfacet.alpha_u - 0.8).abs() < 1e-7);
         assert_eq!(r.microfacet.alpha_u, r.microfacet.alpha_v);
-        assert_eq!(Material::constant(Bsdf::RoughConductor(rough)).bsdf_at(Vec2::ZERO), Bsdf::RoughConductor(rough));
+        assert_eq!(Material::constant(Bsdf::RoughConductor(rough)).bsdf_at(&Vec2::ZERO.into()), Bsdf::RoughConductor(rough));
     }
 
     #[test]
@@ -319,10 +316,10 @@ mod tests {
         let textures = vec![(Slot::BaseColor, check(0.8, 0.1)), (Slot::Roughness, check(0.2, 0.9)), (Slot::Metallic, check(1.0, 0.0))];
         // scalars from a checkerboard take Mitsuba's swapped squares (texture::checkerboard)
         let m = Material { textures: textures.clone(), ..Material::constant(Bsdf::Principled(Principled::default())) };
-        let Bsdf::Principled(p) = m.bsdf_at(Vec2::new(0.6, 0.1)) else { panic!() };
+        let Bsdf::Principled(p) = m.bsdf_at(&Vec2::new(0.6, 0.1).into()) else { panic!() };
         assert!(p.base_color == Rgb::splat(0.1) && (p.roughness - 0.2).abs() < 1e-6 && (p.metallic - 1.0).abs() < 1e-6, "{p:?}");
         let m = Material { textures, ..Material::constant(Bsdf::PrincipledThin(PrincipledThin::default())) };
-        let Bsdf::PrincipledThin(p) = m.bsdf_at(Vec2::new(0.1, 0.1)) else { panic!() };
+        let Bsdf::PrincipledThin(p) = m.bsdf_at(&Vec2::new(0.1, 0.1).into()) else { panic!() };
         assert!(p.base_color == Rgb::splat(0.8) && (p.roughness - 0.9).abs() < 1e-6, "{p:?}");
     }
 }

@@ -239,8 +239,10 @@ impl PathIntegrator {
                 obs.end("max_depth reached");
                 break;
             }
+            let n_before = si.frame.n;
             let (bsdf, wo) = scene.scattering(si, wo_world);
             let bsdf = &bsdf;
+            obs.scattering(bsdf, wo, si.frame.n != n_before);
             // The continuation is sampled before the light: the two are independent, and the
             // sampling arithmetic then overlaps with the shadow ray's traversal.
             let (u_lobe, u) = lighting::bsdf_numbers(bsdf, sampler);

@@ -136,7 +136,7 @@ impl Scene {
     pub fn bsdf(&self, si: &SurfaceInteraction) -> Bsdf {
         let material = &self.materials[self.shapes[si.shape as usize].material as usize];
         let u = if material.blends() { choice(si.p, si.frame.n) } else { 0.0 };
-        material.bsdf_facing(self.tex_point(si), 1.0, u).0
+        material.bsdf_facing(&self.tex_point(si), 1.0, u).0
     }
 
     /// Where the textures of the hit `si` are looked up: its texture coordinates, and on a
@@ -187,7 +187,7 @@ impl Scene {
         // the hash only where a blend has a choice to make
         let u = if material.blends() { choice(si.p, wo_world) } else { 0.0 };
         let at = self.tex_point(si);
-        let (leaf, flip) = material.facing(at, wo.z, u);
+        let (leaf, flip) = material.facing(&at, wo.z, u);
         if flip {
             wo.z = -wo.z;
         }
@@ -195,7 +195,7 @@ impl Scene {
         if flip {
             si.frame.n = -si.frame.n;
         }
-        (SurfaceBsdf { bsdf: leaf.bsdf_at(at), tilt }, wo)
+        (SurfaceBsdf { bsdf: leaf.bsdf_at(&at), tilt }, wo)
     }
 
     /// The tilt of a normal or bump map at the hit `si` (its frame not yet turned over) for
