@@ -47,6 +47,17 @@ pub enum Slot {
     Roughness,
     /// `principled`: `metallic`, a scalar (the texture's luminance).
     Metallic,
+    /// `principled`, `principledthin`: the other weights that Mitsuba lets a texture drive,
+    /// scalars (the texture's luminance).
+    Anisotropic,
+    SpecTrans,
+    SpecTint,
+    Sheen,
+    SheenTint,
+    Flatness,
+    /// `principled`: `clearcoat` and `clearcoat_gloss`.
+    Clearcoat,
+    ClearcoatGloss,
 }
 
 impl Slot {
@@ -84,6 +95,27 @@ impl Slot {
             (Slot::Roughness, Bsdf::Principled(p)) => p.roughness = t.eval_1(*at),
             (Slot::Roughness, Bsdf::PrincipledThin(p)) => p.roughness = t.eval_1(*at),
             (Slot::Metallic, Bsdf::Principled(p)) => p.metallic = t.eval_1(*at),
+            (Slot::Clearcoat, Bsdf::Principled(p)) => p.clearcoat = t.eval_1(*at),
+            (Slot::ClearcoatGloss, Bsdf::Principled(p)) => p.clearcoat_gloss = t.eval_1(*at),
+            (slot @ (Slot::Anisotropic | Slot::SpecTrans | Slot::SpecTint | Slot::Sheen | Slot::SheenTint | Slot::Flatness), b) => {
+                let v = t.eval_1(*at);
+                let field = match (slot, b) {
+                    (Slot::Anisotropic, Bsdf::Principled(p)) => &mut p.anisotropic,
+                    (Slot::SpecTrans, Bsdf::Principled(p)) => &mut p.spec_trans,
+                    (Slot::SpecTint, Bsdf::Principled(p)) => &mut p.spec_tint,
+                    (Slot::Sheen, Bsdf::Principled(p)) => &mut p.sheen,
+                    (Slot::SheenTint, Bsdf::Principled(p)) => &mut p.sheen_tint,
+                    (Slot::Flatness, Bsdf::Principled(p)) => &mut p.flatness,
+                    (Slot::Anisotropic, Bsdf::PrincipledThin(p)) => &mut p.anisotropic,
+                    (Slot::SpecTrans, Bsdf::PrincipledThin(p)) => &mut p.spec_trans,
+                    (Slot::SpecTint, Bsdf::PrincipledThin(p)) => &mut p.spec_tint,
+                    (Slot::Sheen, Bsdf::PrincipledThin(p)) => &mut p.sheen,
+                    (Slot::SheenTint, Bsdf::PrincipledThin(p)) => &mut p.sheen_tint,
+                    (Slot::Flatness, Bsdf::PrincipledThin(p)) => &mut p.flatness,
+                    _ => return,
+                };
+                *field = v;
+            }
             _ => {}
         }
     }
@@ -321,5 +353,36 @@ mod tests {
         let m = Material { textures, ..Material::constant(Bsdf::PrincipledThin(PrincipledThin::default())) };
         let Bsdf::PrincipledThin(p) = m.bsdf_at(&Vec2::new(0.1, 0.1).into()) else { panic!() };
         assert!(p.base_color == Rgb::splat(0.8) && (p.roughness - 0.9).abs() < 1e-6, "{p:?}");
+    }
+
+    /// Every other weight Mitsuba lets a texture drive takes its texture's scalar, each its
+    /// own (distinct values, so that no slot writes another's field), on both models.
+    #[test]
+    fn the_principled_models_take_their_other_textured_weights() {
+        let grey = |v: f32| Texture::Constant(Rgb::splat(v));
+        let slots = [
+            Slot::Anisotropic,
+            Slot::SpecTrans,
+            Slot::SpecTint,
+            Slot::Sheen,
+            Slot::SheenTint,
+            Slot::Flatness,
+            Slot::Clearcoat,
+            Slot::ClearcoatGloss,
+        ];
+        let textures: Vec<_> = slots.iter().enumerate().map(|(i, &s)| (s, grey(0.1 * (i + 1) as f32))).collect();
+        let at = Vec2::new(0.3, 0.7).into();
+        let m = Material { textures: textures.clone(), ..Material::constant(Bsdf::Principled(Principled::default())) };
+        let Bsdf::Principled(p) = m.bsdf_at(&at) else { panic!() };
+        let got = [p.anisotropic, p.spec_trans, p.spec_tint, p.sheen, p.sheen_tint, p.flatness, p.clearcoat, p.clearcoat_gloss];
+        for (i, g) in got.iter().enumerate() {
+            assert!((g - 0.1 * (i + 1) as f32).abs() < 1e-6, "principled slot {:?}: {g}", slots[i]);
+        }
+        let m = Material { textures, ..Material::constant(Bsdf::PrincipledThin(PrincipledThin::default())) };
+        let Bsdf::PrincipledThin(p) = m.bsdf_at(&at) else { panic!() };
+        let got = [p.anisotropic, p.spec_trans, p.spec_tint, p.sheen, p.sheen_tint, p.flatness];
+        for (i, g) in got.iter().enumerate() {
+            assert!((g - 0.1 * (i + 1) as f32).abs() < 1e-6, "principledthin slot {:?}: {g}", slots[i]);
+        }
     }
 }

@@ -181,3 +181,8 @@ fn projectors_by_fov_and_focal_length_and_a_textured_spot_match_mitsuba() {
 fn mesh_attributes_as_a_colour_a_blend_weight_and_a_face_grey_match_mitsuba() {
     check("attributes");
 }
+
+#[test]
+fn principled_weights_read_from_a_texture_match_mitsuba() {
+    check("principled_textures");
+}

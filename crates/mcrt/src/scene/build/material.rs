@@ -35,6 +35,8 @@ const ALPHA: Rule = Rule { ok: |a| (1e-4..=1.0).contains(&a), rule: "must be in 
 const UNIT: Rule = Rule { ok: |a| (0.0..=1.0).contains(&a), rule: "must be in [0, 1]" };
 const FINITE: Rule = Rule { ok: f32::is_finite, rule: "must be a finite number" };
 const WEIGHT: Ty = Ty::Float(UNIT);
+/// A weight that may be a texture (read as a scalar).
+const WEIGHT_TEX: Ty = Ty::FloatTex(UNIT);
 const RATE: Ty = Ty::Float(NON_NEGATIVE);
 
 /// Every kind of material: one entry per model (and `twosided`), in the order messages list
@@ -200,17 +202,17 @@ pub const MATERIALS: &[KindDef<Material, TexCx>] = &[
         params: &[
             Param::new("base_color", REFLECTANCE, Num(0.5)),
             Param::new("roughness", Ty::FloatTex(UNIT), Num(0.5)),
-            Param::new("anisotropic", WEIGHT, Num(0.0)),
+            Param::new("anisotropic", WEIGHT_TEX, Num(0.0)),
             Param::new("metallic", Ty::FloatTex(UNIT), Num(0.0)),
-            Param::new("spec_trans", WEIGHT, Num(0.0)),
+            Param::new("spec_trans", WEIGHT_TEX, Num(0.0)),
             Param::new("eta", Ty::Ior, Absent),
             Param::new("specular", WEIGHT, Num(0.5)),
-            Param::new("spec_tint", WEIGHT, Num(0.0)),
-            Param::new("sheen", WEIGHT, Num(0.0)),
-            Param::new("sheen_tint", WEIGHT, Num(0.0)),
-            Param::new("flatness", WEIGHT, Num(0.0)),
-            Param::new("clearcoat", WEIGHT, Num(0.0)),
-            Param::new("clearcoat_gloss", WEIGHT, Num(0.0)),
+            Param::new("spec_tint", WEIGHT_TEX, Num(0.0)),
+            Param::new("sheen", WEIGHT_TEX, Num(0.0)),
+            Param::new("sheen_tint", WEIGHT_TEX, Num(0.0)),
+            Param::new("flatness", WEIGHT_TEX, Num(0.0)),
+            Param::new("clearcoat", WEIGHT_TEX, Num(0.0)),
+            Param::new("clearcoat_gloss", WEIGHT_TEX, Num(0.0)),
             Param::new("diffuse_reflectance_sampling_rate", RATE, Num(1.0)),
             Param::new("main_specular_sampling_rate", RATE, Num(1.0)),
             Param::new("clearcoat_sampling_rate", RATE, Num(1.0)),
@@ -219,31 +221,33 @@ pub const MATERIALS: &[KindDef<Material, TexCx>] = &[
             if a.given("eta").is_some() && a.given("specular").is_some() {
                 return a.err("specular", "give `eta` or `specular`, not both");
             }
-            let spec_trans = a.float("spec_trans");
-            let transmission = spec_trans != 0.0;
-            let eta = Principled::eta_of(a.given("eta").map(|_| a.float("eta")), a.float("specular"), transmission);
             let mut t = Textured::new(a, cx);
+            let spec_trans = t.scalar("spec_trans", Slot::SpecTrans, UNIT)?;
+            // the transmission lobe exists where `spec_trans` is a texture or not 0
+            let transmission = spec_trans != 0.0 || a.object("spec_trans").is_some();
+            let eta = Principled::eta_of(a.given("eta").map(|_| a.float("eta")), a.float("specular"), transmission);
             let base_color = t.colour("base_color", Slot::BaseColor)?;
             let roughness = t.scalar("roughness", Slot::Roughness, UNIT)?;
             let metallic = t.scalar("metallic", Slot::Metallic, UNIT)?;
-            Ok(t.done(Bsdf::Principled(Principled {
+            let bsdf = Bsdf::Principled(Principled {
                 base_color,
                 roughness,
-                anisotropic: a.float("anisotropic"),
+                anisotropic: t.scalar("anisotropic", Slot::Anisotropic, UNIT)?,
                 metallic,
                 spec_trans,
-                spec_tint: a.float("spec_tint"),
-                sheen: a.float("sheen"),
-                sheen_tint: a.float("sheen_tint"),
-                flatness: a.float("flatness"),
-                clearcoat: a.float("clearcoat"),
-                clearcoat_gloss: a.float("clearcoat_gloss"),
+                spec_tint: t.scalar("spec_tint", Slot::SpecTint, UNIT)?,
+                sheen: t.scalar("sheen", Slot::Sheen, UNIT)?,
+                sheen_tint: t.scalar("sheen_tint", Slot::SheenTint, UNIT)?,
+                flatness: t.scalar("flatness", Slot::Flatness, UNIT)?,
+                clearcoat: t.scalar("clearcoat", Slot::Clearcoat, UNIT)?,
+                clearcoat_gloss: t.scalar("clearcoat_gloss", Slot::ClearcoatGloss, UNIT)?,
                 eta,
                 diffuse_sampling_rate: a.float("diffuse_reflectance_sampling_rate"),
                 specular_sampling_rate: a.float("main_specular_sampling_rate"),
                 clearcoat_sampling_rate: a.float("clearcoat_sampling_rate"),
                 transmission,
-            })))
+            });
+            Ok(t.done(bsdf))
         },
     },
     KindDef {
@@ -251,13 +255,13 @@ pub const MATERIALS: &[KindDef<Material, TexCx>] = &[
         params: &[
             Param::new("base_color", REFLECTANCE, Num(0.5)),
             Param::new("roughness", Ty::FloatTex(UNIT), Num(0.5)),
-            Param::new("anisotropic", WEIGHT, Num(0.0)),
-            Param::new("spec_trans", WEIGHT, Num(0.0)),
+            Param::new("anisotropic", WEIGHT_TEX, Num(0.0)),
+            Param::new("spec_trans", WEIGHT_TEX, Num(0.0)),
             Param::new("eta", Ty::Ior, Num(1.5)),
-            Param::new("spec_tint", WEIGHT, Num(0.0)),
-            Param::new("sheen", WEIGHT, Num(0.0)),
-            Param::new("sheen_tint", WEIGHT, Num(0.0)),
-            Param::new("flatness", WEIGHT, Num(0.0)),
+            Param::new("spec_tint", WEIGHT_TEX, Num(0.0)),
+            Param::new("sheen", WEIGHT_TEX, Num(0.0)),
+            Param::new("sheen_tint", WEIGHT_TEX, Num(0.0)),
+            Param::new("flatness", WEIGHT_TEX, Num(0.0)),
             Param::new("diff_trans", Ty::Float(Rule { ok: |x| (0.0..=2.0).contains(&x), rule: "must be in [0, 2]" }), Num(0.0)),
             Param::new("specular_reflectance_sampling_rate", RATE, Num(1.0)),
             Param::new("specular_transmittance_sampling_rate", RATE, Num(1.0)),
@@ -268,22 +272,23 @@ pub const MATERIALS: &[KindDef<Material, TexCx>] = &[
             let mut t = Textured::new(a, cx);
             let base_color = t.colour("base_color", Slot::BaseColor)?;
             let roughness = t.scalar("roughness", Slot::Roughness, UNIT)?;
-            Ok(t.done(Bsdf::PrincipledThin(PrincipledThin {
+            let bsdf = Bsdf::PrincipledThin(PrincipledThin {
                 base_color,
                 roughness,
-                anisotropic: a.float("anisotropic"),
-                spec_trans: a.float("spec_trans"),
-                spec_tint: a.float("spec_tint"),
-                sheen: a.float("sheen"),
-                sheen_tint: a.float("sheen_tint"),
-                flatness: a.float("flatness"),
+                anisotropic: t.scalar("anisotropic", Slot::Anisotropic, UNIT)?,
+                spec_trans: t.scalar("spec_trans", Slot::SpecTrans, UNIT)?,
+                spec_tint: t.scalar("spec_tint", Slot::SpecTint, UNIT)?,
+                sheen: t.scalar("sheen", Slot::Sheen, UNIT)?,
+                sheen_tint: t.scalar("sheen_tint", Slot::SheenTint, UNIT)?,
+                flatness: t.scalar("flatness", Slot::Flatness, UNIT)?,
                 diff_trans: 0.5 * a.float("diff_trans"),
                 eta: a.float("eta"),
                 specular_reflectance_sampling_rate: a.float("specular_reflectance_sampling_rate"),
                 specular_transmittance_sampling_rate: a.float("specular_transmittance_sampling_rate"),
                 diffuse_reflectance_sampling_rate: a.float("diffuse_reflectance_sampling_rate"),
                 diffuse_transmittance_sampling_rate: a.float("diffuse_transmittance_sampling_rate"),
-            })))
+            });
+            Ok(t.done(bsdf))
         },
     },
     KindDef {

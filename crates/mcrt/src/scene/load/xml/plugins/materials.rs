@@ -50,9 +50,27 @@ impl<'r> Mapper<'r> {
             }
             "principled" | "principledthin" => {
                 let (names, textured): (&[&'static str], &[&str]) = if o.kind == "principled" {
-                    (PRINCIPLED, &["base_color", "roughness", "metallic"])
+                    (
+                        PRINCIPLED,
+                        &[
+                            "base_color",
+                            "roughness",
+                            "metallic",
+                            "anisotropic",
+                            "spec_trans",
+                            "spec_tint",
+                            "sheen",
+                            "sheen_tint",
+                            "flatness",
+                            "clearcoat",
+                            "clearcoat_gloss",
+                        ],
+                    )
                 } else {
-                    (PRINCIPLED_THIN, &["base_color", "roughness"])
+                    (
+                        PRINCIPLED_THIN,
+                        &["base_color", "roughness", "anisotropic", "spec_trans", "spec_tint", "sheen", "sheen_tint", "flatness"],
+                    )
                 };
                 for &name in names {
                     if textured.contains(&name) {
