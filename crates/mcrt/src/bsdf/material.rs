@@ -92,32 +92,39 @@ impl Slot {
             }
             (Slot::BaseColor, Bsdf::Principled(p)) => p.base_color = t.eval(*at),
             (Slot::BaseColor, Bsdf::PrincipledThin(p)) => p.base_color = t.eval(*at),
-            (Slot::Roughness, Bsdf::Principled(p)) => p.roughness = t.eval_1(*at),
-            (Slot::Roughness, Bsdf::PrincipledThin(p)) => p.roughness = t.eval_1(*at),
-            (Slot::Metallic, Bsdf::Principled(p)) => p.metallic = t.eval_1(*at),
-            (Slot::Clearcoat, Bsdf::Principled(p)) => p.clearcoat = t.eval_1(*at),
-            (Slot::ClearcoatGloss, Bsdf::Principled(p)) => p.clearcoat_gloss = t.eval_1(*at),
-            (slot @ (Slot::Anisotropic | Slot::SpecTrans | Slot::SpecTint | Slot::Sheen | Slot::SheenTint | Slot::Flatness), b) => {
-                let v = t.eval_1(*at);
-                let field = match (slot, b) {
-                    (Slot::Anisotropic, Bsdf::Principled(p)) => &mut p.anisotropic,
-                    (Slot::SpecTrans, Bsdf::Principled(p)) => &mut p.spec_trans,
-                    (Slot::SpecTint, Bsdf::Principled(p)) => &mut p.spec_tint,
-                    (Slot::Sheen, Bsdf::Principled(p)) => &mut p.sheen,
-                    (Slot::SheenTint, Bsdf::Principled(p)) => &mut p.sheen_tint,
-                    (Slot::Flatness, Bsdf::Principled(p)) => &mut p.flatness,
-                    (Slot::Anisotropic, Bsdf::PrincipledThin(p)) => &mut p.anisotropic,
-                    (Slot::SpecTrans, Bsdf::PrincipledThin(p)) => &mut p.spec_trans,
-                    (Slot::SpecTint, Bsdf::PrincipledThin(p)) => &mut p.spec_tint,
-                    (Slot::Sheen, Bsdf::PrincipledThin(p)) => &mut p.sheen,
-                    (Slot::SheenTint, Bsdf::PrincipledThin(p)) => &mut p.sheen_tint,
-                    (Slot::Flatness, Bsdf::PrincipledThin(p)) => &mut p.flatness,
-                    _ => return,
-                };
-                *field = v;
+            (slot, b) => {
+                if let Some(w) = slot.principled_weight(b) {
+                    *w = t.eval_1(*at);
+                }
             }
-            _ => {}
         }
+    }
+}
+
+impl Slot {
+    /// The scalar weight of a principled model that the slot drives, if it is one of them.
+    #[inline]
+    fn principled_weight(self, b: &mut Bsdf) -> Option<&mut f32> {
+        Some(match (self, b) {
+            (Slot::Roughness, Bsdf::Principled(p)) => &mut p.roughness,
+            (Slot::Metallic, Bsdf::Principled(p)) => &mut p.metallic,
+            (Slot::Anisotropic, Bsdf::Principled(p)) => &mut p.anisotropic,
+            (Slot::SpecTrans, Bsdf::Principled(p)) => &mut p.spec_trans,
+            (Slot::SpecTint, Bsdf::Principled(p)) => &mut p.spec_tint,
+            (Slot::Sheen, Bsdf::Principled(p)) => &mut p.sheen,
+            (Slot::SheenTint, Bsdf::Principled(p)) => &mut p.sheen_tint,
+            (Slot::Flatness, Bsdf::Principled(p)) => &mut p.flatness,
+            (Slot::Clearcoat, Bsdf::Principled(p)) => &mut p.clearcoat,
+            (Slot::ClearcoatGloss, Bsdf::Principled(p)) => &mut p.clearcoat_gloss,
+            (Slot::Roughness, Bsdf::PrincipledThin(p)) => &mut p.roughness,
+            (Slot::Anisotropic, Bsdf::PrincipledThin(p)) => &mut p.anisotropic,
+            (Slot::SpecTrans, Bsdf::PrincipledThin(p)) => &mut p.spec_trans,
+            (Slot::SpecTint, Bsdf::PrincipledThin(p)) => &mut p.spec_tint,
+            (Slot::Sheen, Bsdf::PrincipledThin(p)) => &mut p.sheen,
+            (Slot::SheenTint, Bsdf::PrincipledThin(p)) => &mut p.sheen_tint,
+            (Slot::Flatness, Bsdf::PrincipledThin(p)) => &mut p.flatness,
+            _ => return None,
+        })
     }
 }
 

@@ -37,35 +37,45 @@ impl From<Vec2> for TexPoint {
     }
 }
 
-/// A `mesh_attribute` texture: attribute `index` of `attributes`, times `scale`.
+/// A `mesh_attribute` texture: attribute `index` of `attributes`, times `scale` (with what a
+/// lookup needs of it, read once when the texture is made).
 #[derive(Clone, Debug, PartialEq)]
 pub struct AttributeTexture {
-    pub attributes: Arc<MeshAttributes>,
-    pub index: usize,
-    pub scale: f32,
+    attributes: Arc<MeshAttributes>,
+    index: usize,
+    scale: f32,
+    per_face: bool,
+    dim: usize,
 }
 
 impl AttributeTexture {
+    /// Attribute `index` of `attributes` (which must hold it), times `scale`.
+    pub fn new(attributes: Arc<MeshAttributes>, index: usize, scale: f32) -> AttributeTexture {
+        let a = &attributes.list[index];
+        let (per_face, dim) = (a.name.starts_with("face_"), a.dim);
+        AttributeTexture { attributes, index, scale, per_face, dim }
+    }
+
     fn attribute(&self) -> &MeshAttribute {
         &self.attributes.list[self.index]
     }
 
     /// Whether the attribute is per face (else per vertex).
     pub fn per_face(&self) -> bool {
-        self.attribute().name.starts_with("face_")
+        self.per_face
     }
 
     /// Components per element: 1 or 3 (the scene builder takes no others).
     pub fn dim(&self) -> usize {
-        self.attribute().dim
+        self.dim
     }
 
     /// Component `c` of the attribute at `p`, interpolated for a vertex attribute.
     #[inline]
     fn component(&self, p: &MeshPoint, c: usize) -> f32 {
         let a = self.attribute();
-        let v = |e: u32| a.values.get(e as usize * a.dim + c).copied().unwrap_or(0.0);
-        if self.per_face() {
+        let v = |e: u32| a.values.get(e as usize * self.dim + c).copied().unwrap_or(0.0);
+        if self.per_face {
             v(p.triangle)
         } else {
             let [i, j, k] = p.corners;
@@ -78,7 +88,7 @@ impl AttributeTexture {
     #[inline]
     pub fn eval(&self, at: &TexPoint) -> Rgb {
         let Some(p) = &at.mesh else { return Rgb::BLACK };
-        let c = if self.dim() == 1 {
+        let c = if self.dim == 1 {
             Rgb::splat(self.component(p, 0))
         } else {
             Rgb::new(self.component(p, 0), self.component(p, 1), self.component(p, 2))
@@ -152,7 +162,7 @@ mod tests {
 
     fn texture(name: &str, dim: usize, values: Vec<f32>, scale: f32) -> AttributeTexture {
         let attributes = Arc::new(MeshAttributes { list: vec![MeshAttribute { name: name.into(), dim, values }] });
-        AttributeTexture { attributes, index: 0, scale }
+        AttributeTexture::new(attributes, 0, scale)
     }
 
     #[test]

@@ -373,10 +373,7 @@ impl Shapes<'_> {
         if g.mesh.is_none() {
             return a.err("material", format!("material `{name}` reads mesh attributes, which only a mesh has (ply, serialized)"));
         }
-        let shown = match self.geo.files.last() {
-            Some(f) if g.attributes.is_some() || a.given("file").is_some() => format!("the mesh `{}`", f.display()),
-            _ => "the mesh".to_string(),
-        };
+        let shown = a.str("file").map_or_else(|| "the mesh".to_string(), |f| format!("the mesh `{f}`"));
         self.textures.attributes = texture::AttributeSource::Mesh { attributes: g.attributes.clone(), shown };
         let m = material::material(&self.material_descs[k as usize], &mut self.textures);
         self.textures.attributes = texture::AttributeSource::Refused;

@@ -109,7 +109,7 @@ fn mesh_attribute(a: &Args, cx: &mut TexCx) -> Result<Texture, Error> {
             *used = true;
             // a stand-in until the material is built for its shapes: one element of value 1
             let one = MeshAttribute { name: name.to_string(), dim: 1, values: vec![1.0] };
-            return Ok(Texture::Attribute(AttributeTexture { attributes: Arc::new(MeshAttributes { list: vec![one] }), index: 0, scale }));
+            return Ok(Texture::Attribute(AttributeTexture::new(Arc::new(MeshAttributes { list: vec![one] }), 0, scale)));
         }
         AttributeSource::Mesh { attributes, shown } => (attributes.clone(), shown.clone()),
     };
@@ -125,7 +125,7 @@ fn mesh_attribute(a: &Args, cx: &mut TexCx) -> Result<Texture, Error> {
             format!("{shown}: attribute `{name}` has {dim} components; a texture reads 1 (a grey or a scalar) or 3 (a colour)"),
         );
     }
-    Ok(Texture::Attribute(AttributeTexture { attributes, index, scale }))
+    Ok(Texture::Attribute(AttributeTexture::new(attributes, index, scale)))
 }
 
 fn to_uv(a: &Args) -> UvTransform {

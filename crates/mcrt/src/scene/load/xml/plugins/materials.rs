@@ -49,31 +49,12 @@ impl<'r> Mapper<'r> {
                 }
             }
             "principled" | "principledthin" => {
-                let (names, textured): (&[&'static str], &[&str]) = if o.kind == "principled" {
-                    (
-                        PRINCIPLED,
-                        &[
-                            "base_color",
-                            "roughness",
-                            "metallic",
-                            "anisotropic",
-                            "spec_trans",
-                            "spec_tint",
-                            "sheen",
-                            "sheen_tint",
-                            "flatness",
-                            "clearcoat",
-                            "clearcoat_gloss",
-                        ],
-                    )
-                } else {
-                    (
-                        PRINCIPLED_THIN,
-                        &["base_color", "roughness", "anisotropic", "spec_trans", "spec_tint", "sheen", "sheen_tint", "flatness"],
-                    )
-                };
+                let names = if o.kind == "principled" { PRINCIPLED } else { PRINCIPLED_THIN };
+                // every parameter but the index of refraction, the diffuse transmission and the
+                // sampling rates may be a texture (as in Mitsuba)
+                let number_only = |n: &str| matches!(n, "eta" | "specular" | "diff_trans") || n.ends_with("_sampling_rate");
                 for &name in names {
-                    if textured.contains(&name) {
+                    if !number_only(name) {
                         self.pass_tex(&mut p, name, name, &mut out)?;
                     } else if let Some(n) = p.get(name) {
                         if matches!(n.prop, Prop::Object(_) | Prop::Ref(_)) {
