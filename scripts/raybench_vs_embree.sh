@@ -6,7 +6,8 @@
 # EMBREE_BENCH  the compiled raybench/embree_bench.c, DATA the output folder of raybench/gen.py
 # (set-up in docs/benchmarks.md). For each mesh (MESHES, default "sphere-1m soup-1m"), ray set
 # (RAYSETS, default "primary incoherent"), query (closest, occluded) and thread count (1, 2),
-# it runs Embree and mcrt alternately ROUNDS times (default 3, 5 repetitions each) and keeps each one's best
+# it runs Embree and mcrt alternately ROUNDS times (default 3, 5 repetitions each of the trace and,
+# after a first build, of the build) and keeps each one's best
 # repetition, so that a slow moment of a shared machine hurts neither side. It prints one
 # line per case: both throughputs in Mrays/s, their ratio, both build times and their ratio,
 # and what mcrt's traversal visits per ray.
@@ -34,7 +35,7 @@ rows = [json.loads(l) for l in sys.stdin if l.startswith("{")]
 q = [x for x in rows if x.get("what") == sys.argv[1]][0]
 b = [x for x in rows if x.get("what") == "build"][0]
 print(max(q.get("mrays_max", q["mrays_median"]), 0), b["min_ms"])' "$q")
-          read -r m_rays m_build v < <("$mcrt" raybench "$data/$m.mesh" "$data/$m.$r.rays" --threads "$t" --reps 5 "${flag[@]}" |
+          read -r m_rays m_build v < <("$mcrt" raybench "$data/$m.mesh" "$data/$m.$r.rays" --threads "$t" --reps 5 --build-reps 5 "${flag[@]}" |
             python3 -c '
 import json, sys
 d = json.loads(sys.stdin.read())

@@ -34,6 +34,10 @@ pub struct RaybenchArgs {
     /// Timed repetitions of the trace (the median is reported), after one warm-up.
     #[arg(long, default_value_t = 3)]
     pub reps: usize,
+    /// Builds of the BVH timed after the first (the fastest is reported as `build_ms`, as the
+    /// Embree baseline reports its fastest of `--reps` builds); 0: the first build only.
+    #[arg(long, default_value_t = 0)]
+    pub build_reps: usize,
 }
 
 fn bad(path: &Path, field: &str, reason: impl std::fmt::Display) -> Error {
@@ -111,24 +115,30 @@ enum Hits {
     Occluded(Vec<u8>),
 }
 
-fn trace(bvh: &Bvh<Prim>, rays: &[Ray], occlusion: bool) -> Hits {
+fn trace(bvh: &Bvh<Prim>, rays: &[Ray], out: &mut Hits) {
     const CHUNK: usize = 4096;
-    if occlusion {
-        Hits::Occluded(rays.par_chunks(CHUNK).flat_map_iter(|c| c.iter().map(|r| bvh.occluded(r) as u8).collect::<Vec<_>>()).collect())
-    } else {
-        Hits::Closest(
-            rays.par_chunks(CHUNK)
-                .flat_map_iter(|c| {
-                    c.iter()
-                        .map(|r| match bvh.intersect(r) {
-                            // the triangle's index, from the packet just tested
-                            Some(h) => (h.hit.t, bvh.primitive(h.prim).triangle().map_or(u32::MAX, |t| t.index)),
-                            None => (f32::INFINITY, u32::MAX),
-                        })
-                        .collect::<Vec<_>>()
-                })
-                .collect(),
-        )
+    // into arrays allocated once, as the Embree baseline writes its hits
+    match out {
+        Hits::Occluded(o) => {
+            o.resize(rays.len(), 0);
+            o.par_chunks_mut(CHUNK).zip(rays.par_chunks(CHUNK)).for_each(|(o, c)| {
+                for (o, r) in o.iter_mut().zip(c) {
+                    *o = bvh.occluded(r) as u8;
+                }
+            })
+        }
+        Hits::Closest(o) => {
+            o.resize(rays.len(), (0.0, 0));
+            o.par_chunks_mut(CHUNK).zip(rays.par_chunks(CHUNK)).for_each(|(o, c)| {
+                for (o, r) in o.iter_mut().zip(c) {
+                    *o = match bvh.intersect(r) {
+                        // the triangle's index, from the packet just tested
+                        Some(h) => (h.hit.t, bvh.primitive(h.prim).triangle().map_or(u32::MAX, |t| t.index)),
+                        None => (f32::INFINITY, u32::MAX),
+                    };
+                }
+            })
+        }
     }
 }
 
@@ -144,25 +154,35 @@ pub fn run(a: RaybenchArgs) -> Result<()> {
     let pool = rayon::ThreadPoolBuilder::new().num_threads(a.threads).build()?;
     let threads = pool.current_num_threads();
     let ntris = mesh.indices.len();
-    let (bvh, build_ms) = pool.install(|| {
-        let t0 = Instant::now();
-        // the triangles made from the mesh as the build reads them, as a scene's are
-        let bvh: Bvh<Prim> = Bvh::build_parts(vec![Part::Mesh { mesh: &mesh, shape: 0 }]);
-        (bvh, t0.elapsed().as_secs_f64() * 1e3)
-    });
+    let build = || {
+        pool.install(|| {
+            let t0 = Instant::now();
+            // the triangles made from the mesh as the build reads them, as a scene's are
+            let bvh: Bvh<Prim> = Bvh::build_parts(vec![Part::Mesh { mesh: &mesh, shape: 0 }]);
+            (bvh, t0.elapsed().as_secs_f64() * 1e3)
+        })
+    };
+    // each build is dropped before the next, so that only one is alive at a time
+    let mut build_all = Vec::new();
+    for _ in 0..a.build_reps {
+        build_all.push(build().1);
+    }
+    let (bvh, last_ms) = build();
+    build_all.push(last_ms);
+    let build_first_ms = build_all[0];
+    let build_ms = if build_all.len() > 1 { build_all[1..].iter().copied().fold(f64::INFINITY, f64::min) } else { build_first_ms };
     // the packets hold all the tracing needs
     drop(mesh);
     // read after the build, so the build's peak memory does not include the rays
     let rays = read_rays(&a.rays)?;
     let mut times = Vec::new();
-    let mut hits = None;
+    let mut hits = if a.occlusion { Hits::Occluded(Vec::new()) } else { Hits::Closest(Vec::new()) };
     for rep in 0..=a.reps.max(1) {
         let t0 = Instant::now();
-        let h = pool.install(|| trace(&bvh, &rays, a.occlusion));
+        pool.install(|| trace(&bvh, &rays, &mut hits));
         if rep > 0 {
             times.push(t0.elapsed().as_secs_f64());
         }
-        hits = Some(h);
     }
     times.sort_by(f64::total_cmp);
     // what the traversal visits, counted in a pass of its own (not timed)
@@ -174,7 +194,6 @@ pub fn run(a: RaybenchArgs) -> Result<()> {
     });
     let per_ray = |v: u64| v as f64 / rays.len().max(1) as f64;
     let secs = times[times.len() / 2];
-    let hits = hits.expect("at least one trace");
     let nhit = match &hits {
         Hits::Closest(v) => v.iter().filter(|h| h.1 != u32::MAX).count(),
         Hits::Occluded(v) => v.iter().filter(|&&o| o != 0).count(),
@@ -187,6 +206,8 @@ pub fn run(a: RaybenchArgs) -> Result<()> {
         "threads": threads,
         "triangles": ntris,
         "build_ms": (build_ms * 100.0).round() / 100.0,
+        "build_first_ms": (build_first_ms * 100.0).round() / 100.0,
+        "build_all_ms": build_all,
         "rays": rays.len(),
         "seconds": secs,
         "mrays_per_s": rays.len() as f64 / secs / 1e6,

@@ -516,10 +516,13 @@ fn raybench_files(d: &Dir) {
 fn raybench_works() {
     let d = Dir::new();
     raybench_files(&d);
-    let r = d.run(&["raybench", "mesh.bin", "rays.bin", "--reps", "1", "--hits", "hits.bin"]);
+    let r = d.run(&["raybench", "mesh.bin", "rays.bin", "--reps", "1", "--build-reps", "2", "--hits", "hits.bin"]);
     assert_eq!(r.code, Some(0), "{}", r.stderr);
     assert_eq!(r.stdout.lines().count(), 1, "{}", r.stdout);
     assert!(r.stdout.contains("\"hits\":1"), "{}", r.stdout);
+    // the first build and the two timed after it
+    let all = r.stdout.split("\"build_all_ms\":[").nth(1).and_then(|s| s.split(']').next()).expect("build_all_ms");
+    assert_eq!(all.split(',').count(), 3, "{}", r.stdout);
     let hits = std::fs::read(d.path().join("hits.bin")).expect("hits written");
     assert_eq!(&hits[..8], b"RBHITS1\0");
     let names: Vec<_> = d.listing().into_iter().collect();

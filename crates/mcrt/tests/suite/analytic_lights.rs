@@ -172,8 +172,13 @@ fn resampled_light_samples_are_unbiased() {
 /// resampled light estimate, the plain one and BSDF sampling must agree (two-sample z-tests
 /// on the image means, |z| below the Šidák bound for α = 1e-4 over the pairs), and
 /// resampling must lower the variance of the light technique where one light dominates the
-/// lobe (its standard error at most 0.7 of the plain one's: four candidates find the light
-/// in the lobe about four times as often).
+/// lobe: its standard error at most 0.7 of the plain one's. Why 0.7 cannot pass by chance nor
+/// fail by it (this scene rendered by `mcrt render` at 1024 spp with seeds 1 to 60): the
+/// ratio of the two standard-error estimates is 0.427 ± 0.003 with four candidates and
+/// 0.525 ± 0.005 with one on each light (the spread of the 60 image means gives 0.44 and
+/// 0.48, so the estimates are right); each estimate's own relative spread is 0.4–0.9%, so
+/// without any variance reduction the ratio would be 1 ± 0.01, more than 30 of its standard
+/// deviations above 0.7, and the measured ratios are more than 35 below it.
 #[test]
 fn resampling_agrees_with_plain_sampling_on_a_glossy_plane() {
     let lights = "[[shapes]]\ntype = \"sphere\"\ncenter = [0, 0.6, 0]\nradius = 0.1\nemitter = { radiance = 5 }\n\
