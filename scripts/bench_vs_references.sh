@@ -23,5 +23,5 @@ for r in 1 2 3; do (cd "$tmp" && "$mcrt" render cornell --spp 256 --threads 2 -o
 echo "## sphere-1m, incoherent rays, closest hit"
 for t in 1 2; do
   "$embree" "$data/sphere-1m.mesh" "$data/sphere-1m.incoherent.rays" --threads "$t" --reps 5 | grep -E '"what":"(build|closest)"' | sed -E 's/,"all_s".*//; s/^/embree threads='"$t"' /'
-  "$mcrt" raybench "$data/sphere-1m.mesh" "$data/sphere-1m.incoherent.rays" --threads "$t" --reps 5 | sed 's/^/mcrt   /'
+  "$mcrt" raybench "$data/sphere-1m.mesh" "$data/sphere-1m.incoherent.rays" --threads "$t" --reps 5 --build-reps 5 | sed 's/^/mcrt   /'
 done
