@@ -2,6 +2,8 @@
 //! defaults written out), textures as inline tables.
 
 use super::*;
+use crate::scene::build::material::MATERIALS;
+use crate::scene::build::param::Ty;
 
 impl<'r> Mapper<'r> {
     /// The material `o` describes (its id is set by the caller).
@@ -49,12 +51,12 @@ impl<'r> Mapper<'r> {
                 }
             }
             "principled" | "principledthin" => {
-                let names = if o.kind == "principled" { PRINCIPLED } else { PRINCIPLED_THIN };
-                // every parameter but the index of refraction, the diffuse transmission and the
-                // sampling rates may be a texture (as in Mitsuba)
-                let number_only = |n: &str| matches!(n, "eta" | "specular" | "diff_trans") || n.ends_with("_sampling_rate");
-                for &name in names {
-                    if !number_only(name) {
+                // Mitsuba's properties are the material's own parameters, of the same names, and
+                // a texture may give those the material takes as one
+                let def = MATERIALS.iter().find(|k| k.name == o.kind).expect("mcrt has both principled models");
+                for param in def.params {
+                    let name = param.name;
+                    if matches!(param.ty, Ty::Tex(_) | Ty::FloatTex(_)) {
                         self.pass_tex(&mut p, name, name, &mut out)?;
                     } else if let Some(n) = p.get(name) {
                         if matches!(n.prop, Prop::Object(_) | Prop::Ref(_)) {
@@ -287,41 +289,3 @@ pub(super) fn indices(p: &mut Props, o: &Obj, out: &mut Object, int_default: &st
     }
     Ok(())
 }
-
-/// The properties of Mitsuba's `principled` (its own names, which mcrt's material takes too).
-const PRINCIPLED: &[&str] = &[
-    "base_color",
-    "roughness",
-    "anisotropic",
-    "metallic",
-    "spec_trans",
-    "eta",
-    "specular",
-    "spec_tint",
-    "sheen",
-    "sheen_tint",
-    "flatness",
-    "clearcoat",
-    "clearcoat_gloss",
-    "diffuse_reflectance_sampling_rate",
-    "main_specular_sampling_rate",
-    "clearcoat_sampling_rate",
-];
-
-/// The properties of Mitsuba's `principledthin`.
-const PRINCIPLED_THIN: &[&str] = &[
-    "base_color",
-    "roughness",
-    "anisotropic",
-    "spec_trans",
-    "eta",
-    "spec_tint",
-    "sheen",
-    "sheen_tint",
-    "flatness",
-    "diff_trans",
-    "specular_reflectance_sampling_rate",
-    "specular_transmittance_sampling_rate",
-    "diffuse_reflectance_sampling_rate",
-    "diffuse_transmittance_sampling_rate",
-];
