@@ -66,35 +66,35 @@ impl Slot {
     #[inline]
     fn apply(self, b: &mut Bsdf, t: &Texture, at: &TexPoint) {
         match (self, b) {
-            (Slot::Reflectance, Bsdf::Diffuse(d)) => d.reflectance = t.eval(*at),
-            (Slot::Kd, Bsdf::Phong(p)) => p.kd = t.eval(*at),
-            (Slot::Ks, Bsdf::Phong(p)) => p.ks = t.eval(*at),
-            (Slot::SpecularReflectance, Bsdf::Dielectric(d)) => d.specular_reflectance = t.eval(*at),
-            (Slot::SpecularReflectance, Bsdf::Conductor(c)) => c.specular_reflectance = t.eval(*at),
-            (Slot::SpecularReflectance, Bsdf::RoughConductor(c)) => c.specular_reflectance = t.eval(*at),
-            (Slot::SpecularTransmittance, Bsdf::Dielectric(d)) => d.specular_transmittance = t.eval(*at),
-            (Slot::DiffuseReflectance, Bsdf::Plastic(d)) => d.diffuse_reflectance = t.eval(*at),
-            (Slot::DiffuseReflectance, Bsdf::RoughPlastic(d)) => d.diffuse_reflectance = t.eval(*at),
-            (Slot::SpecularReflectance, Bsdf::Plastic(d)) => d.specular_reflectance = t.eval(*at),
-            (Slot::SpecularReflectance, Bsdf::RoughPlastic(d)) => d.specular_reflectance = t.eval(*at),
-            (Slot::SpecularReflectance, Bsdf::ThinDielectric(d)) => d.specular_reflectance = t.eval(*at),
-            (Slot::SpecularTransmittance, Bsdf::ThinDielectric(d)) => d.specular_transmittance = t.eval(*at),
-            (Slot::SpecularReflectance, Bsdf::RoughDielectric(d)) => d.specular_reflectance = t.eval(*at),
-            (Slot::SpecularTransmittance, Bsdf::RoughDielectric(d)) => d.specular_transmittance = t.eval(*at),
+            (Slot::Reflectance, Bsdf::Diffuse(d)) => d.reflectance = t.eval_at(at),
+            (Slot::Kd, Bsdf::Phong(p)) => p.kd = t.eval_at(at),
+            (Slot::Ks, Bsdf::Phong(p)) => p.ks = t.eval_at(at),
+            (Slot::SpecularReflectance, Bsdf::Dielectric(d)) => d.specular_reflectance = t.eval_at(at),
+            (Slot::SpecularReflectance, Bsdf::Conductor(c)) => c.specular_reflectance = t.eval_at(at),
+            (Slot::SpecularReflectance, Bsdf::RoughConductor(c)) => c.specular_reflectance = t.eval_at(at),
+            (Slot::SpecularTransmittance, Bsdf::Dielectric(d)) => d.specular_transmittance = t.eval_at(at),
+            (Slot::DiffuseReflectance, Bsdf::Plastic(d)) => d.diffuse_reflectance = t.eval_at(at),
+            (Slot::DiffuseReflectance, Bsdf::RoughPlastic(d)) => d.diffuse_reflectance = t.eval_at(at),
+            (Slot::SpecularReflectance, Bsdf::Plastic(d)) => d.specular_reflectance = t.eval_at(at),
+            (Slot::SpecularReflectance, Bsdf::RoughPlastic(d)) => d.specular_reflectance = t.eval_at(at),
+            (Slot::SpecularReflectance, Bsdf::ThinDielectric(d)) => d.specular_reflectance = t.eval_at(at),
+            (Slot::SpecularTransmittance, Bsdf::ThinDielectric(d)) => d.specular_transmittance = t.eval_at(at),
+            (Slot::SpecularReflectance, Bsdf::RoughDielectric(d)) => d.specular_reflectance = t.eval_at(at),
+            (Slot::SpecularTransmittance, Bsdf::RoughDielectric(d)) => d.specular_transmittance = t.eval_at(at),
             (Slot::Alpha | Slot::AlphaU | Slot::AlphaV, Bsdf::RoughConductor(RoughConductor { microfacet, .. }))
             | (Slot::Alpha | Slot::AlphaU | Slot::AlphaV, Bsdf::RoughDielectric(RoughDielectric { microfacet, .. })) => {
-                let a = t.eval_1(*at);
+                let a = t.eval_1_at(at);
                 match self {
                     Slot::Alpha => (microfacet.alpha_u, microfacet.alpha_v) = (a, a),
                     Slot::AlphaU => microfacet.alpha_u = a,
                     _ => microfacet.alpha_v = a,
                 }
             }
-            (Slot::BaseColor, Bsdf::Principled(p)) => p.base_color = t.eval(*at),
-            (Slot::BaseColor, Bsdf::PrincipledThin(p)) => p.base_color = t.eval(*at),
+            (Slot::BaseColor, Bsdf::Principled(p)) => p.base_color = t.eval_at(at),
+            (Slot::BaseColor, Bsdf::PrincipledThin(p)) => p.base_color = t.eval_at(at),
             (slot, b) => {
                 if let Some(w) = slot.principled_weight(b) {
-                    *w = t.eval_1(*at);
+                    *w = t.eval_1_at(at);
                 }
             }
         }
@@ -173,7 +173,7 @@ impl Blend {
     /// side `wo_z` of the surface as already turned (`flip`).
     #[inline(never)]
     fn choose(&self, at: &TexPoint, wo_z: f32, u: f32, flip: bool) -> (&Material, bool) {
-        let w = self.weight.eval_1(*at).clamp(0.0, 1.0);
+        let w = self.weight.eval_1_at(at).clamp(0.0, 1.0);
         let (next, u) = if u < w { (&self.second, u / w) } else { (&self.first, (u - w) / (1.0 - w)) };
         let (leaf, again) = next.facing(at, wo_z, u.min(crate::math::ONE_BELOW));
         (leaf, flip != again)
@@ -229,7 +229,7 @@ impl Material {
             _ => (self, false),
         };
         let Some(b) = &m.blend else { return vec![(1.0, m.bsdf_at(&at), flip)] };
-        let w = b.weight.eval_1(at).clamp(0.0, 1.0);
+        let w = b.weight.eval_1_at(&at).clamp(0.0, 1.0);
         let z = if flip { -wo_z } else { wo_z };
         let scaled = |m: &Material, p: f32| m.choices(at, z).into_iter().map(move |(q, bsdf, f)| (p * q, bsdf, flip != f));
         scaled(&b.first, 1.0 - w).chain(scaled(&b.second, w)).filter(|c| c.0 > 0.0).collect()
@@ -246,7 +246,7 @@ impl Material {
     #[inline]
     pub fn opacity_at(&self, at: impl Into<TexPoint>) -> f32 {
         let at = at.into();
-        self.opacity.as_ref().map_or(1.0, |t| t.eval_1(at).clamp(0.0, 1.0))
+        self.opacity.as_ref().map_or(1.0, |t| t.eval_1_at(&at).clamp(0.0, 1.0))
     }
 
     /// Whether a texture drives any parameter, on either side or in either material of a

@@ -67,15 +67,21 @@ pub enum Texture {
 
 impl Texture {
     /// The colour at `at`: texture coordinates (a `Vec2`), or a [`TexPoint`] that also
-    /// says where on a mesh the point is.
+    /// says where on a mesh the point is. (A caller that holds a [`TexPoint`] passes it by
+    /// reference to [`Self::eval_at`].)
     #[inline]
     pub fn eval(&self, at: impl Into<TexPoint>) -> Rgb {
-        let at = at.into();
+        self.eval_at(&at.into())
+    }
+
+    /// [`Self::eval`] at a [`TexPoint`] by reference.
+    #[inline]
+    pub fn eval_at(&self, at: &TexPoint) -> Rgb {
         match self {
             Texture::Constant(c) => *c,
             Texture::Bitmap(b) => b.eval(at.uv),
             Texture::Checkerboard(c) => c.eval(at.uv),
-            Texture::Attribute(a) => a.eval(&at),
+            Texture::Attribute(a) => a.eval(at),
         }
     }
 
@@ -83,11 +89,16 @@ impl Texture {
     /// for a checkerboard, Mitsuba's scalar ([`Checkerboard::eval_1`]).
     #[inline]
     pub fn eval_1(&self, at: impl Into<TexPoint>) -> f32 {
-        let at = at.into();
+        self.eval_1_at(&at.into())
+    }
+
+    /// [`Self::eval_1`] at a [`TexPoint`] by reference.
+    #[inline]
+    pub fn eval_1_at(&self, at: &TexPoint) -> f32 {
         match self {
             Texture::Checkerboard(c) => c.eval_1(at.uv),
-            Texture::Attribute(a) => a.eval_1(&at),
-            t => t.eval(at).luminance(),
+            Texture::Attribute(a) => a.eval_1(at),
+            t => t.eval_at(at).luminance(),
         }
     }
 
