@@ -8,7 +8,8 @@
 # a seed no timed render uses; kept in OUT_DIR and reused), then SECONDS of rendering (default
 # 10) on 2 threads with each of mcrt's progressive samplers (`mcrt render --time`) and with
 # each of Mitsuba's samplers at its warm speed (scripts/mitsuba/equal_time.py), and prints one
-# line per render: scene, renderer, sampler, spp, seconds, relMSE against the reference.
+# line per render: scene, renderer, sampler, spp, seconds, relMSE against the reference
+# (mcrt's `sobol+adaptive` is the sobol sampler with `--adaptive`).
 #   cornell    crates/mcrt/tests/data/mitsuba/cbox.xml (Mitsuba's cornell_box()) at 256x256,
 #              rendered by both
 #   veach-mis  mcrt's built-in against Mitsuba on scenes/veach-mis.xml
@@ -35,8 +36,11 @@ if want cornell; then ref cbox 4096 "$cbox" -D res=256; fi
 if want veach-mis || want veach-xml; then ref veach 4096 veach-mis; fi
 run_mcrt() { # name, scene, ref, mcrt args...
   local name=$1 scene=$2 r=$3; shift 3
-  for s in independent sobol pmj; do
-    line=$("$mcrt" render "$scene" "$@" --time "$secs" --threads 2 --sampler "$s" --seed 1 -o "$out/$name.mcrt.$s.exr" 2>&1 | tail -1)
+  for s in independent sobol pmj sobol+adaptive; do
+    # `S+adaptive`: sampler S with adaptive sampling (its default pilot)
+    local flags=(--sampler "${s%+adaptive}")
+    [[ $s == *+adaptive ]] && flags+=(--adaptive)
+    line=$("$mcrt" render "$scene" "$@" --time "$secs" --threads 2 "${flags[@]}" --seed 1 -o "$out/$name.mcrt.$s.exr" 2>&1 | tail -1)
     spp=$(echo "$line" | grep -o '[0-9]* spp' | head -1 | cut -d' ' -f1)
     t=$(echo "$line" | grep -o '[0-9.]* s,' | head -1 | cut -d' ' -f1)
     echo "$name mcrt $s spp $spp seconds $t relmse $(relmse "$out/$name.mcrt.$s.exr" "$out/$r.ref.exr")"

@@ -123,6 +123,11 @@ pub fn parse_sampler(scene_default: SamplerKind, arg: Option<&str>) -> Result<Sa
     }
 }
 
+/// The help of `--adaptive`, which `render`, `converge` and `study` take alike.
+pub const ADAPTIVE_HELP: &str = "Adaptive sampling: after a uniform pilot of PILOT samples per pixel (even; default 32), \
+each pixel's share of the rest follows the error its neighbours showed in the pilot; unbiased, box filter only, a film \
+that cannot be continued (docs/study-tools.md). The `count` layer of an EXR output shows where the samples went";
+
 /// The flag that gives a setting the library names in its errors.
 pub fn flag(s: Setting) -> &'static str {
     match s {
@@ -134,6 +139,7 @@ pub fn flag(s: Setting) -> &'static str {
         Setting::Integrator => "-i",
         Setting::Aov => "--aov",
         Setting::DebugSample => "--debug-sample",
+        Setting::Adaptive => "--adaptive",
     }
 }
 

@@ -65,6 +65,8 @@ pub struct ConvergeArgs {
     /// Print only the slope line.
     #[arg(long, short = 'q')]
     pub quiet: bool,
+    #[arg(long, value_name = "PILOT", num_args = 0..=1, default_missing_value = "32", help = args::ADAPTIVE_HELP)]
+    pub adaptive: Option<u32>,
 }
 
 /// The files `converge` writes into its folder.
@@ -73,17 +75,26 @@ const CONVERGE_FILES: [&str; 2] = ["convergence.csv", "convergence.svg"];
 // ---------------------------------------------------------------------------------------
 // Shared with `mcrt study`
 
-/// Threads, seed and sampler: what every render of a run shares.
+/// Threads, seed, sampler and adaptive sampling: what every render of a run shares.
 #[derive(Clone, Copy, Debug)]
 pub struct Base {
     pub threads: usize,
     pub seed: u64,
     pub sampler: SamplerKind,
+    /// The pilot of adaptive sampling, if any.
+    pub adaptive: Option<u32>,
 }
 
 impl Base {
     pub fn settings(&self, budget: Budget) -> RenderSettings {
-        RenderSettings { budget, threads: self.threads, seed: self.seed, sampler: self.sampler }
+        RenderSettings { budget, threads: self.threads, seed: self.seed, sampler: self.sampler, adaptive: self.adaptive }
+    }
+
+    /// Whether one film can take a run's steps one after the other: not with the stratified
+    /// sampler (its strata need the planned count) nor with adaptive sampling (a film
+    /// cannot go on past its pilot's allocation).
+    fn grows(&self) -> bool {
+        self.sampler.is_progressive() && self.adaptive.is_none()
     }
 }
 
@@ -289,7 +300,7 @@ pub fn run_steps(
     };
     let mut spp = 0u32;
     let control = RenderControl::default();
-    let grows = base.sampler.is_progressive();
+    let grows = base.grows();
     let go = |run: &mut Progressive, spp: &mut u32, budget: Budget| -> Result<(), Error> {
         let from = Resume { spp: *spp, ..Resume::default() };
         let stats = render_with(workers, scene, integrator, &base.settings(budget), &mut run.film, &from, &control, &mut |_, _| {})?;
@@ -312,6 +323,11 @@ pub fn run_steps(
                 if n > spp {
                     go(&mut run, &mut spp, Budget::Spp(n))?;
                 }
+            }
+            Steps::Time(list) if !grows => {
+                run.film = Film::new(scene.width, scene.height);
+                (spp, run.seconds, run.rays, run.samples, run.bad_samples) = (0, 0.0, 0, 0, 0);
+                go(&mut run, &mut spp, Budget::Time(list[k]))?;
             }
             Steps::Time(list) => {
                 let left = list[k] - run.seconds;
@@ -387,7 +403,8 @@ pub fn run(a: ConvergeArgs) -> Result<()> {
     let scene = open_scene(&a.scene, a.size, &a.xml)?;
     let spec = resolve_spec(&scene, a.integrator.as_deref())?;
     let integrator = Integrator::from_spec(&spec)?;
-    let base = Base { threads: a.threads, seed: a.seed, sampler: parse_sampler(scene.sampler, a.sampler.as_deref())? };
+    let base =
+        Base { threads: a.threads, seed: a.seed, sampler: parse_sampler(scene.sampler, a.sampler.as_deref())?, adaptive: a.adaptive };
     steps.validate(&base)?;
     let workers = Workers::new(base.threads)?;
     let crop = match &crop_arg {

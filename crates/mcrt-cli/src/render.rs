@@ -103,6 +103,8 @@ pub struct RenderArgs {
     /// image of the whole render (docs/cluster.md). Needs a sample count (not --time).
     #[arg(long, value_name = "K/P", value_parser = crate::part::parse_part)]
     pub part: Option<(u32, u32)>,
+    #[arg(long, value_name = "PILOT", num_args = 0..=1, default_missing_value = "32", conflicts_with_all = ["checkpoint", "resume", "part"], help = args::ADAPTIVE_HELP)]
+    pub adaptive: Option<u32>,
 }
 
 impl RenderArgs {
@@ -128,6 +130,7 @@ impl RenderArgs {
             max_memory: None,
             aov: Vec::new(),
             part: None,
+            adaptive: None,
         }
     }
 }
@@ -276,7 +279,7 @@ fn part_plan(
     if !outputs.iter().any(|o| ImageFormat::from_path(o).ok() == Some(ImageFormat::Exr)) {
         return Err(Error::Invalid(format!("--part: {k}/{p}: needs an .exr output (-o PART.exr): only EXR holds what mcrt merge needs")));
     }
-    mcrt::render::validate(&RenderSettings { budget, threads: a.threads, seed: a.seed, sampler })?;
+    mcrt::render::validate(&RenderSettings { budget, threads: a.threads, seed: a.seed, sampler, adaptive: None })?;
     crate::part::range(part, n)
 }
 
@@ -421,7 +424,7 @@ pub fn run(a: RenderArgs) -> Result<()> {
         Some(r) => Budget::Spp(r.end),
         None => budget,
     };
-    let settings = RenderSettings { budget, threads: a.threads, seed: a.seed, sampler };
+    let settings = RenderSettings { budget, threads: a.threads, seed: a.seed, sampler, adaptive: a.adaptive };
     mcrt::render::validate(&settings)?;
     let aov_set = AovSet::parse(&a.aov)?;
     aov_set.check(&integrator)?;

@@ -67,6 +67,8 @@ pub struct StudyArgs {
     pub seed: u64,
     #[arg(long, help = args::sampler_help("(default: the scene's)"))]
     pub sampler: Option<String>,
+    #[arg(long, value_name = "PILOT", num_args = 0..=1, default_missing_value = "32", help = args::ADAPTIVE_HELP)]
+    pub adaptive: Option<u32>,
     /// Exposure in stops of the PNG pictures of the renders.
     #[arg(long, default_value_t = 0.0, allow_negative_numbers = true)]
     pub exposure: f32,
@@ -143,7 +145,7 @@ pub fn run(a: StudyArgs) -> Result<()> {
     plot::check_out_dir("--out", &a.out, &name_refs)?;
     let scene = open_scene(&a.scene, a.size, &a.xml)?;
     let sampler = parse_sampler(scene.sampler, a.sampler.as_deref())?;
-    let base = Base { threads: a.threads, seed: a.seed, sampler };
+    let base = Base { threads: a.threads, seed: a.seed, sampler, adaptive: a.adaptive };
     validate(&base.settings(budget))?;
     let steps = match budget {
         Budget::Spp(n) if sampler.is_progressive() => {

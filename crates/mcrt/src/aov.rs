@@ -413,7 +413,7 @@ pub fn render_aovs(
     let sampler = render::sampler_for(settings);
     let mut sums = vec![AovSums::default(); w * h];
     let pass = AovPass { scene, geometric: set.geometric(), mis };
-    let samples = Samples { sampler: &sampler, width: w, range: 0..spp };
+    let samples = Samples { sampler: &sampler, width: w, range: 0..spp, alloc: None };
     if !render::run_pass(workers, scene, samples, &control.cancel, &pass, &mut sums) {
         return Ok(None);
     }

@@ -30,6 +30,8 @@ pub enum Setting {
     Aov,
     /// The one sample computed again by [`crate::debug::debug_sample`].
     DebugSample,
+    /// Adaptive sampling and its pilot.
+    Adaptive,
 }
 
 name_table!(Setting {
@@ -41,6 +43,7 @@ name_table!(Setting {
     Integrator => "integrator",
     Aov => "aov",
     DebugSample => "debug_sample",
+    Adaptive => "adaptive",
 });
 
 /// Text that may name settings: plain pieces and references to a setting with a value

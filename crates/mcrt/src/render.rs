@@ -17,6 +17,7 @@
 //! (its pixel gets a zero sample in its place) and the first few are reported, ordered by
 //! (sample index, row, column), so the list is the same for any thread count and pass split.
 
+pub mod adaptive;
 mod splat;
 
 use crate::error::{Error, Setting, Text};
@@ -25,6 +26,7 @@ use crate::integrator::{Integrator, TraceStats};
 use crate::math::{Ray, Rgb, Vec2};
 use crate::sampling::{Sampler, SamplerKind, MAX_SPP};
 use crate::scene::Scene;
+use adaptive::Allocation;
 use rayon::prelude::*;
 use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
 use std::sync::Mutex;
@@ -53,6 +55,9 @@ pub struct RenderSettings {
     pub threads: usize,
     pub seed: u64,
     pub sampler: SamplerKind,
+    /// Adaptive sampling after a uniform pilot of this many samples per pixel (even), or
+    /// none: every pixel gets the same count ([`adaptive`]).
+    pub adaptive: Option<u32>,
 }
 
 /// Shared with whoever watches the render: progress counters and a cancel flag.
@@ -151,6 +156,18 @@ pub fn validate(settings: &RenderSettings) -> Result<(), Error> {
     if let Budget::Time(t) = settings.budget {
         if !(t.is_finite() && t > 0.0) {
             return Err(Error::setting(Setting::Time, format!("must be a positive number of seconds, got {t}")));
+        }
+    }
+    if let Some(p) = settings.adaptive {
+        if p < 2 || p % 2 != 0 || p > MAX_SPP {
+            return Err(Error::setting(
+                Setting::Adaptive,
+                format!("the pilot must be an even number of samples per pixel in 2..={MAX_SPP}, got {p}"),
+            ));
+        }
+        if settings.sampler == SamplerKind::Stratified {
+            let reason = Text::new("needs a progressive sampler (not ").setting(Setting::Sampler, "stratified").then(")");
+            return Err(Error::setting(Setting::Adaptive, reason));
         }
     }
     if settings.sampler == SamplerKind::Stratified {
@@ -286,11 +303,13 @@ pub(crate) struct SampleAt {
 }
 
 /// The samples a pass takes: `range` of every pixel of a film `width` pixels wide, from
-/// the streams of `sampler`.
+/// the streams of `sampler`; or, with an allocation, the levels `range` of it (pixel `i`
+/// takes its samples `alloc.count(i, range.start)..alloc.count(i, range.end)`).
 pub(crate) struct Samples<'a> {
     pub sampler: &'a Sampler,
     pub width: usize,
     pub range: std::ops::Range<u32>,
+    pub alloc: Option<&'a Allocation>,
 }
 
 /// The one per-pixel loop: takes `samples` of every pixel of `out` (row-major) through
@@ -305,7 +324,7 @@ pub(crate) fn run_pass<P: Pass>(
     pass: &P,
     out: &mut [P::Pixel],
 ) -> bool {
-    let Samples { sampler, width, range } = samples;
+    let Samples { sampler, width, range, alloc } = samples;
     let stopped = AtomicBool::new(false);
     let band_len = ROWS_PER_TASK * width.max(1);
     workers.pool.install(|| {
@@ -323,7 +342,11 @@ pub(crate) fn run_pass<P: Pass>(
                     }
                     let (x, y) = (((base + k) % width) as u32, ((base + k) / width) as u32);
                     let mut px = pass.start_pixel(base + k);
-                    for index in range.clone() {
+                    let indices = match alloc {
+                        Some(a) => a.count(base + k, range.start)..a.count(base + k, range.end),
+                        None => range.clone(),
+                    };
+                    for index in indices {
                         let (film, ray) = camera_sample(scene, smp, x, y, index);
                         pass.sample(&mut state, smp, &mut px, SampleAt { x, y, index, film, ray });
                     }
@@ -438,8 +461,20 @@ pub fn render_with(
     if film.pixels.len() != width * film.height as usize {
         return Err(Error::Invalid(format!("film: {} pixels for {}x{}", film.pixels.len(), film.width, film.height)));
     }
+    if settings.adaptive.is_some() {
+        if !scene.filter.is_box() {
+            return Err(Error::setting(Setting::Adaptive, "works with the box filter only (each pixel's samples stay in it)"));
+        }
+        if from.spp > 0 {
+            return Err(Error::setting(Setting::Adaptive, "cannot continue a film (its pilot is not kept); start a new render"));
+        }
+    }
     let planned = planned_spp(settings.budget);
     let sampler = sampler_for(settings);
+    // adaptive sampling: the pilot's size, the film after its first half, then the allocation
+    let pilot = settings.adaptive.unwrap_or(0);
+    let mut half: Vec<PixelSums> = Vec::new();
+    let mut alloc: Option<Allocation> = None;
     let t0 = Instant::now();
     let mut stats = RenderStats { spp: from.spp, bad_samples: from.bad_samples, first_bad: from.first_bad.clone(), ..Default::default() };
     let mut pass_spp = 1u32;
@@ -466,10 +501,20 @@ pub fn render_with(
         }
         // a splatting pass takes one sample per pixel, so that the film's sums do not depend
         // on how a render was split into passes (render/splat.rs)
-        let this = if scene.filter.is_box() { pass_spp.min(remaining) } else { 1 };
+        let mut this = if scene.filter.is_box() { pass_spp.min(remaining) } else { 1 };
+        // (the pilot's passes end at its half and at its end)
+        for edge in [pilot / 2, pilot] {
+            if stats.spp < edge {
+                this = this.min(edge - stats.spp);
+                break;
+            }
+        }
         let first = stats.spp;
         let tp = Instant::now();
-        let samples = Samples { sampler: &sampler, width, range: first..first + this };
+        let samples = match &alloc {
+            Some(a) => Samples { sampler: &sampler, width, range: first - pilot..first - pilot + this, alloc: Some(a) },
+            None => Samples { sampler: &sampler, width, range: first..first + this, alloc: None },
+        };
         let (rays, bad, first_bad) = if scene.filter.is_box() {
             let pass = ColourPass {
                 scene,
@@ -498,8 +543,21 @@ pub fn render_with(
             (rays, bad, first_bad)
         };
         let pass_seconds = tp.elapsed().as_secs_f64();
+        // (before a pilot's end makes the allocation, which the next pass takes from)
+        stats.samples += match &alloc {
+            Some(a) => (0..film.pixels.len()).map(|i| (a.count(i, first - pilot + this) - a.count(i, first - pilot)) as u64).sum::<u64>(),
+            None => this as u64 * film.pixels.len() as u64,
+        };
         stats.spp += this;
-        stats.samples += this as u64 * film.pixels.len() as u64;
+        if pilot > 0 && alloc.is_none() {
+            if stats.spp == pilot / 2 {
+                half = film.pixels.clone();
+            } else if stats.spp == pilot {
+                alloc = Some(Allocation::from_pilot(width, &half, &film.pixels, pilot));
+                half = Vec::new();
+            }
+        }
+
         stats.rays += rays;
         stats.bad_samples += bad;
         for b in first_bad {
@@ -564,7 +622,7 @@ mod tests {
         let run = |threads: usize, cancel: bool| {
             let pass = Record(AtomicU64::new(0));
             let mut out = vec![Vec::new(); 63];
-            let samples = Samples { sampler: &sampler, width: 7, range: 2..5 };
+            let samples = Samples { sampler: &sampler, width: 7, range: 2..5, alloc: None };
             let whole = run_pass(&Workers::new(threads).unwrap(), &scene, samples, &AtomicBool::new(cancel), &pass, &mut out);
             (whole, pass.0.into_inner(), out)
         };

@@ -622,3 +622,21 @@ fn examples_render() {
         std::fs::remove_file(&out).expect("remove");
     }
 }
+
+#[test]
+fn adaptive_sampling_refuses_what_it_cannot_do() {
+    let d = Dir::new();
+    d.write("s.toml", BASE);
+    fn render<'a>(extra: &[&'a str]) -> Vec<&'a str> {
+        [&["render", "s.toml", "-o", "out.exr"][..], extra].concat()
+    }
+    let msg = d.fails(&render(&["--adaptive", "3"]), &["even", "got 3"]);
+    assert!(msg.starts_with("--adaptive: "), "{msg}");
+    d.fails(&render(&["--adaptive", "0"]), &["--adaptive", "got 0"]);
+    d.fails(&render(&["--adaptive", "--sampler", "stratified", "--spp", "16"]), &["--adaptive", "--sampler stratified"]);
+    d.fails(&render(&["--adaptive", "--checkpoint", "c.ckpt"]), &["--adaptive", "--checkpoint"]);
+    d.fails(&render(&["--adaptive", "--part", "0/2", "--spp", "4"]), &["--adaptive", "--part"]);
+    // a wide filter splats samples into other pixels
+    d.write("g.toml", base_with("[film]", "[film]\nfilter = \"gaussian\""));
+    d.fails(&["render", "g.toml", "-o", "out.exr", "--adaptive"], &["--adaptive", "box filter"]);
+}

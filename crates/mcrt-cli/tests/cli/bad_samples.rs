@@ -34,7 +34,7 @@ fn scene_of(text: &str) -> (Scene, Integrator) {
 }
 
 fn settings(spp: u32, threads: usize, sampler: SamplerKind) -> RenderSettings {
-    RenderSettings { budget: Budget::Spp(spp), threads, seed: 5, sampler }
+    RenderSettings { budget: Budget::Spp(spp), threads, seed: 5, sampler, adaptive: None }
 }
 
 /// A white wall whose reflectance is NaN: every path that reaches it gives a NaN sample,

@@ -215,7 +215,7 @@ pub fn film_of(scene: &Path, seed: u64, spp: u32) -> Film {
         option_origins: Vec::new(),
     });
     let integrator = Integrator::from_spec(&spec).expect("integrator");
-    let settings = RenderSettings { budget: Budget::Spp(spp), threads: 0, seed, sampler: scene.sampler };
+    let settings = RenderSettings { budget: Budget::Spp(spp), threads: 0, seed, sampler: scene.sampler, adaptive: None };
     let mut film = Film::new(scene.width, scene.height);
     render(&scene, &integrator, &settings, &mut film, 0, &RenderControl::default()).expect("render");
     film

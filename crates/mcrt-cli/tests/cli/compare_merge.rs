@@ -361,3 +361,37 @@ fn merge_bad_input() {
         assert!((v as f64 - 0.24 / 56.0).abs() < 1e-9, "{v}");
     }
 }
+
+/// `--adaptive`: the `count` layer holds each pixel's own count, which after the pilot
+/// varies from pixel to pixel and averages the spp asked for, and the thread count changes
+/// neither the counts nor the colour.
+#[test]
+fn adaptive_render_writes_each_pixel_count() {
+    let dir = Dir::new();
+    small_cornell(&dir);
+    let render = |threads: &str, out: &str| {
+        dir.ok_quiet(&[
+            "render",
+            "small.toml",
+            "--spp",
+            "8",
+            "--adaptive",
+            "2",
+            "--sampler",
+            "sobol",
+            "--threads",
+            threads,
+            "-o",
+            out,
+            "-q",
+        ]);
+        read_layers(&dir.file(out))
+    };
+    let l = render("1", "a.exr");
+    assert!(l.count.iter().all(|&n| n >= 2.0 && n.fract() == 0.0), "{:?}", l.count);
+    assert!(l.count.iter().any(|&n| n > 8.0) && l.count.iter().any(|&n| n < 8.0), "the counts did not adapt: {:?}", l.count);
+    let mean = l.count.iter().map(|&n| n as f64).sum::<f64>() / l.count.len() as f64;
+    assert!((mean - 8.0).abs() < 0.5, "mean count {mean}");
+    let b = render("2", "b.exr");
+    assert_eq!((l.mean, l.count), (b.mean, b.count), "1 thread vs 2 threads");
+}

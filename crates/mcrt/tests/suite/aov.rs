@@ -57,7 +57,7 @@ to_world = [{{ translate = [1, 2, 3] }}, {{ rotate = {{ axis = [-1, 1, 0], angle
 }
 
 fn settings(spp: u32, seed: u64, threads: usize) -> RenderSettings {
-    RenderSettings { budget: Budget::Spp(spp), threads, seed, sampler: SamplerKind::Independent }
+    RenderSettings { budget: Budget::Spp(spp), threads, seed, sampler: SamplerKind::Independent, adaptive: None }
 }
 
 fn aovs(scene: &Scene, integrator: &Integrator, set: AovSet, s: &RenderSettings, spp: u32) -> Aovs {

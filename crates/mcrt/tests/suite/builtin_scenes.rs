@@ -55,7 +55,7 @@ fn integrator(spec: &str) -> Integrator {
 }
 
 fn render_film(scene: &Scene, integrator: &Integrator, spp: u32, seed: u64) -> (Film, RenderStats) {
-    let settings = RenderSettings { budget: Budget::Spp(spp), threads: 0, seed, sampler: SamplerKind::Independent };
+    let settings = RenderSettings { budget: Budget::Spp(spp), threads: 0, seed, sampler: SamplerKind::Independent, adaptive: None };
     let mut film = Film::new(scene.width, scene.height);
     let stats = render(scene, integrator, &settings, &mut film, 0, &RenderControl::default()).unwrap();
     assert_eq!(stats.spp, spp);

@@ -37,7 +37,7 @@ fn a_thin_lens_of_aperture_0_renders_the_perspective_image_bit_for_bit() {
         })
         .unwrap();
         let integrator = Integrator::from_spec(s.integrator.as_ref().unwrap()).unwrap();
-        let settings = RenderSettings { budget: Budget::Spp(4), threads: 2, seed: 9, sampler: s.sampler };
+        let settings = RenderSettings { budget: Budget::Spp(4), threads: 2, seed: 9, sampler: s.sampler, adaptive: None };
         let mut f = Film::new(s.width, s.height);
         render(&s, &integrator, &settings, &mut f, 0, &RenderControl::default()).unwrap();
         (matches!(s.camera, Camera::ThinLens(_)), f)

@@ -36,11 +36,15 @@ pub fn render_film(scene: &Scene, spec: &str, spp: u32, seed: u64) -> Film {
 
 /// [`render_film`] with the sampler `sampler`.
 pub fn render_film_with(scene: &Scene, spec: &str, spp: u32, seed: u64, sampler: SamplerKind) -> Film {
+    render_film_as(scene, spec, &RenderSettings { budget: Budget::Spp(spp), threads: 0, seed, sampler, adaptive: None })
+}
+
+/// Renders `scene` with the integrator `spec` and `settings` and returns the film.
+pub fn render_film_as(scene: &Scene, spec: &str, settings: &RenderSettings) -> Film {
     let spec = self::spec(spec);
     let integrator = Integrator::from_spec(&spec).unwrap_or_else(|e| panic!("{e}"));
-    let settings = RenderSettings { budget: Budget::Spp(spp), threads: 0, seed, sampler };
     let mut film = Film::new(scene.width, scene.height);
-    render(scene, &integrator, &settings, &mut film, 0, &RenderControl::default()).unwrap();
+    render(scene, &integrator, settings, &mut film, 0, &RenderControl::default()).unwrap();
     film
 }
 

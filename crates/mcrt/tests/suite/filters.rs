@@ -13,7 +13,7 @@ use super::common::scene;
 fn render_with(scene: &Scene, spp: u32, threads: usize, seed: u64) -> Film {
     let spec = scene.integrator.clone().expect("the scene names its integrator");
     let integrator = Integrator::from_spec(&spec).unwrap_or_else(|e| panic!("{e}"));
-    let settings = RenderSettings { budget: Budget::Spp(spp), threads, seed, sampler: scene.sampler };
+    let settings = RenderSettings { budget: Budget::Spp(spp), threads, seed, sampler: scene.sampler, adaptive: None };
     let mut film = Film::new(scene.width, scene.height);
     render(scene, &integrator, &settings, &mut film, 0, &RenderControl::default()).unwrap();
     film
@@ -143,7 +143,7 @@ fn the_variance_of_a_gaussian_pixel_is_calibrated() {
     let seeds = 30u64;
     let films: Vec<Film> = (0..seeds)
         .map(|seed| {
-            let settings = RenderSettings { budget: Budget::Spp(4), threads: 2, seed: 100 + seed, sampler: s.sampler };
+            let settings = RenderSettings { budget: Budget::Spp(4), threads: 2, seed: 100 + seed, sampler: s.sampler, adaptive: None };
             let mut film = Film::new(s.width, s.height);
             render(&s, &integrator, &settings, &mut film, 0, &RenderControl::default()).unwrap();
             film

@@ -63,7 +63,7 @@ fn build(dir: &Path, shape: &str) -> Scene {
 
 fn film(scene: &Scene) -> Film {
     let integrator = Integrator::from_spec(scene.integrator.as_ref().unwrap()).unwrap();
-    let settings = RenderSettings { budget: Budget::Spp(4), threads: 0, seed: 11, sampler: SamplerKind::Independent };
+    let settings = RenderSettings { budget: Budget::Spp(4), threads: 0, seed: 11, sampler: SamplerKind::Independent, adaptive: None };
     let mut film = Film::new(scene.width, scene.height);
     render(scene, &integrator, &settings, &mut film, 0, &RenderControl::default()).unwrap();
     film

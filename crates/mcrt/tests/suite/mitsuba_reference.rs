@@ -29,7 +29,7 @@ const BLOCK: usize = 16;
 fn cornell_matches_mitsuba_reference() {
     let scene = load_scene(&SceneSource::Builtin("cornell")).unwrap();
     let integrator = Integrator::from_spec(scene.integrator.as_ref().unwrap()).unwrap();
-    let settings = RenderSettings { budget: Budget::Spp(SPP), threads: 0, seed: 7, sampler: SamplerKind::Independent };
+    let settings = RenderSettings { budget: Budget::Spp(SPP), threads: 0, seed: 7, sampler: SamplerKind::Independent, adaptive: None };
     let mut film = Film::new(scene.width, scene.height);
     render(&scene, &integrator, &settings, &mut film, 0, &RenderControl::default()).unwrap();
 

@@ -34,7 +34,7 @@ fn data(name: &str) -> PathBuf {
 fn agreement(name: &str) -> (f64, String) {
     let scene = load_scene(&SceneSource::File(data(&format!("{name}.xml")))).unwrap_or_else(|e| panic!("{name}: {e}"));
     let integrator = Integrator::from_spec(scene.integrator.as_ref().unwrap()).unwrap();
-    let settings = RenderSettings { budget: Budget::Spp(SPP), threads: 0, seed: 11, sampler: scene.sampler };
+    let settings = RenderSettings { budget: Budget::Spp(SPP), threads: 0, seed: 11, sampler: scene.sampler, adaptive: None };
     let mut film = Film::new(scene.width, scene.height);
     render(&scene, &integrator, &settings, &mut film, 0, &RenderControl::default()).unwrap();
     let ref_path = data(&format!("{name}.ref.exr"));

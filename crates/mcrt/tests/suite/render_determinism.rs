@@ -39,7 +39,7 @@ struct Job {
 
 /// Renders samples `start..end` of every pixel into `film`.
 fn render_into(scene: &Scene, integrator: &Integrator, film: &mut Film, start: u32, end: u32, job: Job) -> RenderStats {
-    let settings = RenderSettings { budget: Budget::Spp(end), threads: job.threads, seed: job.seed, sampler: job.sampler };
+    let settings = RenderSettings { budget: Budget::Spp(end), threads: job.threads, seed: job.seed, sampler: job.sampler, adaptive: None };
     let stats = render(scene, integrator, &settings, film, start, &RenderControl::default()).unwrap();
     assert_eq!(stats.spp, end);
     assert!(!stats.cancelled);
@@ -152,4 +152,30 @@ fn the_same_film_gives_the_same_exr_bytes() {
     for (i, f) in files.iter().enumerate().skip(1) {
         assert!(f == &files[0], "write {i} differs from write 0 in bytes");
     }
+}
+
+/// With adaptive sampling a pixel's count depends on the level reached and on the pilot
+/// alone, so the image still does not depend on the thread count (which changes how the
+/// passes are timed and split); the counts do adapt, and a film cannot be continued.
+#[test]
+fn adaptive_images_do_not_depend_on_the_threads() {
+    let (scene, integrator) = load(&SceneSource::Builtin("cornell"));
+    let adaptive = |threads: usize| {
+        let settings = RenderSettings { budget: Budget::Spp(8), threads, seed: 3, sampler: SamplerKind::Sobol, adaptive: Some(2) };
+        let mut film = Film::new(scene.width, scene.height);
+        let stats = render(&scene, &integrator, &settings, &mut film, 0, &RenderControl::default()).unwrap();
+        assert_eq!(stats.spp, 8);
+        film
+    };
+    let one = adaptive(1);
+    let counts: Vec<u64> = one.pixels.iter().map(|p| p.count).collect();
+    assert!(counts.iter().all(|&c| c >= 2), "every pixel keeps its pilot");
+    assert!(counts.iter().any(|&c| c > 8) && counts.iter().any(|&c| c < 8), "the counts did not adapt");
+    let mean = counts.iter().sum::<u64>() as f64 / counts.len() as f64;
+    assert!((mean - 8.0).abs() < 0.5, "mean count {mean}, asked 8");
+    assert_identical(&one, &adaptive(3), "adaptive: 1 thread vs 3 threads");
+    let settings = RenderSettings { budget: Budget::Spp(8), threads: 2, seed: 3, sampler: SamplerKind::Sobol, adaptive: Some(2) };
+    let mut film = one.clone();
+    let err = render(&scene, &integrator, &settings, &mut film, 8, &RenderControl::default()).unwrap_err();
+    assert!(err.to_string().contains("cannot continue a film"), "{err}");
 }

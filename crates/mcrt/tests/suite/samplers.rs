@@ -1,5 +1,5 @@
-//! Every estimator is unbiased with every sampler, and the low-discrepancy samplers converge
-//! faster than independent sampling.
+//! Every estimator is unbiased with every sampler, with and without adaptive sampling, and the
+//! low-discrepancy samplers converge faster than independent sampling.
 //!
 //! The scene is a diffuse plane (albedo 0.5) under a disk light (radius 0.5, radiance 2, one
 //! unit above), seen straight down through a 0.01° field of view, so every pixel sees the
@@ -15,6 +15,7 @@
 
 use crate::common;
 use common::*;
+use mcrt::render::{Budget, RenderSettings};
 use mcrt::sampling::SamplerKind;
 use std::f64::consts::PI;
 
@@ -72,6 +73,45 @@ fn every_estimator_is_unbiased_with_every_sampler() {
             let (m, sd) = replicates(&render_film_with(&s, spec, 16, seed, sampler));
             let se = sd / n.sqrt();
             assert_mean(&format!("{} with {spec}", sampler.name()), m, se, *want, t);
+        }
+    }
+}
+
+#[test]
+fn adaptive_sampling_is_unbiased_where_samples_are_heavy_tailed() {
+    // A small bright disk (radius 0.05, radiance 200, one unit above) found by BSDF sampling
+    // alone: a sample hits it with probability R²/(H² + R²) ≈ 0.0025 and is then worth ρL =
+    // 100, so most pixels' pilots of 16 samples miss it and a few hit it. A pixel that chose
+    // its own count from its own pilot would take more samples where it had hit and dilute
+    // the outlier: it would be biased low. Adaptive sampling sets a pixel's count from its
+    // neighbours' pilots only, so every pixel mean stays unbiased and uncorrelated with the
+    // others' (given the others, a pixel's count is fixed and its samples are its own): the
+    // 1024 pixel means are independent, unbiased replicates of unequal variance, and the t
+    // statistic of their mean has the Šidák-corrected critical value of the test above.
+    // (With the pixel's own signal in its share, this test fails: see docs/study-tools.md.)
+    let (l, r) = (200.0, 0.05);
+    let s = crate::analytic_lights::plane_scene_sized(&crate::analytic_lights::disk_light(l, r, H), ALBEDO, 32);
+    let e = PI * l * r * r / (H * H + r * r);
+    let lo = ALBEDO * e / PI;
+    let cases: &[(&str, f64)] = &[
+        ("direct:strategy=bsdf", lo),
+        ("direct:strategy=mis", lo),
+        ("path:max_depth=2,lighting=implicit", lo),
+        ("irradiance:strategy=cosine", e),
+    ];
+    let samplers = [SamplerKind::Independent, SamplerKind::Sobol];
+    let n = 1024.0;
+    let t = t_quantile(z_sidak(1e-4, cases.len() * samplers.len()), n - 1.0);
+    let mut seed = 90;
+    for sampler in samplers {
+        for (spec, want) in cases {
+            seed += 1;
+            let settings = RenderSettings { budget: Budget::Spp(64), threads: 0, seed, sampler, adaptive: Some(16) };
+            let film = render_film_as(&s, spec, &settings);
+            let counts: Vec<u64> = film.pixels.iter().map(|p| p.count).collect();
+            assert!(counts.iter().any(|&c| c > 64) && counts.iter().any(|&c| c < 64), "{spec}: the counts did not adapt: {counts:?}");
+            let (m, sd) = replicates(&film);
+            assert_mean(&format!("adaptive {} with {spec}", sampler.name()), m, sd / n.sqrt(), *want, t);
         }
     }
 }
