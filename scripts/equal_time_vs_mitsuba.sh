@@ -32,8 +32,14 @@ ref() { # name, spp, scene, mcrt args...
   [ -f "$out/$name.ref.exr" ] || "$mcrt" render "$@" --spp "$spp" --sampler pmj --seed 987654 --threads 2 -q -o "$out/$name.ref.exr"
 }
 cbox="$root/crates/mcrt/tests/data/mitsuba/cbox.xml"
-if want cornell; then ref cbox 4096 "$cbox" -D res=256; fi
-if want veach-mis || want veach-xml; then ref veach 4096 veach-mis; fi
+# REF_SPP (default 4096) sets the references' spp: their own error adds to every relMSE
+# measured against them, which hides the lowest errors (on veach-mis a 4096-spp reference is
+# off by a relMSE of 8e-6 from a 16384-spp one)
+ref_spp=${REF_SPP:-4096}
+# (named by their spp: OUT_DIR/cbox.4096.ref.exr, OUT_DIR/veach.4096.ref.exr)
+cref=cbox.$ref_spp vref=veach.$ref_spp
+if want cornell; then ref "$cref" "$ref_spp" "$cbox" -D res=256; fi
+if want veach-mis || want veach-xml; then ref "$vref" "$ref_spp" veach-mis; fi
 run_mcrt() { # name, scene, ref, mcrt args...
   local name=$1 scene=$2 r=$3; shift 3
   for s in independent sobol pmj sobol+adaptive; do
@@ -56,11 +62,11 @@ run_mitsuba() { # name, xml, ref, -D args...
   done
 }
 if want cornell; then
-  run_mcrt cornell "$cbox" cbox -D res=256
-  run_mitsuba cornell "$cbox" cbox -D res=256
+  run_mcrt cornell "$cbox" "$cref" -D res=256
+  run_mitsuba cornell "$cbox" "$cref" -D res=256
 fi
 if want veach-mis; then
-  run_mcrt veach-mis veach-mis veach
-  run_mitsuba veach-mis "$root/scenes/veach-mis.xml" veach
+  run_mcrt veach-mis veach-mis "$vref"
+  run_mitsuba veach-mis "$root/scenes/veach-mis.xml" "$vref"
 fi
-if want veach-xml; then run_mcrt veach-xml "$root/scenes/veach-mis.xml" veach; fi
+if want veach-xml; then run_mcrt veach-xml "$root/scenes/veach-mis.xml" "$vref"; fi

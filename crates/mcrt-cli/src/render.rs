@@ -211,11 +211,14 @@ fn film_line(src: &SceneSource) -> (String, usize) {
     }
 }
 
-/// Refuses a film whose memory (see [`film_memory_bytes`]) exceeds `--max-memory` or the
-/// memory available.
-fn check_memory(src: &SceneSource, width: u32, height: u32, aovs: AovSet, max_memory: Option<u64>) -> Result<(), Error> {
-    let need = film_memory_bytes(width, height) + aovs.memory_bytes(width, height);
-    let per_pixel = film_memory_bytes(1, 1) + aovs.memory_bytes(1, 1);
+/// Refuses a film whose memory (see [`film_memory_bytes`], with what the AOVs and adaptive
+/// sampling add) exceeds `--max-memory` or the memory available.
+fn check_memory(src: &SceneSource, width: u32, height: u32, aovs: AovSet, adaptive: bool, max_memory: Option<u64>) -> Result<(), Error> {
+    let bytes = |w: u32, h: u32| {
+        let extra = if adaptive { mcrt::render::adaptive::memory_bytes(w, h) } else { 0 };
+        film_memory_bytes(w, h) + aovs.memory_bytes(w, h) + extra
+    };
+    let (need, per_pixel) = (bytes(width, height), bytes(1, 1));
     match max_memory {
         Some(limit) if need > limit => Err(Error::Invalid(format!(
             "--max-memory: a {width}x{height} film needs about {} ({per_pixel} bytes per pixel), more than the {} allowed",
@@ -434,7 +437,7 @@ pub fn run(a: RenderArgs) -> Result<()> {
         print!("{text}");
         return Ok(());
     }
-    check_memory(&src, scene.width, scene.height, aov_set, max_memory)?;
+    check_memory(&src, scene.width, scene.height, aov_set, settings.adaptive.is_some(), max_memory)?;
 
     let identity = match ckpt.is_some() || part_range.is_some() {
         true => Some(RenderIdentity::new(&scene, checkpoint::scene_fingerprint(&src, &scene)?, &spec, &integrator, &settings)),

@@ -39,6 +39,12 @@ const MAX_SIGNAL: f64 = 1e6;
 /// One in the fixed point of the summed signals.
 const FIXED_ONE: f64 = (1u64 << 24) as f64;
 
+/// Memory adaptive sampling adds to a render of a `width × height` film, in bytes: the film
+/// after the pilot's first half, kept until the pilot ends, and the shares.
+pub fn memory_bytes(width: u32, height: u32) -> u64 {
+    width as u64 * height as u64 * (std::mem::size_of::<PixelSums>() + std::mem::size_of::<f64>()) as u64
+}
+
 /// Each pixel's share of the samples after the pilot (row-major; mean 1).
 #[derive(Clone, Debug, PartialEq)]
 pub struct Allocation {
