@@ -403,8 +403,12 @@ pub fn run(a: ConvergeArgs) -> Result<()> {
     let scene = open_scene(&a.scene, a.size, &a.xml)?;
     let spec = resolve_spec(&scene, a.integrator.as_deref())?;
     let integrator = Integrator::from_spec(&spec)?;
-    let base =
-        Base { threads: a.threads, seed: a.seed, sampler: parse_sampler(scene.sampler, a.sampler.as_deref())?, adaptive: a.adaptive };
+    let base = Base {
+        threads: a.threads,
+        seed: a.seed,
+        sampler: parse_sampler(scene.sampler, a.sampler.as_deref())?,
+        adaptive: a.adaptive.or(scene.adaptive),
+    };
     steps.validate(&base)?;
     let workers = Workers::new(base.threads)?;
     let crop = match &crop_arg {

@@ -28,7 +28,10 @@ pub fn run(a: InfoArgs) -> Result<()> {
     let integrator = mcrt::integrator::Integrator::from_spec(&spec)?;
     println!("scene       {}", scene.name);
     println!("film        {} x {}", scene.width, scene.height);
-    println!("sampler     {} at {} spp", mcrt::names::Named::name(scene.sampler), scene.spp);
+    match scene.adaptive {
+        Some(p) => println!("sampler     {} at {} spp, adaptive after a {p}-spp pilot", mcrt::names::Named::name(scene.sampler), scene.spp),
+        None => println!("sampler     {} at {} spp", mcrt::names::Named::name(scene.sampler), scene.spp),
+    }
     let kind = match &scene.camera {
         Camera::Perspective(_) => "perspective",
         Camera::ThinLens(_) => "thinlens",

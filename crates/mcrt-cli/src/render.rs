@@ -417,6 +417,19 @@ pub fn run(a: RenderArgs) -> Result<()> {
         (None, None) => Budget::Spp(scene.spp),
     };
     let budget_asked = budget;
+    // adaptive sampling, from the flag or the scene's `[sampler] adaptive`; the flag's
+    // conflicts are clap's, the scene's are checked here
+    let adaptive = a.adaptive.or(scene.adaptive);
+    if a.adaptive.is_none() && adaptive.is_some() {
+        for (given, flag) in [(a.checkpoint.is_some(), "--checkpoint"), (a.resume.is_some(), "--resume"), (a.part.is_some(), "--part")] {
+            if given {
+                return Err(Error::Invalid(format!(
+                    "{flag}: the scene asks for adaptive sampling (`[sampler] adaptive`), whose film cannot be continued or split into parts"
+                ))
+                .into());
+            }
+        }
+    }
     // a part renders samples range.start..range.end: a film holding `range.start` samples
     // (none, in fact) taken on to `range.end`
     let part_range = match a.part {
@@ -427,7 +440,7 @@ pub fn run(a: RenderArgs) -> Result<()> {
         Some(r) => Budget::Spp(r.end),
         None => budget,
     };
-    let settings = RenderSettings { budget, threads: a.threads, seed: a.seed, sampler, adaptive: a.adaptive };
+    let settings = RenderSettings { budget, threads: a.threads, seed: a.seed, sampler, adaptive };
     mcrt::render::validate(&settings)?;
     let aov_set = AovSet::parse(&a.aov)?;
     aov_set.check(&integrator)?;
@@ -573,6 +586,10 @@ pub fn run(a: RenderArgs) -> Result<()> {
         );
         if a.resume.is_some() && from.spp > 0 {
             line += &format!(", resumed at {} spp", from.spp);
+        }
+        if let Some(pilot) = settings.adaptive {
+            let (lo, hi) = film.pixels.iter().fold((u64::MAX, 0), |(lo, hi), p| (lo.min(p.count), hi.max(p.count)));
+            line += &format!(", adaptive after a {pilot}-spp pilot ({lo} to {hi} spp in a pixel)");
         }
         if !aov_set.is_empty() {
             let names: Vec<&str> = aov_set.kinds().iter().map(|k| k.name()).collect();

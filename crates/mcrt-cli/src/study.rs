@@ -145,7 +145,7 @@ pub fn run(a: StudyArgs) -> Result<()> {
     plot::check_out_dir("--out", &a.out, &name_refs)?;
     let scene = open_scene(&a.scene, a.size, &a.xml)?;
     let sampler = parse_sampler(scene.sampler, a.sampler.as_deref())?;
-    let base = Base { threads: a.threads, seed: a.seed, sampler, adaptive: a.adaptive };
+    let base = Base { threads: a.threads, seed: a.seed, sampler, adaptive: a.adaptive.or(scene.adaptive) };
     validate(&base.settings(budget))?;
     let steps = match budget {
         Budget::Spp(n) if sampler.is_progressive() => {

@@ -639,4 +639,17 @@ fn adaptive_sampling_refuses_what_it_cannot_do() {
     // a wide filter splats samples into other pixels
     d.write("g.toml", base_with("[film]", "[film]\nfilter = \"gaussian\""));
     d.fails(&["render", "g.toml", "-o", "out.exr", "--adaptive"], &["--adaptive", "box filter"]);
+    // the same in the scene file, at the line of `adaptive`
+    let text = base_with("spp = 1", "spp = 1\nadaptive = 3");
+    d.scene_fails(&text, line_of(&text, "adaptive"), "sampler.adaptive", &["even", "got 3"]);
+    let text = base_with("spp = 1", "spp = 1\nadaptive = 0");
+    d.scene_fails(&text, line_of(&text, "adaptive"), "sampler.adaptive", &["2"]);
+    let text = base_with("spp = 1", "type = \"stratified\"\nspp = 1\nadaptive = 4");
+    d.scene_fails(&text, line_of(&text, "adaptive"), "sampler.adaptive", &["stratified"]);
+    let text = base_with("[film]", "[film]\nfilter = \"tent\"").replace("spp = 1", "spp = 1\nadaptive = 4");
+    d.scene_fails(&text, line_of(&text, "adaptive"), "sampler.adaptive", &["box filter"]);
+    // a scene that asks for it cannot be checkpointed, resumed or split
+    d.write("a.toml", base_with("spp = 1", "spp = 1\nadaptive = 4"));
+    d.fails(&["render", "a.toml", "-o", "out.exr", "--checkpoint", "c.ckpt"], &["--checkpoint", "[sampler] adaptive"]);
+    d.fails(&["render", "a.toml", "-o", "out.exr", "--part", "0/2", "--spp", "4"], &["--part", "[sampler] adaptive"]);
 }

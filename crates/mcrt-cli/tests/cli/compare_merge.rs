@@ -363,35 +363,32 @@ fn merge_bad_input() {
 }
 
 /// `--adaptive`: the `count` layer holds each pixel's own count, which after the pilot
-/// varies from pixel to pixel and averages the spp asked for, and the thread count changes
-/// neither the counts nor the colour.
+/// varies from pixel to pixel and averages the spp asked for, the summary line gives the
+/// pilot and the range of the counts, and the thread count changes neither the counts nor
+/// the colour.
 #[test]
 fn adaptive_render_writes_each_pixel_count() {
     let dir = Dir::new();
     small_cornell(&dir);
     let render = |threads: &str, out: &str| {
-        dir.ok_quiet(&[
-            "render",
-            "small.toml",
-            "--spp",
-            "8",
-            "--adaptive",
-            "2",
-            "--sampler",
-            "sobol",
-            "--threads",
-            threads,
-            "-o",
-            out,
-            "-q",
-        ]);
-        read_layers(&dir.file(out))
+        let args = ["render", "small.toml", "--spp", "8", "--adaptive", "2", "--sampler", "sobol", "--threads", threads, "-o", out];
+        let summary = dir.ok(&args);
+        (read_layers(&dir.file(out)), summary)
     };
-    let l = render("1", "a.exr");
+    let (l, summary) = render("1", "a.exr");
+    let (lo, hi) = l.count.iter().fold((f32::MAX, 0f32), |(lo, hi), &n| (lo.min(n), hi.max(n)));
+    assert!(summary.contains(&format!(", adaptive after a 2-spp pilot ({lo} to {hi} spp in a pixel)")), "{summary}");
     assert!(l.count.iter().all(|&n| n >= 2.0 && n.fract() == 0.0), "{:?}", l.count);
     assert!(l.count.iter().any(|&n| n > 8.0) && l.count.iter().any(|&n| n < 8.0), "the counts did not adapt: {:?}", l.count);
     let mean = l.count.iter().map(|&n| n as f64).sum::<f64>() / l.count.len() as f64;
     assert!((mean - 8.0).abs() < 0.5, "mean count {mean}");
-    let b = render("2", "b.exr");
-    assert_eq!((l.mean, l.count), (b.mean, b.count), "1 thread vs 2 threads");
+    let (b, _) = render("2", "b.exr");
+    assert_eq!((&l.mean, &l.count), (&b.mean, &b.count), "1 thread vs 2 threads");
+    // the scene file's `[sampler] adaptive = 2` is the flag's `--adaptive 2`
+    let text = std::fs::read_to_string(dir.file("small.toml")).unwrap();
+    assert!(text.contains("[sampler]\n"), "{text}");
+    dir.write("adaptive.toml", text.replacen("[sampler]\n", "[sampler]\nadaptive = 2\n", 1));
+    dir.ok_quiet(&["render", "adaptive.toml", "--spp", "8", "--sampler", "sobol", "--threads", "2", "-o", "c.exr", "-q"]);
+    let c = read_layers(&dir.file("c.exr"));
+    assert_eq!((l.mean, l.count), (c.mean, c.count), "[sampler] adaptive = 2 vs --adaptive 2");
 }

@@ -96,6 +96,8 @@ pub struct Scene {
     pub sampler: SamplerKind,
     /// Samples per pixel the scene file asks for (the command line may override it).
     pub spp: u32,
+    /// The pilot of adaptive sampling the scene file asks for, if any (`[sampler] adaptive`).
+    pub adaptive: Option<u32>,
     /// A hash of the scene text, for checkpoints.
     pub source_hash: u64,
     /// What the scene's front end left out or changed (a lenient Mitsuba read).

@@ -18,8 +18,9 @@
 //! filter = "box"                # or tent, gaussian, or { type = "gaussian", stddev = 0.5 }
 //!
 //! [sampler]
-//! type = "stratified"           # or independent
+//! type = "sobol"                # or pmj, stratified, independent
 //! spp = 64
+//! adaptive = 32                 # adaptive sampling after a 32-spp pilot (left out: none)
 //! ```
 
 use super::param::{build_one, Args, Default::*, KindDef, Param, Rule, Ty, ANY, NON_NEGATIVE, POSITIVE};
@@ -107,12 +108,23 @@ pub fn film(obj: Option<&Object>) -> Result<FilmSpec, Error> {
     Ok(FilmSpec { width, height, filter, crop: [ox, oy, cw, ch], alpha: a.name("pixel_format") == "rgba" })
 }
 
-/// `[sampler]`: the kind is one of [`SamplerKind::NAMES`].
-pub const SAMPLER: &[Param] = &[Param::new("spp", Ty::Int(1, MAX_SPP as i64), Int(64))];
+/// `[sampler]`: the kind is one of [`SamplerKind::NAMES`]; `adaptive` is the pilot of
+/// adaptive sampling (`crate::render::adaptive`), none when left out.
+pub const SAMPLER: &[Param] =
+    &[Param::new("spp", Ty::Int(1, MAX_SPP as i64), Int(64)), Param::new("adaptive", Ty::Int(2, MAX_SPP as i64), Absent)];
 
-/// The sampler and its samples per pixel ([`SamplerKind::DEFAULT`], 64 without `[sampler]`).
-pub fn sampler(obj: Option<&Object>) -> Result<(SamplerKind, u32), Error> {
-    let Some(obj) = obj else { return Ok((SamplerKind::DEFAULT, 64)) };
+/// What `[sampler]` asks for.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct SamplerSpec {
+    pub kind: SamplerKind,
+    pub spp: u32,
+    pub adaptive: Option<u32>,
+}
+
+/// The sampler, its samples per pixel ([`SamplerKind::DEFAULT`], 64 without `[sampler]`) and
+/// adaptive sampling, on a film whose filter is the box filter when `box_filter`.
+pub fn sampler(obj: Option<&Object>, box_filter: bool) -> Result<SamplerSpec, Error> {
+    let Some(obj) = obj else { return Ok(SamplerSpec { kind: SamplerKind::DEFAULT, spp: 64, adaptive: None }) };
     let kind = match &obj.kind {
         None => SamplerKind::DEFAULT,
         Some(k) => SamplerKind::from_name(&k.name)
@@ -125,7 +137,19 @@ pub fn sampler(obj: Option<&Object>) -> Result<(SamplerKind, u32), Error> {
     if kind == SamplerKind::Stratified && root * root != spp {
         return a.err("spp", format!("the stratified sampler needs a square number of samples (1, 4, 9, 16, …), got {spp}"));
     }
-    Ok((kind, spp as u32))
+    let adaptive = a.given("adaptive").map(|_| a.int("adaptive"));
+    if let Some(p) = adaptive {
+        if p % 2 != 0 {
+            return a.err("adaptive", format!("the pilot must be an even number of samples per pixel, got {p}"));
+        }
+        if kind == SamplerKind::Stratified {
+            return a.err("adaptive", "needs a progressive sampler (not stratified: its strata need a planned count)");
+        }
+        if !box_filter {
+            return a.err("adaptive", "works with the box filter only (each pixel's samples stay in it)");
+        }
+    }
+    Ok(SamplerSpec { kind, spp: spp as u32, adaptive: adaptive.map(|p| p as u32) })
 }
 
 const FOV: Rule = Rule { ok: |x| x > 0.0 && x < 180.0, rule: "must be in (0, 180) degrees" };

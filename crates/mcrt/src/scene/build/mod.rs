@@ -126,7 +126,7 @@ pub fn build(d: SceneDesc, src: &Source, opt: &LoadOptions) -> Result<Scene, Err
     }
     let camera = film::camera(&d.camera, spec.width, spec.height)?;
     let [crop_x, crop_y, width, height] = spec.crop;
-    let (sampler, spp) = film::sampler(d.sampler.as_ref())?;
+    let film::SamplerSpec { kind: sampler, spp, adaptive } = film::sampler(d.sampler.as_ref(), spec.filter.is_box())?;
     let integrator = d.integrator.as_ref().map(integrator).transpose()?;
 
     let mut materials = Vec::with_capacity(d.materials.len() + 1);
@@ -269,6 +269,7 @@ pub fn build(d: SceneDesc, src: &Source, opt: &LoadOptions) -> Result<Scene, Err
         integrator,
         sampler,
         spp,
+        adaptive,
         source_hash,
         files: files.read,
         warnings: d.warnings.clone(),
