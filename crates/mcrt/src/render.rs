@@ -2,7 +2,8 @@
 //! a sample budget or a time budget, progress counters and cancellation.
 //!
 //! A pass adds the same number of samples to every pixel, so a render stopped between passes
-//! (time budget, cancel) is a uniform-spp image. Sample `s` of pixel `(x, y)` draws its
+//! (time budget, cancel) is a uniform-spp image; with adaptive sampling ([`adaptive`]) a
+//! pass after the pilot advances every pixel to its count at the next level instead. Sample `s` of pixel `(x, y)` draws its
 //! numbers from a stream keyed by `(seed, x, y, s)` alone and each pixel accumulates its
 //! samples in index order, so the image does not depend on the number of threads, the band
 //! order or how the samples were split into passes.
@@ -442,8 +443,8 @@ pub fn render(
 }
 
 /// Renders into `film`, which holds what `from` says, on `workers` (`settings.threads` is
-/// not read), calling `after_pass` after every whole pass with the film (uniform,
-/// `stats.spp` samples in every pixel) and the totals so far. The time spent in
+/// not read), calling `after_pass` after every whole pass with the film (`stats.spp`
+/// samples in every pixel, or on average under adaptive sampling) and the totals so far. The time spent in
 /// `after_pass` counts against a time budget.
 #[allow(clippy::too_many_arguments)]
 pub fn render_with(
