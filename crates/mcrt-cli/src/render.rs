@@ -103,7 +103,7 @@ pub struct RenderArgs {
     /// image of the whole render (docs/cluster.md). Needs a sample count (not --time).
     #[arg(long, value_name = "K/P", value_parser = crate::part::parse_part)]
     pub part: Option<(u32, u32)>,
-    #[arg(long, value_name = "PILOT", num_args = 0..=1, default_missing_value = "32", conflicts_with_all = ["checkpoint", "resume", "part"], help = args::ADAPTIVE_HELP)]
+    #[arg(long, value_name = "PILOT", num_args = 0..=1, default_missing_value = "32", help = args::ADAPTIVE_HELP)]
     pub adaptive: Option<u32>,
 }
 
@@ -417,14 +417,13 @@ pub fn run(a: RenderArgs) -> Result<()> {
         (None, None) => Budget::Spp(scene.spp),
     };
     let budget_asked = budget;
-    // adaptive sampling, from the flag or the scene's `[sampler] adaptive`; the flag's
-    // conflicts are clap's, the scene's are checked here
+    // adaptive sampling, from the flag or the scene's `[sampler] adaptive`
     let adaptive = a.adaptive.or(scene.adaptive);
-    if a.adaptive.is_none() && adaptive.is_some() {
+    if adaptive.is_some() {
         for (given, flag) in [(a.checkpoint.is_some(), "--checkpoint"), (a.resume.is_some(), "--resume"), (a.part.is_some(), "--part")] {
             if given {
                 return Err(Error::Invalid(format!(
-                    "{flag}: the scene asks for adaptive sampling (`[sampler] adaptive`), whose film cannot be continued or split into parts"
+                    "{flag}: adaptive sampling (--adaptive, or the scene's `[sampler] adaptive`) makes a film that cannot be continued or split into parts"
                 ))
                 .into());
             }

@@ -512,10 +512,9 @@ pub fn render_with(
         }
         let first = stats.spp;
         let tp = Instant::now();
-        let samples = match &alloc {
-            Some(a) => Samples { sampler: &sampler, width, range: first - pilot..first - pilot + this, alloc: Some(a) },
-            None => Samples { sampler: &sampler, width, range: first..first + this, alloc: None },
-        };
+        // sample indices, or after the pilot the levels of the allocation
+        let range = if alloc.is_some() { first - pilot..first - pilot + this } else { first..first + this };
+        let samples = Samples { sampler: &sampler, width, range: range.clone(), alloc: alloc.as_ref() };
         let (rays, bad, first_bad) = if scene.filter.is_box() {
             let pass = ColourPass {
                 scene,
@@ -546,7 +545,7 @@ pub fn render_with(
         let pass_seconds = tp.elapsed().as_secs_f64();
         // (before a pilot's end makes the allocation, which the next pass takes from)
         stats.samples += match &alloc {
-            Some(a) => (0..film.pixels.len()).map(|i| (a.count(i, first - pilot + this) - a.count(i, first - pilot)) as u64).sum::<u64>(),
+            Some(a) => a.samples(range),
             None => this as u64 * film.pixels.len() as u64,
         };
         stats.spp += this;

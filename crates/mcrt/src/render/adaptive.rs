@@ -27,6 +27,7 @@
 //! uniform one, does not depend on the pass sizes or the thread count.
 
 use crate::film::PixelSums;
+use crate::sampling::MAX_SPP;
 
 /// The largest `w_i / M_i` (see the module's text).
 pub const MAX_SHARE: f64 = 64.0;
@@ -61,18 +62,18 @@ impl Allocation {
             .iter()
             .zip(whole)
             .map(|(a, w)| {
-                let (na, nw) = (a.weight, w.weight);
-                let nb = nw - na;
-                if na <= 0.0 || nb <= 0.0 {
+                // the second half's weight and mean, from the whole's sums less the first's
+                let nb = w.weight - a.weight;
+                if a.weight <= 0.0 || nb <= 0.0 {
                     return 0.0;
                 }
-                let mut d = 0.0;
-                for c in 0..3 {
-                    let ma = a.sum[c] / na;
-                    let mb = (w.sum[c] - a.sum[c]) / nb;
-                    let m = w.sum[c] / nw;
-                    d += (ma - mb) * (ma - mb) / (m * m + EPSILON);
-                }
+                let (ma, m) = (a.mean(), w.mean());
+                let d: f64 = (0..3)
+                    .map(|c| {
+                        let mb = (w.sum[c] - a.sum[c]) / nb;
+                        (ma[c] - mb) * (ma[c] - mb) / (m[c] * m[c] + EPSILON)
+                    })
+                    .sum();
                 d.sqrt()
             })
             .collect();
@@ -84,7 +85,12 @@ impl Allocation {
     #[inline]
     pub fn count(&self, i: usize, t: u32) -> u32 {
         let extra = (t as f64 * self.share[i] + 0.5).floor();
-        self.pilot.saturating_add(extra.min(crate::sampling::MAX_SPP as f64) as u32).min(crate::sampling::MAX_SPP)
+        self.pilot.saturating_add(extra.min(MAX_SPP as f64) as u32).min(MAX_SPP)
+    }
+
+    /// The samples the whole image takes from level `levels.start` to `levels.end`.
+    pub fn samples(&self, levels: std::ops::Range<u32>) -> u64 {
+        (0..self.share.len()).map(|i| (self.count(i, levels.end) - self.count(i, levels.start)) as u64).sum()
     }
 }
 
@@ -106,11 +112,11 @@ fn neighbours(width: usize, height: usize, x: usize, y: usize) -> impl Iterator<
 fn shares(width: usize, height: usize, signal: &[f64]) -> Vec<f64> {
     let n = signal.len();
     let xy = |i: usize| (i % width, i / width);
-    let fixed = |v: f64| (v.clamp(0.0, MAX_SIGNAL) * FIXED_ONE).round() as u64;
+    let fixed: Vec<u64> = signal.iter().map(|&v| (v.clamp(0.0, MAX_SIGNAL) * FIXED_ONE).round() as u64).collect();
     // w_j (in fixed point), and w_j with pixel `skip`'s signal left out
     let w_without = |j: usize, skip: usize| {
         let (x, y) = xy(j);
-        neighbours(width, height, x, y).filter(|&i| i != skip).map(|i| fixed(signal[i])).max().unwrap_or(0)
+        neighbours(width, height, x, y).filter(|&i| i != skip).map(|i| fixed[i]).max().unwrap_or(0)
     };
     let w: Vec<u64> = (0..n).map(|j| w_without(j, usize::MAX)).collect();
     let total: u128 = w.iter().map(|&v| v as u128).sum();
@@ -185,7 +191,12 @@ mod tests {
         let a = Allocation::from_pilot(w, &half, &whole, 8);
         let mean = a.share.iter().sum::<f64>() / a.share.len() as f64;
         assert!((mean - 1.0).abs() < 0.02, "mean share {mean}");
-        // three columns of 16 share most of the samples: about 16/3 each, beside it
+        // Columns 7 and 9 take the largest of three noisy neighbours, column 8 the largest
+        // of two (above and below it), the rest only quiet ones (signal 200 times smaller):
+        // the mean w is about (2 + r)/16 of the noisy columns' (r ≈ 0.85, the ratio of the
+        // expected largest of two such signals to that of three), so their shares are about
+        // 0.1 + 0.9 · 16/2.85 ≈ 5.2 beside it and 0.85 of that on it, the others 0.1 plus a
+        // few hundredths. This seed gives 4.98, 4.45 and 4.98, and 0.12 to 0.14 elsewhere.
         let column = |x: usize| (0..h).map(|y| a.share[y * w + x]).sum::<f64>() / h as f64;
         assert!(column(7) > 4.0 && column(8) > 3.0 && column(9) > 4.0, "beside the noisy column: {:?}", a.share);
         assert!(column(2) < 0.2 && column(13) < 0.2, "far from it: {:?}", a.share);
