@@ -179,3 +179,38 @@ fn adaptive_images_do_not_depend_on_the_threads() {
     let err = render(&scene, &integrator, &settings, &mut film, 8, &RenderControl::default()).unwrap_err();
     assert!(err.to_string().contains("cannot continue a film"), "{err}");
 }
+
+/// The render loop takes the counts the allocation gives: the films after the pilot's two
+/// halves, seen between passes, make the allocation again, and every pixel of the finished
+/// film holds its count at the level reached (a loop that read another pixel's share or
+/// another level would give other counts).
+#[test]
+fn adaptive_counts_are_the_allocation_of_the_pilot() {
+    use mcrt::render::adaptive::Allocation;
+    use mcrt::render::{render_with, Resume, Workers};
+    let (scene, integrator) = load(&SceneSource::Builtin("cornell"));
+    let pilot = 4;
+    let settings = RenderSettings { budget: Budget::Spp(12), threads: 2, seed: 5, sampler: SamplerKind::Sobol, adaptive: Some(pilot) };
+    let mut film = Film::new(scene.width, scene.height);
+    let (mut half, mut whole) = (None, None);
+    let mut seen = |f: &Film, s: &RenderStats| {
+        if s.spp == pilot / 2 {
+            half = Some(f.pixels.clone());
+        } else if s.spp == pilot {
+            whole = Some(f.pixels.clone());
+        }
+    };
+    let workers = Workers::new(2).unwrap();
+    let stats =
+        render_with(&workers, &scene, &integrator, &settings, &mut film, &Resume::default(), &RenderControl::default(), &mut seen).unwrap();
+    let (half, whole) = (half.expect("a pass ends at the pilot's half"), whole.expect("a pass ends at the pilot's end"));
+    assert!(whole.iter().all(|p| p.count == pilot as u64), "the pilot is uniform");
+    let alloc = Allocation::from_pilot(scene.width as usize, &half, &whole, pilot);
+    let level = stats.spp - pilot;
+    assert_eq!(level, 8);
+    let want: Vec<u64> = (0..film.pixels.len()).map(|i| alloc.count(i, level) as u64).collect();
+    let got: Vec<u64> = film.pixels.iter().map(|p| p.count).collect();
+    assert_eq!(got, want, "the film's counts are not the allocation's");
+    assert_eq!(stats.samples, got.iter().sum::<u64>(), "the samples counted are the samples taken");
+    assert!(got.iter().any(|&c| c > 12) && got.iter().any(|&c| c < 12), "the counts did not adapt");
+}
