@@ -8,8 +8,10 @@
 //! primitives are tested in distance order. `occluded` stops at the first hit.
 //!
 //! **Leaves.** A leaf of triangles holds them in packets of four ([`tri4`]), tested at once;
-//! those packets are the only copy of the triangles the BVH keeps. Other primitives (and the
-//! triangles of a leaf shared with them) are kept whole and tested one by one.
+//! those packets are the only copy of the triangles the BVH keeps. A leaf of two packets in
+//! a node with a lane to spare is split in two, one packet per lane, each with its own box.
+//! Other primitives (and the triangles of a leaf shared with them) are kept whole and tested
+//! one by one.
 //!
 //! A wide node is 256 bytes and a packet 176; `mcrt raybench` reports bytes per triangle and
 //! what a traversal visits per ray ([`Bvh::trace_counted`]).
@@ -356,6 +358,12 @@ impl<P: Primitive> Bvh<P> {
 /// keeps the primitives of the other leaves whole in a new array, and points the leaves at
 /// them. Leaf ranges count in the build's order: position `j` is primitive `order[j]`, a
 /// triangle when `tri[j]`.
+///
+/// A leaf of two packets whose node has a lane to spare becomes two leaves of one packet,
+/// the leaf's triangles split in two by the plane that gives the two boxes the least area,
+/// each packet in its own lane with the box of its triangles. A ray then tests the packets
+/// whose own box it enters, nearest first, rather than both whenever it enters their union:
+/// the lanes were free, so the node costs what it did.
 fn pack_leaves<P, I: Input<P>>(nodes: &mut [WideNode], input: I, order: &[u32], tri: &[bool]) -> (Vec<P>, Vec<Tri4>) {
     use rayon::prelude::*;
     // the leaves in node order, as (node, lane)
@@ -367,6 +375,32 @@ fn pack_leaves<P, I: Input<P>>(nodes: &mut [WideNode], input: I, order: &[u32], 
     };
     let range = |l: &(usize, usize)| &order[span(l)];
     let packed: Vec<bool> = leaves.iter().map(|l| tri[span(l)].iter().all(|&t| t)).collect();
+    // which leaves of two packets take a spare lane of their node: the largest boxes first
+    // (the leaves come node by node)
+    let mut split = vec![false; leaves.len()];
+    let mut j = 0;
+    while j < leaves.len() {
+        let node = leaves[j].0;
+        let end = j + leaves[j..].iter().take_while(|l| l.0 == node).count();
+        let mut spare = WIDTH - nodes[node].lanes();
+        let mut two: [(f32, usize); WIDTH] = [(0.0, 0); WIDTH];
+        let mut count = 0;
+        for i in j..end {
+            if packed[i] && range(&leaves[i]).len() > 4 {
+                two[count] = (nodes[node].lane_box(leaves[i].1).surface_area(), i);
+                count += 1;
+            }
+        }
+        two[..count].sort_by(|a, b| b.0.total_cmp(&a.0));
+        for &(_, i) in &two[..count] {
+            if spare == 0 {
+                break;
+            }
+            spare -= 1;
+            split[i] = true;
+        }
+        j = end;
+    }
     // where each leaf's packets, or its primitives kept whole, start
     let mut starts = Vec::with_capacity(leaves.len());
     let (mut n_packets, mut n_kept) = (0usize, 0usize);
@@ -384,34 +418,114 @@ fn pack_leaves<P, I: Input<P>>(nodes: &mut [WideNode], input: I, order: &[u32], 
     // traversal reads the packets at random, as it does the nodes
     advise_huge_pages(&packets);
     let out = SlotPtr(packets.as_mut_ptr());
-    leaves.par_iter().zip(&packed).zip(&starts).for_each(|((l, &p), &start)| {
-        if !p {
-            return;
-        }
-        for (j, chunk) in range(l).chunks(4).enumerate() {
-            let mut tris = [input.triangle(chunk[0]); 4];
-            for (t, &o) in tris.iter_mut().zip(chunk).skip(1) {
+    // the boxes of the two packets of each leaf that is split
+    let halves: Vec<Option<[Aabb; 2]>> = (leaves.par_iter().zip(&packed).zip(&starts).zip(&split))
+        .map(|(((l, &p), &start), &split)| {
+            if !p {
+                return None;
+            }
+            let r = range(l);
+            // (at most MAX_LEAF triangles: no allocation per leaf)
+            let mut buf = [input.triangle(r[0]); build::MAX_LEAF];
+            for (t, &o) in buf.iter_mut().zip(r).skip(1) {
                 *t = input.triangle(o);
             }
-            let tris = tris.each_ref();
-            // SAFETY: the leaves' packet ranges `start..start + ⌈n/4⌉` are disjoint and
-            // together make up `0..n_packets`, within the capacity: each slot is written once
-            unsafe { out.at(start + j).write(Tri4::new(&tris[..chunk.len()])) };
-        }
-    });
+            let tris = &mut buf[..r.len()];
+            let write = |j: usize, group: &[Triangle]| {
+                let refs: Vec<&Triangle> = group.iter().collect();
+                // SAFETY: the leaves' packet ranges `start..start + ⌈n/4⌉` are disjoint and
+                // together make up `0..n_packets`, within the capacity: each slot is written once
+                unsafe { out.at(start + j).write(Tri4::new(&refs)) };
+            };
+            if !split {
+                for (j, chunk) in tris.chunks(4).enumerate() {
+                    write(j, chunk);
+                }
+                return None;
+            }
+            let (at, boxes) = split_in_two(tris);
+            write(0, &tris[..at]);
+            write(1, &tris[at..]);
+            Some(boxes)
+        })
+        .collect();
     // SAFETY: every one of the n_packets slots was written above
     unsafe { packets.set_len(n_packets) };
     let mut kept_order = Vec::with_capacity(n_kept);
-    for ((&(i, k), &p), &start) in leaves.iter().zip(&packed).zip(&starts) {
+    for (j, &(i, k)) in leaves.iter().enumerate() {
         let n = &mut nodes[i];
-        if p {
-            n.count[k] = PACKETS | n.count[k].div_ceil(4);
-        } else {
+        if !packed[j] {
             kept_order.extend_from_slice(&order[n.child[k] as usize..(n.child[k] + n.count[k]) as usize]);
+            n.child[k] = starts[j] as u32;
+            continue;
         }
-        n.child[k] = start as u32;
+        n.child[k] = starts[j] as u32;
+        match halves[j] {
+            None => n.count[k] = PACKETS | n.count[k].div_ceil(4),
+            Some([a, b]) => {
+                let lane = n.lanes();
+                n.set_box(k, &a);
+                n.count[k] = PACKETS | 1;
+                n.set_box(lane, &b);
+                n.child[lane] = starts[j] as u32 + 1;
+                n.count[lane] = PACKETS | 1;
+            }
+        }
     }
     (input.pick(&kept_order), packets)
+}
+
+/// Puts five to eight triangles in two groups of at most four, split where the two groups'
+/// boxes have the least total area (of the splits along each axis's order of centres):
+/// the triangles in that order, and where the second group starts and the groups' boxes.
+fn split_in_two(tris: &mut [Triangle]) -> (usize, [Aabb; 2]) {
+    let n = tris.len();
+    debug_assert!((5..=build::MAX_LEAF).contains(&n));
+    let mut boxes = [Aabb::EMPTY; build::MAX_LEAF];
+    // the centres' coordinates, axis by axis
+    let mut centres = [[0f32; build::MAX_LEAF]; 3];
+    for (k, t) in tris.iter().enumerate() {
+        boxes[k] = t.bounds();
+        let c = boxes[k].center();
+        for (axis, key) in centres.iter_mut().enumerate() {
+            key[k] = c[axis];
+        }
+    }
+    // (area, order of the triangles, where the second group starts, the groups' boxes)
+    let mut best = (f32::INFINITY, [0u8; build::MAX_LEAF], 0usize, [Aabb::EMPTY; 2]);
+    for key in &centres {
+        // insertion sort of the (at most eight) triangles by centre
+        let mut ord = [0u8; build::MAX_LEAF];
+        for k in 0..n {
+            let c = key[k];
+            let mut i = k;
+            while i > 0 && key[ord[i - 1] as usize] > c {
+                ord[i] = ord[i - 1];
+                i -= 1;
+            }
+            ord[i] = k as u8;
+        }
+        // the boxes of every prefix and suffix in that order
+        let mut prefix = [Aabb::EMPTY; build::MAX_LEAF + 1];
+        let mut suffix = [Aabb::EMPTY; build::MAX_LEAF + 1];
+        for k in 0..n {
+            prefix[k + 1] = prefix[k].union(&boxes[ord[k] as usize]);
+            suffix[n - 1 - k] = suffix[n - k].union(&boxes[ord[n - 1 - k] as usize]);
+        }
+        for at in n - 4..=4 {
+            let area = prefix[at].surface_area() + suffix[at].surface_area();
+            if area < best.0 {
+                best = (area, ord, at, [prefix[at], suffix[at]]);
+            }
+        }
+    }
+    let (_, ord, at, groups) = best;
+    let mut sorted = [tris[0]; build::MAX_LEAF];
+    for (s, &o) in sorted.iter_mut().zip(&ord[..n]) {
+        *s = tris[o as usize];
+    }
+    tris.copy_from_slice(&sorted[..n]);
+    (at, groups)
 }
 
 /// A part of the input of [`Bvh::build_parts`].
@@ -663,6 +777,88 @@ impl<P: Primitive> Accel for Bvh<P> {
 
 #[cfg(test)]
 mod tests {
+    use super::*;
+    use crate::geometry::Prim;
+    use crate::math::Vec3;
+
+    fn lcg(s: &mut u64) -> f32 {
+        *s = s.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+        (*s >> 40) as f32 / (1u64 << 24) as f32
+    }
+
+    /// Small triangles about `c`.
+    fn cluster(s: &mut u64, c: Vec3, n: usize, first: u32) -> Vec<Triangle> {
+        let mut v = || c + Vec3::new(lcg(s), lcg(s), lcg(s)) * 0.1;
+        (0..n).map(|i| Triangle::new(v(), v(), v(), 0, first + i as u32)).collect()
+    }
+
+    /// Two clusters far apart are split apart, whatever the order they come in; the groups
+    /// hold at most four, are a permutation of the input, and their boxes are exact.
+    #[test]
+    fn a_leaf_splits_between_its_clusters() {
+        let mut s = 3u64;
+        for (na, nb) in [(4, 4), (1, 4), (3, 2), (4, 3), (2, 4)] {
+            let mut tris = cluster(&mut s, Vec3::new(0.0, 0.0, 0.0), na, 0);
+            tris.extend(cluster(&mut s, Vec3::new(0.0, 5.0, 0.0), nb, 100));
+            // interleave the clusters
+            tris.sort_by_key(|t| (t.index * 7919) % 13);
+            let mut ids: Vec<u32> = tris.iter().map(|t| t.index).collect();
+            let (at, [a, b]) = split_in_two(&mut tris);
+            assert!(at <= 4 && tris.len() - at <= 4, "groups of at most four: {at} and {}", tris.len() - at);
+            let mut got: Vec<u32> = tris.iter().map(|t| t.index).collect();
+            ids.sort();
+            got.sort();
+            assert_eq!(got, ids, "the same triangles");
+            let (ga, gb) = tris.split_at(at);
+            assert!(ga.iter().all(|t| t.index < 100) || ga.iter().all(|t| t.index >= 100), "{na}+{nb}: a group mixes the clusters");
+            assert!(gb.iter().all(|t| t.index < 100) || gb.iter().all(|t| t.index >= 100), "{na}+{nb}: a group mixes the clusters");
+            let exact = |g: &[Triangle]| g.iter().fold(Aabb::EMPTY, |b, t| b.union(&t.bounds()));
+            assert_eq!((a, b), (exact(ga), exact(gb)));
+        }
+    }
+
+    /// In a built tree of many small leaves, every lane that holds packets has a box that
+    /// holds every triangle of them, leaves of two packets were split where their node had a
+    /// lane to spare, and the tree keeps every triangle once.
+    #[test]
+    fn packet_lanes_bound_their_triangles() {
+        let mut s = 11u64;
+        let mut tris = Vec::new();
+        for k in 0..300 {
+            let c = Vec3::new(lcg(&mut s), lcg(&mut s), lcg(&mut s)) * 20.0;
+            tris.extend(cluster(&mut s, c, 1 + k % 8, tris.len() as u32));
+        }
+        let n = tris.len();
+        let bvh = Bvh::build(tris.into_iter().map(Prim::Triangle).collect::<Vec<_>>());
+        let (mut split, mut seen) = (0, vec![0u32; n]);
+        for node in &bvh.nodes {
+            let spare = node.lanes() < WIDTH;
+            for k in 0..node.lanes() {
+                if node.count[k] & PACKETS == 0 {
+                    continue;
+                }
+                let b = node.lane_box(k);
+                let first = node.child[k] as usize;
+                let count = (node.count[k] & !PACKETS) as usize;
+                assert!(count == 1 || !spare, "a leaf of {count} packets in a node with a lane to spare");
+                for p in &bvh.packets[first..first + count] {
+                    for lane in 0..p.len() {
+                        let t = p.triangle(lane);
+                        seen[t.index as usize] += 1;
+                        let tb = t.bounds();
+                        assert!(b.min.cmple(tb.min).all() && tb.max.cmple(b.max).all(), "lane box {b:?} misses {t:?}");
+                    }
+                }
+                // the second lane of a split leaf: its packet follows the first's
+                split += (k > 0
+                    && node.count[k] == PACKETS | 1
+                    && (0..k).any(|j| node.child[j] + 1 == node.child[k] && node.count[j] == PACKETS | 1)) as u32;
+            }
+        }
+        assert!(seen.iter().all(|&c| c == 1), "every triangle once");
+        assert!(split > 0, "no leaf was split");
+    }
+
     use super::gather;
     use std::sync::atomic::{AtomicUsize, Ordering};
     use std::sync::Arc;

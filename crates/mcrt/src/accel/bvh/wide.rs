@@ -7,7 +7,7 @@
 //! largest surface area by that child's two children, until it has `WIDTH` or only leaves.
 
 use super::build::Node;
-use crate::math::Aabb;
+use crate::math::{Aabb, Vec3};
 use glam::Vec4;
 
 /// Children per node.
@@ -44,7 +44,7 @@ impl WideNode {
         count: [0; WIDTH],
     };
 
-    fn set_box(&mut self, k: usize, b: &Aabb) {
+    pub fn set_box(&mut self, k: usize, b: &Aabb) {
         for a in 0..3 {
             self.bounds[a][k / 4][k % 4] = b.min[a];
             self.bounds[3 + a][k / 4][k % 4] = b.max[a];
@@ -55,6 +55,17 @@ impl WideNode {
     #[inline]
     pub fn used(&self, k: usize) -> bool {
         self.bounds[0][k / 4][k % 4] <= self.bounds[3][k / 4][k % 4]
+    }
+
+    /// The box of lane `k`.
+    pub fn lane_box(&self, k: usize) -> Aabb {
+        let row = |a: usize| Vec3::new(self.bounds[a][k / 4][k % 4], self.bounds[a + 1][k / 4][k % 4], self.bounds[a + 2][k / 4][k % 4]);
+        Aabb { min: row(0), max: row(3) }
+    }
+
+    /// The lanes that hold a child (they fill from the front).
+    pub fn lanes(&self) -> usize {
+        (0..WIDTH).take_while(|&k| self.used(k)).count()
     }
 }
 
