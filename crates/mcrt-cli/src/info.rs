@@ -93,7 +93,14 @@ pub fn run(a: InfoArgs) -> Result<()> {
     let mut images: Vec<*const mcrt::texture::Texels> = Vec::new();
     let mut kinds: BTreeMap<&str, usize> = BTreeMap::new();
     let mut image_bytes = 0usize;
-    for (_, t) in scene.materials.iter().flat_map(|m| &m.textures) {
+    // the materials' textures and the lights'
+    let of_lights = scene.lights.iter().filter_map(|l| match l {
+        mcrt::light::Light::Area(a) => a.texture.as_ref().map(|t| &t.texture),
+        mcrt::light::Light::Spot(s) => s.texture.as_ref(),
+        mcrt::light::Light::Projector(p) => Some(&p.irradiance),
+        _ => None,
+    });
+    for t in scene.materials.iter().flat_map(|m| m.textures.iter().map(|(_, t)| t)).chain(of_lights) {
         *kinds.entry(t.kind()).or_default() += 1;
         if let mcrt::texture::Texture::Bitmap(b) = t {
             let p = std::sync::Arc::as_ptr(&b.texels);

@@ -183,6 +183,9 @@ fn cylinders_and_textured_emitters_convert_bit_for_bit() {
     let toml = converts_bit_for_bit(&d, "emitters.xml", &["tiles.png", "uvsphere.obj"]);
     // every emitter's radiance is a texture, written as a table of its own
     assert_eq!(toml.matches("[shapes.emitter.radiance]").count(), 4, "{toml}");
+    // and `info` counts the emitters' textures with the materials'
+    let info = d.ok_quiet(&["info", "emitters.xml"]);
+    assert!(info.contains("textures    4 (2 bitmap, 2 checkerboard), 1 images decoded"), "{info}");
 }
 
 #[test]
