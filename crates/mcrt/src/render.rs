@@ -464,7 +464,7 @@ pub fn render_with(
     }
     if settings.adaptive.is_some() {
         if !scene.filter.is_box() {
-            return Err(Error::setting(Setting::Adaptive, "works with the box filter only (each pixel's samples stay in it)"));
+            return Err(Error::setting(Setting::Adaptive, crate::film::filter::ADAPTIVE_NEEDS_BOX));
         }
         if from.spp > 0 {
             return Err(Error::setting(Setting::Adaptive, "cannot continue a film (its pilot is not kept); start a new render"));

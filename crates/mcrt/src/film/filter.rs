@@ -28,6 +28,11 @@ pub enum Filter {
     },
 }
 
+/// Why adaptive sampling refuses every filter but the box: its counts and its proof of
+/// unbiasedness take each pixel's samples to stay in that pixel (said by the render loop and by
+/// the scene's checks alike).
+pub const ADAPTIVE_NEEDS_BOX: &str = "works with the box filter only (each pixel's samples stay in it)";
+
 impl Filter {
     /// The gaussian of standard deviation `stddev` pixels (radius `4 stddev`).
     pub fn gaussian(stddev: f32) -> Filter {

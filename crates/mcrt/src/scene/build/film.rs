@@ -146,7 +146,7 @@ pub fn sampler(obj: Option<&Object>, box_filter: bool) -> Result<SamplerSpec, Er
             return a.err("adaptive", "needs a progressive sampler (not stratified: its strata need a planned count)");
         }
         if !box_filter {
-            return a.err("adaptive", "works with the box filter only (each pixel's samples stay in it)");
+            return a.err("adaptive", crate::film::filter::ADAPTIVE_NEEDS_BOX);
         }
     }
     Ok(SamplerSpec { kind, spp: spp as u32, adaptive: adaptive.map(|p| p as u32) })
