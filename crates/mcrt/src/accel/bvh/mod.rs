@@ -432,10 +432,14 @@ fn pack_leaves<P, I: Input<P>>(nodes: &mut [WideNode], input: I, order: &[u32], 
             }
             let tris = &mut buf[..r.len()];
             let write = |j: usize, group: &[Triangle]| {
-                let refs: Vec<&Triangle> = group.iter().collect();
+                let mut refs = [&group[0]; 4];
+                for (r, t) in refs.iter_mut().zip(group) {
+                    *r = t;
+                }
+                let refs = &refs[..group.len()];
                 // SAFETY: the leaves' packet ranges `start..start + ⌈n/4⌉` are disjoint and
                 // together make up `0..n_packets`, within the capacity: each slot is written once
-                unsafe { out.at(start + j).write(Tri4::new(&refs)) };
+                unsafe { out.at(start + j).write(Tri4::new(refs)) };
             };
             if !split {
                 for (j, chunk) in tris.chunks(4).enumerate() {
