@@ -133,6 +133,13 @@ pub fn run(a: InfoArgs) -> Result<()> {
     }
     let ls: Vec<String> = lights.iter().map(|(k, n)| format!("{n} {k}")).collect();
     println!("lights      {}", if ls.is_empty() { "none".to_string() } else { ls.join(", ") });
+    // an environment map's image is not a texture: its own line
+    for l in &scene.lights {
+        if let Light::EnvMap(e) = l {
+            let (w, h) = e.resolution();
+            println!("envmap      {w} x {h}, {}", human_bytes(e.texel_bytes() as u64));
+        }
+    }
     let b = &scene.bounds;
     if b.is_empty() {
         println!("bounds      empty");

@@ -189,6 +189,16 @@ fn cylinders_and_textured_emitters_convert_bit_for_bit() {
 }
 
 #[test]
+fn an_environment_map_converts_bit_for_bit_and_info_gives_its_size() {
+    let d = Dir::new();
+    let toml = converts_bit_for_bit(&d, "envmap.xml", &["sky.exr"]);
+    assert!(toml.contains("type = \"envmap\""), "{toml}");
+    let info = d.ok_quiet(&["info", "envmap.xml"]);
+    // 32 x 16 texels of three floats
+    assert!(info.contains("lights      1 envmap") && info.contains("envmap      32 x 16, 6.1 kB"), "{info}");
+}
+
+#[test]
 fn mesh_attribute_textures_convert_bit_for_bit() {
     let d = Dir::new();
     let toml = converts_bit_for_bit(&d, "attributes.xml", &["attributes.ply"]);

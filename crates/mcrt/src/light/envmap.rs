@@ -60,6 +60,16 @@ impl EnvMap {
     }
 
     /// The map turned by the rotation `to_world` (orthonormal, determinant 1).
+    /// The map's width and height in texels.
+    pub fn resolution(&self) -> (usize, usize) {
+        (self.width, self.height)
+    }
+
+    /// Bytes of the map's texels (the decoded image the light keeps).
+    pub fn texel_bytes(&self) -> usize {
+        self.texels.len() * std::mem::size_of::<Rgb>()
+    }
+
     pub fn rotated(mut self, to_world: Mat3) -> Self {
         self.rotation = Some((to_world.transpose(), to_world));
         self
