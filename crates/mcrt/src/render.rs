@@ -474,7 +474,7 @@ pub fn render_with(
     let sampler = sampler_for(settings);
     // adaptive sampling: the pilot's size, the film after its first half, then the allocation
     let pilot = settings.adaptive.unwrap_or(0);
-    let mut half: Vec<PixelSums> = Vec::new();
+    let mut half: Vec<adaptive::FirstHalf> = Vec::new();
     let mut alloc: Option<Allocation> = None;
     let t0 = Instant::now();
     let mut stats = RenderStats { spp: from.spp, bad_samples: from.bad_samples, first_bad: from.first_bad.clone(), ..Default::default() };
@@ -551,7 +551,7 @@ pub fn render_with(
         stats.spp += this;
         if pilot > 0 && alloc.is_none() {
             if stats.spp == pilot / 2 {
-                half = film.pixels.clone();
+                half = adaptive::FirstHalf::of(&film.pixels);
             } else if stats.spp == pilot {
                 alloc = Some(Allocation::from_pilot(width, &half, &film.pixels, pilot));
                 half = Vec::new();

@@ -42,11 +42,12 @@ fn film_memory_is_estimated_before_rendering() {
         d.fails(&["render", "s.toml", "-o", "out.exr", &flag], &["--max-memory: expected a size in bytes"]);
     }
     d.ok(&["render", "s.toml", "-o", "out.exr", "--max-memory", "24K"]);
-    // adaptive sampling keeps the film of the pilot's first half and a share per pixel: 112
-    // bytes more per pixel (8x8 pixels: 16 896 + 7 168 bytes, over 23 KiB, under 24 KiB)
-    d.ok(&["render", "s.toml", "-o", "out.exr", "--max-memory", "23K"]);
-    d.fails(&["render", "s.toml", "-o", "out.exr", "--max-memory", "23K", "--adaptive"], &["--max-memory", "376 bytes per pixel"]);
-    d.ok(&["render", "s.toml", "-o", "out.exr", "--max-memory", "24K", "--adaptive"]);
+    // adaptive sampling keeps the weight and sums of the pilot's first half and a share per
+    // pixel: 40 bytes more per pixel (8x8 pixels: 16 896 + 2 560 bytes, over 17 KiB, under
+    // 20 KiB)
+    d.ok(&["render", "s.toml", "-o", "out.exr", "--max-memory", "17K"]);
+    d.fails(&["render", "s.toml", "-o", "out.exr", "--max-memory", "17K", "--adaptive"], &["--max-memory", "304 bytes per pixel"]);
+    d.ok(&["render", "s.toml", "-o", "out.exr", "--max-memory", "20K", "--adaptive"]);
     // the largest film allowed needs about 70.9 GB: refused where that much is not available
     let big = BASE.replace("width = 8", "width = 16384").replace("height = 8", "height = 16384");
     d.write("big.toml", &big);

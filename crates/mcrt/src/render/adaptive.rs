@@ -40,10 +40,30 @@ const MAX_SIGNAL: f64 = 1e6;
 /// One in the fixed point of the summed signals.
 const FIXED_ONE: f64 = (1u64 << 24) as f64;
 
-/// Memory adaptive sampling adds to a render of a `width × height` film, in bytes: the film
-/// after the pilot's first half, kept until the pilot ends, and the shares.
+/// Memory adaptive sampling adds to a render of a `width × height` film, in bytes: what it
+/// keeps of the film after the pilot's first half until the pilot ends, and the shares.
 pub fn memory_bytes(width: u32, height: u32) -> u64 {
-    width as u64 * height as u64 * (std::mem::size_of::<PixelSums>() + std::mem::size_of::<f64>()) as u64
+    width as u64 * height as u64 * (std::mem::size_of::<FirstHalf>() + std::mem::size_of::<f64>()) as u64
+}
+
+/// What the allocation reads of a pixel after the pilot's first half: its weight and sums
+/// (32 bytes, where the whole [`PixelSums`] takes more than three times that).
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct FirstHalf {
+    pub weight: f64,
+    pub sum: [f64; 3],
+}
+
+impl FirstHalf {
+    /// What the allocation keeps of each pixel of `film`.
+    pub fn of(film: &[PixelSums]) -> Vec<FirstHalf> {
+        film.iter().map(|p| FirstHalf { weight: p.weight, sum: p.sum }).collect()
+    }
+
+    /// The mean, as [`PixelSums::mean`] gives it.
+    fn mean(&self) -> [f64; 3] {
+        PixelSums { weight: self.weight, sum: self.sum, ..Default::default() }.mean()
+    }
 }
 
 /// Each pixel's share of the samples after the pilot (row-major; mean 1).
@@ -56,7 +76,7 @@ pub struct Allocation {
 impl Allocation {
     /// The shares of a `width`-pixel-wide film from its pilot: `half` holds the sums of the
     /// first half of the pilot's samples, `whole` those of the whole pilot.
-    pub fn from_pilot(width: usize, half: &[PixelSums], whole: &[PixelSums], pilot: u32) -> Self {
+    pub fn from_pilot(width: usize, half: &[FirstHalf], whole: &[PixelSums], pilot: u32) -> Self {
         let height = half.len() / width.max(1);
         let signal: Vec<f64> = half
             .iter()
@@ -167,13 +187,13 @@ mod tests {
     fn a_pixel_share_does_not_read_its_own_pilot() {
         let (w, h) = (9, 7);
         let (half, whole) = pilot(w, h, 3, |i| 0.1 + (i % 5) as f64 * 0.2);
-        let before = Allocation::from_pilot(w, &half, &whole, 8);
+        let before = Allocation::from_pilot(w, &FirstHalf::of(&half), &whole, 8);
         for k in [0, 4, w + 3, w * h - 1, 3 * w + 4] {
             let (mut half2, mut whole2) = (half.clone(), whole.clone());
             // pixel k's first half far from its second: a loud error signal
             half2[k].add(Rgb::splat(500.0));
             whole2[k].add(Rgb::splat(500.0));
-            let after = Allocation::from_pilot(w, &half2, &whole2, 8);
+            let after = Allocation::from_pilot(w, &FirstHalf::of(&half2), &whole2, 8);
             assert_eq!(after.share[k].to_bits(), before.share[k].to_bits(), "pixel {k} read its own pilot");
             let (x, y) = (k % w, k / w);
             let n = neighbours(w, h, x, y).next().unwrap();
@@ -188,7 +208,7 @@ mod tests {
         let (w, h) = (16, 16);
         // a noisy column x = 8 in a nearly quiet image
         let (half, whole) = pilot(w, h, 5, |i| if i % 16 == 8 { 2.0 } else { 0.01 });
-        let a = Allocation::from_pilot(w, &half, &whole, 8);
+        let a = Allocation::from_pilot(w, &FirstHalf::of(&half), &whole, 8);
         let mean = a.share.iter().sum::<f64>() / a.share.len() as f64;
         assert!((mean - 1.0).abs() < 0.02, "mean share {mean}");
         // Columns 7 and 9 take the largest of three noisy neighbours, column 8 the largest
@@ -202,7 +222,7 @@ mod tests {
         assert!(column(2) < 0.2 && column(13) < 0.2, "far from it: {:?}", a.share);
         assert!(a.share.iter().all(|&s| (MIN_SHARE..=MIN_SHARE + (1.0 - MIN_SHARE) * MAX_SHARE).contains(&s)));
         let (half, whole) = pilot(w, h, 5, |_| 0.0);
-        let flat = Allocation::from_pilot(w, &half, &whole, 8);
+        let flat = Allocation::from_pilot(w, &FirstHalf::of(&half), &whole, 8);
         assert!(flat.share.iter().all(|&s| s == 1.0), "{:?}", flat.share);
         assert_eq!((flat.count(0, 0), flat.count(0, 10)), (8, 18));
         assert_eq!(Allocation { pilot: 4, share: vec![0.25] }.count(0, 6), 4 + 2);

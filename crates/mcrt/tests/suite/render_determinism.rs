@@ -186,7 +186,7 @@ fn adaptive_images_do_not_depend_on_the_threads() {
 /// another level would give other counts).
 #[test]
 fn adaptive_counts_are_the_allocation_of_the_pilot() {
-    use mcrt::render::adaptive::Allocation;
+    use mcrt::render::adaptive::{Allocation, FirstHalf};
     use mcrt::render::{render_with, Resume, Workers};
     let (scene, integrator) = load(&SceneSource::Builtin("cornell"));
     let pilot = 4;
@@ -205,7 +205,7 @@ fn adaptive_counts_are_the_allocation_of_the_pilot() {
         render_with(&workers, &scene, &integrator, &settings, &mut film, &Resume::default(), &RenderControl::default(), &mut seen).unwrap();
     let (half, whole) = (half.expect("a pass ends at the pilot's half"), whole.expect("a pass ends at the pilot's end"));
     assert!(whole.iter().all(|p| p.count == pilot as u64), "the pilot is uniform");
-    let alloc = Allocation::from_pilot(scene.width as usize, &half, &whole, pilot);
+    let alloc = Allocation::from_pilot(scene.width as usize, &FirstHalf::of(&half), &whole, pilot);
     let level = stats.spp - pilot;
     assert_eq!(level, 8);
     let want: Vec<u64> = (0..film.pixels.len()).map(|i| alloc.count(i, level) as u64).collect();
