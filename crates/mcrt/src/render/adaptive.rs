@@ -59,11 +59,6 @@ impl FirstHalf {
     pub fn of(film: &[PixelSums]) -> Vec<FirstHalf> {
         film.iter().map(|p| FirstHalf { weight: p.weight, sum: p.sum }).collect()
     }
-
-    /// The mean, as [`PixelSums::mean`] gives it.
-    fn mean(&self) -> [f64; 3] {
-        PixelSums { weight: self.weight, sum: self.sum, ..Default::default() }.mean()
-    }
 }
 
 /// Each pixel's share of the samples after the pilot (row-major; mean 1).
@@ -87,11 +82,11 @@ impl Allocation {
                 if a.weight <= 0.0 || nb <= 0.0 {
                     return 0.0;
                 }
-                let (ma, m) = (a.mean(), w.mean());
+                let m = w.mean();
                 let d: f64 = (0..3)
                     .map(|c| {
-                        let mb = (w.sum[c] - a.sum[c]) / nb;
-                        (ma[c] - mb) * (ma[c] - mb) / (m[c] * m[c] + EPSILON)
+                        let (ma, mb) = (a.sum[c] / a.weight, (w.sum[c] - a.sum[c]) / nb);
+                        (ma - mb) * (ma - mb) / (m[c] * m[c] + EPSILON)
                     })
                     .sum();
                 d.sqrt()

@@ -432,14 +432,9 @@ fn pack_leaves<P, I: Input<P>>(nodes: &mut [WideNode], input: I, order: &[u32], 
             }
             let tris = &mut buf[..r.len()];
             let write = |j: usize, group: &[Triangle]| {
-                let mut refs = [&group[0]; 4];
-                for (r, t) in refs.iter_mut().zip(group) {
-                    *r = t;
-                }
-                let refs = &refs[..group.len()];
                 // SAFETY: the leaves' packet ranges `start..start + ⌈n/4⌉` are disjoint and
                 // together make up `0..n_packets`, within the capacity: each slot is written once
-                unsafe { out.at(start + j).write(Tri4::new(refs)) };
+                unsafe { out.at(start + j).write(Tri4::new(group)) };
             };
             if !split {
                 for (j, chunk) in tris.chunks(4).enumerate() {
@@ -823,7 +818,9 @@ mod tests {
 
     /// In a built tree of many small leaves, every lane that holds packets has a box that
     /// holds every triangle of them, leaves of two packets were split where their node had a
-    /// lane to spare, and the tree keeps every triangle once.
+    /// lane to spare, and the tree keeps every triangle once. (Clusters of 5 to 8 triangles
+    /// make leaves of two packets in nodes with spare lanes: without the split, the spare-lane
+    /// assertion fails.)
     #[test]
     fn packet_lanes_bound_their_triangles() {
         let mut s = 11u64;
@@ -834,7 +831,7 @@ mod tests {
         }
         let n = tris.len();
         let bvh = Bvh::build(tris.into_iter().map(Prim::Triangle).collect::<Vec<_>>());
-        let (mut split, mut seen) = (0, vec![0u32; n]);
+        let mut seen = vec![0u32; n];
         for node in &bvh.nodes {
             let spare = node.lanes() < WIDTH;
             for k in 0..node.lanes() {
@@ -853,14 +850,9 @@ mod tests {
                         assert!(b.min.cmple(tb.min).all() && tb.max.cmple(b.max).all(), "lane box {b:?} misses {t:?}");
                     }
                 }
-                // the second lane of a split leaf: its packet follows the first's
-                split += (k > 0
-                    && node.count[k] == PACKETS | 1
-                    && (0..k).any(|j| node.child[j] + 1 == node.child[k] && node.count[j] == PACKETS | 1)) as u32;
             }
         }
         assert!(seen.iter().all(|&c| c == 1), "every triangle once");
-        assert!(split > 0, "no leaf was split");
     }
 
     use super::gather;

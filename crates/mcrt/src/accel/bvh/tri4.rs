@@ -22,7 +22,7 @@ pub struct Tri4 {
 
 impl Tri4 {
     /// One to four triangles.
-    pub fn new(tris: &[&Triangle]) -> Self {
+    pub fn new(tris: &[Triangle]) -> Self {
         assert!(!tris.is_empty() && tris.len() <= 4, "a packet holds one to four triangles");
         let mut p = [[Vec4::NAN; 3]; 3];
         let (mut shape, mut index) = ([u32::MAX; 4], [0; 4]);
@@ -160,8 +160,7 @@ mod tests {
             let ray = Ray::new(o, (target - o).normalize());
             let pre = RayPre::new(&ray);
             let (t_min, t_max) = (0.0, if case % 5 == 0 { 2.0 } else { f32::INFINITY });
-            let refs: Vec<&Triangle> = tris.iter().collect();
-            let packet = Tri4::new(&refs);
+            let packet = Tri4::new(&tris);
             assert_eq!(packet.len(), n);
             for (lane, t) in tris.iter().enumerate() {
                 assert_eq!(packet.triangle(lane), *t, "a packet gives its triangles back as they were");
@@ -195,7 +194,7 @@ mod tests {
             Triangle::new(v(0.0, 0.0), v(-1.0, 0.0), v(0.0, -1.0), 0, 2),
             Triangle::new(v(0.0, 0.0), v(0.0, -1.0), v(1.0, 0.0), 0, 3),
         ];
-        let packet = Tri4::new(&fan.iter().collect::<Vec<_>>());
+        let packet = Tri4::new(&fan);
         for (x, y) in [(0.0, 0.0), (0.5, 0.0), (0.0, -0.25), (-0.5, 0.0)] {
             for dz in [1.0, -1.0] {
                 let ray = Ray::new(Vec3::new(x, y, -3.0 * dz), Vec3::new(0.0, 0.0, dz));
